@@ -20,6 +20,8 @@ nlopt_dep = dependency('nlopt')
 ipopt_dep = dependency('ipopt')
 cjson_dep = dependency('libcjson')
 plplot_dep = dependency('plplot')
+png_dep = dependency('libpng')
+cairo_dep = dependency('cairo')
 inih_dep = dependency('inih')
 
 inc = include_directories('include', 'src')
@@ -30,7 +32,7 @@ embed = executable('so-embed', 'tools/embed.c', native : true)
 
 so_sources = []
 so_deps = [m_dep, thread_dep, sundials_deps, nlopt_dep, ipopt_dep, cjson_dep,
-           plplot_dep, inih_dep]
+           plplot_dep, cairo_dep, png_dep, inih_dep]
 
 subdir('src')
 

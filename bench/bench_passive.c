@@ -78,7 +78,7 @@ int main(int argc, char **argv)
         return 2;
     }
     if (!exe[0]) {
-        char self[4096];
+        char self[4000];
         ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
         if (n <= 0) {
             fprintf(stderr, "bench_passive: cannot find myself; give --exe\n");

@@ -101,6 +101,11 @@ int so_plot_angles(const char *path, const so_motion *const *mo,
                    const char *const *labels, int n,
                    const so_plot_opts *opts, so_error *err);
 
+/* Pay the plotting libraries' one-time start-up (driver, fonts) now,
+ * e.g. in a thread while a computation runs, so that the first PNG
+ * afterwards is quicker.  Thread-safe; writes nothing. */
+void so_plot_preload(void);
+
 /* The PLplot device used for path's extension, or NULL (unsupported). */
 const char *so_plot_device_for(const char *path);
 

@@ -157,7 +157,7 @@ int cli_parse_speed_list(const char *cmd, const char *opt, const so_model *m, co
         int mask[SO_MAX_DOF];
         int rc = cli_parse_dof_list(cmd, opt, m, tok, mask);
         if (rc) return rc;
-        double v;
+        double v = 0;
         if ((rc = cli_parse_double(cmd, opt, eq + 1, &v))) return rc;
         for (int i = 0; i < m->ndof; i++)
             if (mask[i]) {

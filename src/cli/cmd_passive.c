@@ -12,6 +12,7 @@
 #include <getopt.h>
 #include <math.h>
 #include <nlopt.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -128,6 +129,13 @@ static int parse_named(const so_model *m, const char *opt, const char *list, dou
             }
     }
     return SO_OK;
+}
+
+static void *preload_plot(void *arg)
+{
+    (void)arg;
+    so_plot_preload();
+    return NULL;
 }
 
 static void progress_line(const char *line, void *user)
@@ -392,7 +400,12 @@ int cmd_passive(int argc, char **argv)
     /* SIGINT/SIGTERM: the search stops at its next simulation and the best
      * point so far is written, labelled interrupted (exit 3) */
     so_interrupt_install();
+    /* The plotter's start-up (~20 ms: the cairo driver, fonts) runs on the
+     * side while the search runs. */
+    pthread_t preload;
+    int preloading = plot[0] && pthread_create(&preload, NULL, preload_plot, NULL) == 0;
     int prc = so_passive(m, s, &po, &res, &err);
+    if (preloading) pthread_join(preload, NULL);
     if (prc == SO_EINPUT || (prc && !res.sim.t)) {
         rc = cli_fail(CMD, &err);
         so_passive_result_free(&res);

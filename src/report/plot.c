@@ -157,7 +157,7 @@ int so_plot_panels(const char *path, const so_plot_panel *panels, int npanel,
     int anyx = 0;
     for (int k = 0; k < npanel; k++)
         for (int i = 0; i < panels[k].nseries; i++) {
-            double lo, hi;
+            double lo = 0, hi = 0;
             if (!range_of(panels[k].series[i].x, panels[k].series[i].n, &lo, &hi)) continue;
             if (!anyx || lo < xlo) xlo = lo;
             if (!anyx || hi > xhi) xhi = hi;
@@ -205,7 +205,7 @@ int so_plot_panels(const char *path, const so_plot_panel *panels, int npanel,
         } else {
             int any = 0;
             for (int i = 0; i < p->nseries; i++) {
-                double lo, hi;
+                double lo = 0, hi = 0;
                 if (!range_of(p->series[i].y, p->series[i].n, &lo, &hi)) continue;
                 if (!any || lo < ylo) ylo = lo;
                 if (!any || hi > yhi) yhi = hi;

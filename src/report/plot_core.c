@@ -1,7 +1,9 @@
 /* PLplot plumbing: one stream per file, serialised, atomic, quiet. */
 #include "plot_priv.h"
+#include "png_write.h"
 #include "swingopt/plot.h"
 
+#include <cairo.h>
 #include <plplot.h>
 
 #include <ctype.h>
@@ -11,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -136,6 +139,52 @@ static void release_stderr(so_plot_ctx *c, char *keep, size_t keepsz)
     c->cap = NULL;
 }
 
+/* The PNG page: a cairo image surface on memory we map ourselves.  The
+ * pages of a fresh 1000 x 1200 buffer cost ~1200 page faults, ~10 ms on a
+ * virtual machine, so the mapping asks for transparent huge pages (a hint:
+ * without them it is an ordinary mapping).  cairo's own PNG path would
+ * also keep a second copy of the page. */
+static int page_open(so_plot_ctx *c, int width, int height)
+{
+    int stride = cairo_format_stride_for_width(CAIRO_FORMAT_RGB24, width);
+    if (stride <= 0) return -1;
+    size_t bytes = (size_t)stride * (size_t)height;
+    const size_t huge = (size_t)2 << 20;
+    bytes = (bytes + huge - 1) / huge * huge;
+    void *mem = mmap(NULL, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (mem == MAP_FAILED) return -1;
+#ifdef MADV_HUGEPAGE
+    madvise(mem, bytes, MADV_HUGEPAGE);
+#endif
+    memset(mem, 0xff, (size_t)stride * (size_t)height); /* white, in case the device paints none */
+    cairo_surface_t *s = cairo_image_surface_create_for_data(mem, CAIRO_FORMAT_RGB24, width,
+                                                              height, stride);
+    cairo_t *cr = cairo_surface_status(s) == CAIRO_STATUS_SUCCESS ? cairo_create(s) : NULL;
+    if (!cr || cairo_status(cr) != CAIRO_STATUS_SUCCESS) {
+        if (cr) cairo_destroy(cr);
+        cairo_surface_destroy(s);
+        munmap(mem, bytes);
+        return -1;
+    }
+    c->page = mem;
+    c->page_bytes = bytes;
+    c->page_w = width;
+    c->page_h = height;
+    c->page_stride = stride;
+    c->surface = s;
+    c->cairo = cr;
+    return 0;
+}
+
+static void page_close(so_plot_ctx *c)
+{
+    if (c->cairo) cairo_destroy(c->cairo);
+    if (c->surface) cairo_surface_destroy(c->surface);
+    if (c->page) munmap(c->page, c->page_bytes);
+    c->cairo = c->surface = NULL;
+    c->page = NULL;
+}
+
 int so_plot_begin(so_plot_ctx *c, const char *path, int width, int height,
                   double font_scale, so_error *err)
 {
@@ -172,20 +221,39 @@ int so_plot_begin(so_plot_ctx *c, const char *path, int width, int height,
     }
     fclose(probe);
 
+    /* PNG: PLplot draws with cairo into our own page (extcairo) and
+     * so_png_write_xrgb32 writes the file with settings for plots. */
+    int png = !strcmp(dev, "pngcairo") && device_available("extcairo");
+    if (png) {
+        rc = page_open(c, width, height);
+        if (rc) {
+            remove(c->tmp);
+            c->tmp[0] = '\0';
+            pthread_mutex_unlock(&plot_mutex);
+            return so_error_set(err, SO_ENUMERIC, "%s: cannot set up a %dx%d page for the plot",
+                                path, width, height);
+        }
+    }
+
     capture_stderr(c);
     PLINT old = 0, strm = 0;
     plgstrm(&old);
     plmkstrm(&strm);
     c->old_stream = old;
     c->stream = strm;
-    plsdev(dev);
-    plsfnam(c->tmp);
-    /* Vector devices take the size in points; 0.75 pt per pixel keeps the
-     * nominal size equal to the PNG's at 96 dpi. */
-    if (!strcmp(dev, "pngcairo"))
+    if (png) {
+        plsdev("extcairo");
         plspage(0, 0, width, height, 0, 0);
-    else
-        plspage(0, 0, (PLINT)lround(0.75 * width), (PLINT)lround(0.75 * height), 0, 0);
+    } else {
+        plsdev(dev);
+        plsfnam(c->tmp);
+        /* Vector devices take the size in points; 0.75 pt per pixel keeps
+         * the nominal size equal to the PNG's at 96 dpi. */
+        if (!strcmp(dev, "pngcairo"))
+            plspage(0, 0, width, height, 0, 0);
+        else
+            plspage(0, 0, (PLINT)lround(0.75 * width), (PLINT)lround(0.75 * height), 0, 0);
+    }
     plspause(0);
     plscolbg(255, 255, 255);
     plscmap0n(16);
@@ -194,6 +262,7 @@ int so_plot_begin(so_plot_ctx *c, const char *path, int width, int height,
     for (int k = 0; k < SO_PLOT_NCOLOURS; k++)
         plscol0(SO_PLOT_COL_SERIES + k, palette[k][0], palette[k][1], palette[k][2]);
     plinit();
+    if (png) pl_cmd(PLESC_DEVINIT, c->cairo);
     c->begun = 1;
     pladv(0);
     PLFLT def = 0, ht = 0;
@@ -218,7 +287,12 @@ int so_plot_end(so_plot_ctx *c, int ok, so_error *err)
     char captured[512];
     release_stderr(c, captured, sizeof captured);
     int rc = SO_OK;
-    if (ok) {
+    if (ok && c->page) {
+        cairo_surface_flush(c->surface);
+        rc = so_png_write_xrgb32(c->tmp, c->path, c->page, c->page_w, c->page_h, c->page_stride, err);
+    }
+    page_close(c);
+    if (ok && !rc) {
         struct stat st;
         if (stat(c->tmp, &st) != 0 || st.st_size == 0) {
             rc = so_error_set(err, SO_EINPUT, "%s: PLplot wrote no output%s%s", c->path,
@@ -277,4 +351,42 @@ void so_plot_polyline(const double *x, const double *y, int n)
         if (j - i >= 2) plline(j - i, x + i, y + i);
         i = j;
     }
+}
+
+/* Pay PLplot's one-time costs now: the driver list, loading the cairo
+ * driver (and pango, fontconfig and their libraries), reading the font
+ * configuration and laying out text once.  ~20 ms on this project's
+ * machine for the first PNG of a process, against ~12 ms for the next
+ * ones.  Nothing is written. */
+void so_plot_preload(void)
+{
+    pthread_mutex_lock(&plot_mutex);
+    if (!device_available("extcairo")) {
+        pthread_mutex_unlock(&plot_mutex);
+        return;
+    }
+    so_plot_ctx c;
+    memset(&c, 0, sizeof c);
+    if (page_open(&c, 64, 64)) {
+        pthread_mutex_unlock(&plot_mutex);
+        return;
+    }
+    capture_stderr(&c);
+    PLINT old = 0, strm = 0;
+    plgstrm(&old);
+    plmkstrm(&strm);
+    plsdev("extcairo");
+    plspage(0, 0, 64, 64, 0, 0);
+    plspause(0);
+    plinit();
+    pl_cmd(PLESC_DEVINIT, c.cairo);
+    pladv(0);
+    plvpor(0.1, 0.9, 0.1, 0.9);
+    plwind(0.0, 1.0, 0.0, 1.0);
+    plmtex("t", 1.0, 0.5, 0.5, "0.5 deg");
+    plend1();
+    plsstrm(old);
+    release_stderr(&c, NULL, 0);
+    page_close(&c);
+    pthread_mutex_unlock(&plot_mutex);
 }

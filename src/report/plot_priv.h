@@ -17,6 +17,11 @@ typedef struct so_plot_ctx {
     int saved_fd;        /* original fd 2, or -1 */
     int stream, old_stream;
     int begun;           /* plinit done */
+    /* PNG: the page PLplot's extcairo device draws in (see plot_core.c) */
+    unsigned char *page; /* mapped memory, page_bytes long */
+    size_t page_bytes;
+    int page_w, page_h, page_stride;
+    void *surface, *cairo; /* cairo_surface_t, cairo_t */
     double ch_x, ch_y;   /* character height as a fraction of page width/height */
 } so_plot_ctx;
 

@@ -1,0 +1,90 @@
+/* PNG output for plots that PLplot draws with cairo into our own page.
+ *
+ * Why not let PLplot's pngcairo device write the file: cairo's PNG writer
+ * uses libpng's defaults, which try all five row filters on every row and
+ * deflate at level 6.  On a 1000 x 1200 plot that costs ~30 ms, more than
+ * the whole passive search.  A plot is mostly flat colour, where the
+ * filters gain little: no filter and deflate level 3 take ~7 ms, and the
+ * file is ~10 % larger (the passive overlay: 106 kB with cairo's
+ * settings, 116 kB with these). */
+#include "png_write.h"
+
+#include <errno.h>
+#include <png.h>
+#include <setjmp.h>
+#include <stdio.h>
+#include <string.h>
+
+typedef struct {
+    char msg[256];
+} png_err;
+
+static void on_error(png_structp p, png_const_charp what)
+{
+    png_err *e = png_get_error_ptr(p);
+    snprintf(e->msg, sizeof e->msg, "%s", what ? what : "libpng error");
+    png_longjmp(p, 1);
+}
+
+static void on_warning(png_structp p, png_const_charp what)
+{
+    (void)p;
+    (void)what;
+}
+
+/* Everything libpng may longjmp out of, so no local is live across it. */
+static int encode(png_structp p, png_infop info, FILE *f, const unsigned char *page, int w, int h,
+                  int stride)
+{
+    if (setjmp(png_jmpbuf(p))) return -1;
+    png_init_io(p, f);
+    png_set_IHDR(p, info, (png_uint_32)w, (png_uint_32)h, 8, PNG_COLOR_TYPE_RGB,
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_filter(p, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
+    png_set_compression_level(p, 3);
+    png_write_info(p, info);
+    /* A word 0xXXRRGGBB is the bytes B G R X on a little-endian machine
+     * and X R G B on a big-endian one; libpng drops the X byte. */
+    const uint32_t probe = 1;
+    unsigned char first;
+    memcpy(&first, &probe, 1);
+    if (first) {
+        png_set_bgr(p);
+        png_set_filler(p, 0, PNG_FILLER_AFTER);
+    } else {
+        png_set_filler(p, 0, PNG_FILLER_BEFORE);
+    }
+    for (int y = 0; y < h; y++)
+        png_write_row(p, page + (size_t)y * (size_t)stride);
+    png_write_end(p, info);
+    return 0;
+}
+
+int so_png_write_xrgb32(const char *file, const char *name, const unsigned char *page,
+                        int w, int h, int stride, so_error *err)
+{
+    if (!name) name = file;
+    if (w <= 0 || h <= 0 || stride < 4 * w || !page)
+        return so_error_set(err, SO_EINPUT, "%s: no image to write (%dx%d pixels, %d bytes per row)",
+                            name, w, h, stride);
+    FILE *f = fopen(file, "wb");
+    if (!f) return so_error_set(err, SO_EINPUT, "%s: cannot write: %s", name, strerror(errno));
+    png_err e = {{0}};
+    png_structp p = png_create_write_struct(PNG_LIBPNG_VER_STRING, &e, on_error, on_warning);
+    png_infop info = p ? png_create_info_struct(p) : NULL;
+    if (!p || !info) {
+        png_destroy_write_struct(p ? &p : NULL, NULL);
+        fclose(f);
+        return so_error_set(err, SO_EINPUT, "%s: out of memory for the PNG writer", name);
+    }
+    int bad = encode(p, info, f, page, w, h, stride);
+    png_destroy_write_struct(&p, &info);
+    if (bad) {
+        fclose(f);
+        return so_error_set(err, SO_EINPUT, "%s: writing PNG failed: %s", name, e.msg);
+    }
+    bad = ferror(f);
+    if (fclose(f) != 0 || bad)
+        return so_error_set(err, SO_EINPUT, "%s: cannot write: %s", name, strerror(errno));
+    return SO_OK;
+}
