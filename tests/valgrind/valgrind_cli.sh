@@ -43,7 +43,7 @@ vg 0 "prepare with explicit events" prepare --quiet --kinematics "$src/data/gait
     --events 0.05,0.35 --rows 31 --out p/swing.mot --summary p/prep.json
 vg 0 "plot angles of two files" plot --quiet inv.mot con.mot --out angles.png
 vg 0 "track" track --quiet --out track.mot
-vg 0 "passive, one local search" passive --quiet --global none --maxeval 6 --plot none --out pas.mot --summary pas.json
+vg 0 "passive, one local search, PNG plot preloaded in a thread" passive --quiet --global none --maxeval 6 --plot pas.png --out pas.mot --summary pas.json
 # bad input: the error paths must free what they allocated too
 printf 'gravity = 0 -9.81 0\nbody = a inb = ground joint = pin\nmass = -1\n' > bad.sd
 vg 2 "bad model file (exit 2)" inverse --model bad.sd --out bad.mot
