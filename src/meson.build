@@ -1,4 +1,4 @@
-so_sources += files('util/error.c', 'util/outfile.c', 'util/interrupt.c')
+so_sources += files('util/error.c', 'util/outfile.c', 'util/interrupt.c', 'util/files.c')
 subdir('model')
 subdir('dynamics')
 subdir('motion')

@@ -96,13 +96,18 @@ void so_colloc_defaults(so_colloc_opts *o);
 
 typedef struct so_colloc_result {
     /* Outcome.  status: SO_OK only when Ipopt reports success (or, with
-     * derivative_only, the check ran); else SO_ENUMERIC, and the trajectory
+     * derivative_only, the check ran); SO_EINTERRUPT when so_interrupted()
+     * became true (checked at every Ipopt iteration); else SO_ENUMERIC.
+     * When not converged, the trajectory
      * below is the best iterate seen (see `point`). */
     int status;
     int ipopt_status;            /* Ipopt ApplicationReturnStatus */
     char ipopt_message[96];      /* e.g. "Solve_Succeeded" */
     int converged;
-    const char *point;           /* "solution", "best iterate (not converged)" */
+    int interrupted;             /* stopped by SIGINT/SIGTERM (common.h): status
+                                    SO_EINTERRUPT, the best iterate kept */
+    const char *point;           /* "solution", "best iterate (not converged)",
+                                    "best iterate (interrupted)" */
     int iterations;
     double objective;            /* J at the point kept */
     double torque_term;          /* int sum tau^2 dt */

@@ -50,6 +50,15 @@ typedef struct so_outfile {
 int so_file_open(so_outfile *of, const char *path, so_error *err);
 int so_file_commit(so_outfile *of, so_error *err);
 void so_file_abort(so_outfile *of);
+/* Read a whole file into *text (NUL-terminated; free it) and its length
+ * into *len (may be NULL).  max_bytes > 0 refuses larger files.  Errors:
+ * SO_EINPUT "PATH: cannot open: REASON" (errno left as the open set it),
+ * "PATH: read error" (e.g. a directory), "PATH: file too large";
+ * SO_ENUMERIC when out of memory.  NUL bytes inside are the caller's
+ * business (len tells). */
+int so_read_file(const char *path, size_t max_bytes, char **text, size_t *len, so_error *err);
+/* "dir/inv_swing.mot" -> "inv_swing" (a leading dot stays: ".mot"). */
+void so_path_stem(const char *path, char *out, size_t n);
 /* Create the parent directory of path if missing (like mkdir -p). */
 int so_make_parent_dirs(const char *path, so_error *err);
 

@@ -70,7 +70,14 @@ static void help(void)
         "  --verbose          Ipopt's iteration log on stdout\n"
         "  --quiet            no messages on stdout\n"
         "exit status: 0 converged; 1 Ipopt failed or stopped early (outputs then hold the\n"
-        "best iterate, labelled NOT_CONVERGED); 2 bad input or usage\n");
+        "best iterate, labelled NOT_CONVERGED); 2 bad input or usage; 3 interrupted by\n"
+        "SIGINT/SIGTERM: Ipopt stops at its next iteration and the best iterate is\n"
+        "written, labelled INTERRUPTED (a second signal stops at once)\n");
+}
+
+static const char *status_word(const so_colloc_result *r)
+{
+    return r->converged ? "converged" : r->interrupted ? "interrupted" : "not_converged";
 }
 
 /* A figure: per free coordinate a torque panel (collocation against inverse
@@ -114,7 +121,7 @@ static int write_plot(const char *path, const so_model *m, const so_colloc_resul
     }
     char title[256];
     snprintf(title, sizeof title, "%s, N = %d, W = %.3g%s%s", so_colloc_scheme_name(r->scheme), r->nodes, W,
-             r->ligaments.n ? ", ligament" : "", r->converged ? ": NOT CONVERGED (best iterate)" : "");
+             r->ligaments.n ? ", ligament" : "", r->converged ? "" : r->interrupted ? ": INTERRUPTED (best iterate)" : ": NOT CONVERGED (best iterate)");
     so_plot_opts po = {0};
     po.title = title;
     po.height = 260 * 2 * nfree;
@@ -150,7 +157,7 @@ static int write_summary(const char *path, const so_model *m, const so_colloc_op
         }
     int rc = 0;
     rc |= so_summary_set_string(js, "command", "collocate", err);
-    rc |= so_summary_set_string(js, "status", r->converged ? "converged" : "not_converged", err);
+    rc |= so_summary_set_string(js, "status", status_word(r), err);
     rc |= so_summary_set_string(js, "ipopt_status", r->ipopt_message, err);
     rc |= so_summary_set_string(js, "point", r->point, err);
     rc |= so_summary_set_int(js, "iterations", r->iterations, err);
@@ -314,6 +321,7 @@ int cmd_collocate(int argc, char **argv)
         o.ligaments = &ligs;
     }
 
+    so_interrupt_install();
     int solve_rc = so_collocate(m, s, &o, &r, &err);
     if (solve_rc == SO_EINPUT || !r.t) {
         rc = solve_rc;
@@ -328,7 +336,9 @@ int cmd_collocate(int argc, char **argv)
     mo = so_colloc_to_motion(m, &r);
     if (!mo) { rc = so_error_set(&err, SO_ENUMERIC, "out of memory"); goto fail; }
     snprintf(mo->name, sizeof mo->name, "%s",
-             r.converged ? "collocate_swing" : "collocate_swing_NOT_CONVERGED_best_iterate");
+             r.converged     ? "collocate_swing"
+             : r.interrupted ? "collocate_swing_INTERRUPTED_best_iterate"
+                             : "collocate_swing_NOT_CONVERGED_best_iterate");
     if ((rc = so_motion_write_simm(out, mo, &err))) goto fail;
     if (plot && (rc = write_plot(plot, m, &r, o.track_weight, &err))) goto fail;
     if (summary && (rc = write_summary(summary, m, &o, &r, have_chk ? &chk : NULL, &err))) goto fail;
@@ -358,7 +368,8 @@ int cmd_collocate(int argc, char **argv)
                     printf("    %-14s %.3g deg, %.3g deg/s\n", m->dof_name[i], chk.max_dev_deg[i],
                            chk.max_dev_speed[i]);
         }
-        if (!r.converged) printf("  NOT CONVERGED: the outputs hold the %s\n", r.point);
+        if (!r.converged)
+            printf("  %s: the outputs hold the %s\n", r.interrupted ? "INTERRUPTED" : "NOT CONVERGED", r.point);
         printf("wrote %s\n", out);
         if (plot) printf("wrote %s\n", plot);
         if (summary) printf("wrote %s\n", summary);

@@ -160,15 +160,6 @@ static so_motion *sim_motion(const so_model *m, const so_sim_result *r, const ch
     return mo;
 }
 
-static void file_stem(const char *path, char *out, size_t n)
-{
-    const char *b = strrchr(path, '/');
-    b = b ? b + 1 : path;
-    snprintf(out, n, "%s", b);
-    char *dot = strrchr(out, '.');
-    if (dot && dot != out) *dot = '\0';
-}
-
 int cmd_passive(int argc, char **argv)
 {
     enum {
@@ -419,7 +410,7 @@ int cmd_passive(int argc, char **argv)
 
     /* outputs */
     char name[256];
-    file_stem(out, name, sizeof name);
+    so_path_stem(out, name, sizeof name);
     if (!res.converged)
         strncat(name, res.interrupted ? "_interrupted" : "_not_converged", sizeof name - strlen(name) - 1);
     so_motion *mo = sim_motion(m, &res.sim, name);

@@ -75,16 +75,6 @@ static int split_list(char *buf, char **items, int max)
     return n;
 }
 
-/* "dir/inv_swing.mot" -> "inv_swing". */
-static void file_stem(char *dst, size_t n, const char *path)
-{
-    const char *base = strrchr(path, '/');
-    base = base ? base + 1 : path;
-    snprintf(dst, n, "%s", base);
-    char *dot = strrchr(dst, '.');
-    if (dot && dot != dst) *dot = '\0';
-}
-
 /* --stick: one or two motion files as a stroboscopic stick figure. */
 static int plot_stick(const char *const *files, int nfiles, const char *out, const char *title,
                       const char *labels_s, const char *model_path, int width, int frames,
@@ -98,7 +88,7 @@ static int plot_stick(const char *const *files, int nfiles, const char *out, con
     char stems[2][256], labels_buf[1024];
     const char *label_ptr[2];
     for (int i = 0; i < nfiles; i++) {
-        file_stem(stems[i], sizeof stems[i], files[i]);
+        so_path_stem(files[i], stems[i], sizeof stems[i]);
         label_ptr[i] = stems[i];
     }
     if (labels_s) {
@@ -231,7 +221,7 @@ int cmd_plot(int argc, char **argv)
     char stems[MAX_FILES][256];
     const char *label_ptr[MAX_FILES];
     for (int i = 0; i < nfiles; i++) {
-        file_stem(stems[i], sizeof stems[i], files[i]);
+        so_path_stem(files[i], stems[i], sizeof stems[i]);
         label_ptr[i] = stems[i];
     }
     if (labels_s) {

@@ -159,53 +159,16 @@ int so_model_build(so_model *m, const so_model_names *nm, so_error *err)
     return SO_OK;
 }
 
-static char *read_text(const char *path, so_error *err)
+so_model *so_model_read(const char *path, so_error *err)
 {
-    FILE *fp = fopen(path, "rb");
-    if (!fp) {
-        so_error_set(err, SO_EINPUT, "%s: cannot open: %s", path, strerror(errno));
-        return NULL;
-    }
-    size_t cap = 4096, n = 0;
-    char *buf = malloc(cap);
-    for (;;) {
-        if (!buf) break;
-        if (n + 1 >= cap) {
-            if (cap > ((size_t)64 << 20)) {
-                free(buf);
-                fclose(fp);
-                so_error_set(err, SO_EINPUT, "%s: file too large for a model (over 64 MiB)", path);
-                return NULL;
-            }
-            char *nb = realloc(buf, cap * 2);
-            if (!nb) { free(buf); buf = NULL; break; }
-            buf = nb;
-            cap *= 2;
-        }
-        size_t got = fread(buf + n, 1, cap - 1 - n, fp);
-        n += got;
-        if (got == 0) break;
-    }
-    int bad = ferror(fp);
-    fclose(fp);
-    if (!buf || bad) {
-        free(buf);
-        so_error_set(err, SO_EINPUT, "%s: read error", path);
-        return NULL;
-    }
-    buf[n] = '\0';
-    if (strlen(buf) != n) {
-        free(buf);
+    char *text = NULL;
+    size_t n = 0;
+    if (so_read_file(path, (size_t)64 << 20, &text, &n, err)) return NULL;
+    if (strlen(text) != n) {
+        free(text);
         so_error_set(err, SO_EINPUT, "%s: contains NUL bytes: not a text .sd file", path);
         return NULL;
     }
-    return buf;
-}
-
-so_model *so_model_read(const char *path, so_error *err)
-{
-    char *text = read_text(path, err);
-    if (!text) return NULL;
     so_model *m = so_model_parse(text, path, err);
     free(text);
     return m;

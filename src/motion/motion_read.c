@@ -131,15 +131,6 @@ static int find_duplicate(const char *const *labels, int n, int *first, int *sec
     return found;
 }
 
-static void file_stem(const char *path, char *out, size_t n)
-{
-    const char *b = strrchr(path, '/');
-    b = b ? b + 1 : path;
-    snprintf(out, n, "%s", b);
-    char *dot = strrchr(out, '.');
-    if (dot && dot != out) *dot = '\0';
-}
-
 typedef struct {
     int have_name;
     char name[256];
@@ -524,7 +515,7 @@ int so_motion_parse(const char *text, const char *name,
     mo->format = fmt;
     snprintf(mo->path, sizeof mo->path, "%s", name);
     if (h.have_name && h.name[0]) snprintf(mo->name, sizeof mo->name, "%s", h.name);
-    else file_stem(name, mo->name, sizeof mo->name);
+    else so_path_stem(name, mo->name, sizeof mo->name);
     snprintf(mo->comment, sizeof mo->comment, "%s", h.comment);
     mo->header_lines = fmt == SO_FMT_DAT ? 0 : ln[label_idx].no;
     if (opts->units == SO_UNITS_DEG) mo->in_degrees = 1;
@@ -548,31 +539,15 @@ int so_motion_read(const char *path, const so_motion_read_opts *opts,
                    so_motion **out, so_error *err)
 {
     *out = NULL;
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return so_error_set(err, SO_EINPUT, "%s: cannot read: %s", path, strerror(errno));
-    size_t cap = 1 << 16, n = 0;
-    char *text = malloc(cap);
-    if (!text) { fclose(fp); return so_error_set(err, SO_ENUMERIC, "%s: out of memory", path); }
-    for (;;) {
-        if (n + 4096 + 1 > cap) {
-            cap *= 2;
-            char *t = realloc(text, cap);
-            if (!t) { free(text); fclose(fp); return so_error_set(err, SO_ENUMERIC, "%s: out of memory", path); }
-            text = t;
-        }
-        size_t got = fread(text + n, 1, cap - n - 1, fp);
-        n += got;
-        if (got == 0) break;
-    }
-    int bad = ferror(fp);
-    fclose(fp);
-    if (bad) { free(text); return so_error_set(err, SO_EINPUT, "%s: read error", path); }
-    text[n] = '\0';
+    char *text = NULL;
+    size_t n = 0;
+    int rc = so_read_file(path, 0, &text, &n, err);
+    if (rc) return rc;
     if (memchr(text, '\0', n)) {
         free(text);
         return so_error_set(err, SO_EINPUT, "%s: binary file (contains NUL bytes)", path);
     }
-    int rc = so_motion_parse(text, path, opts, out, err);
+    rc = so_motion_parse(text, path, opts, out, err);
     free(text);
     return rc;
 }

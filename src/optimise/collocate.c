@@ -74,6 +74,7 @@ typedef struct colloc_ctx {
     double best_viol, best_obj;
     int have_best, have_iter;
     int iters;
+    int interrupted;   /* so_interrupted() seen: Ipopt asked to stop */
 } colloc_ctx;
 
 /* ---- layout ------------------------------------------------------------ */
@@ -286,11 +287,10 @@ static void dyn_jacobian(colloc_ctx *c, const double *x, int p, double *Jq, doub
         for (int k = 0; k < nf; k++) Ja[i * nf + k] = M[c->fi[i] * n + c->fi[k]];
 }
 
-/* Jacobian structure and values in one pass (values NULL: structure). */
-static void jacobian(colloc_ctx *c, const double *x, int *iRow, int *jCol, double *val)
-{
-    const int nf = c->nf;
-    int e = 0, r = 0;
+/* Ipopt asks for a sparse matrix twice: first its structure (iRow, jCol),
+ * then its values (val), in the same order.  PUT(row, col, v) stores entry
+ * e of whichever is asked for; v is not used in the structure pass.  The
+ * Jacobian and the Hessian below both fill their entries with it. */
 #define PUT(row, col, v)                      \
     do {                                      \
         if (iRow) {                           \
@@ -300,6 +300,12 @@ static void jacobian(colloc_ctx *c, const double *x, int *iRow, int *jCol, doubl
             val[e] = (v);                     \
         e++;                                  \
     } while (0)
+
+/* Jacobian structure and values in one pass (values NULL: structure). */
+static void jacobian(colloc_ctx *c, const double *x, int *iRow, int *jCol, double *val)
+{
+    const int nf = c->nf;
+    int e = 0, r = 0;
     double Jq[SO_MAX_DOF * SO_MAX_DOF], Ju[SO_MAX_DOF * SO_MAX_DOF], Ja[SO_MAX_DOF * SO_MAX_DOF];
     for (int p = 0; p < c->P; p++) {
         if (!iRow) dyn_jacobian(c, x, p, Jq, Ju, Ja);
@@ -360,7 +366,6 @@ static void jacobian(colloc_ctx *c, const double *x, int *iRow, int *jCol, doubl
             }
         }
     }
-#undef PUT
     if (val && c->fault == 1) val[0] *= 1.01; /* testing: a wrong derivative */
 }
 
@@ -451,15 +456,6 @@ static void hessian(colloc_ctx *c, const double *x, double sigma, const double *
 {
     const int nf = c->nf, n = c->ndof;
     int e = 0;
-#define HPUT(row, col, v)                     \
-    do {                                      \
-        if (iRow) {                           \
-            iRow[e] = (row);                  \
-            jCol[e] = (col);                  \
-        } else                                \
-            val[e] = (v);                     \
-        e++;                                  \
-    } while (0)
     for (int p = 0; p < c->P; p++) {
         double q[SO_MAX_DOF], u[SO_MAX_DOF], a[SO_MAX_DOF];
         const double *lam = lambda ? lambda + p * nf : NULL;
@@ -508,23 +504,22 @@ static void hessian(colloc_ctx *c, const double *x, double sigma, const double *
                     v = d2phi(c, lam, q, u, a, 0, i, 0, j);
                     if (i == j) v += sigma * 2.0 * c->W * c->w[p] - lam[i] * ligq2[i];
                 }
-                HPUT(vq(c, p, i), vq(c, p, j), v);
+                PUT(vq(c, p, i), vq(c, p, j), v);
             }
         /* uq block: d/du_i of d phi/dq_j (difference in u: exact) */
         for (int i = 0; i < nf; i++)
             for (int j = 0; j < nf; j++)
-                HPUT(vu(c, p, i), vq(c, p, j), iRow ? 0.0 : d2phi(c, lam, q, u, a, 1, i, 0, j));
+                PUT(vu(c, p, i), vq(c, p, j), iRow ? 0.0 : d2phi(c, lam, q, u, a, 1, i, 0, j));
         /* uu block */
         for (int i = 0; i < nf; i++)
             for (int j = 0; j <= i; j++)
-                HPUT(vu(c, p, i), vu(c, p, j), iRow ? 0.0 : d2phi(c, lam, q, u, a, 1, i, 1, j));
+                PUT(vu(c, p, i), vu(c, p, j), iRow ? 0.0 : d2phi(c, lam, q, u, a, 1, i, 1, j));
         /* aq block: d/dq_j (M_FF^T lam)_i */
         for (int i = 0; i < nf; i++)
-            for (int j = 0; j < nf; j++) HPUT(va(c, p, i), vq(c, p, j), iRow ? 0.0 : dMq[i * nf + j]);
+            for (int j = 0; j < nf; j++) PUT(va(c, p, i), vq(c, p, j), iRow ? 0.0 : dMq[i * nf + j]);
         /* tau diagonal: objective */
-        for (int i = 0; i < nf; i++) HPUT(vt(c, p, i), vt(c, p, i), sigma * 2.0 * c->w[p]);
+        for (int i = 0; i < nf; i++) PUT(vt(c, p, i), vt(c, p, i), sigma * 2.0 * c->w[p]);
     }
-#undef HPUT
 }
 
 static int count_hessian(const colloc_ctx *c)
@@ -578,6 +573,7 @@ static Bool intermediate(Index alg_mod, Index iter, Number obj, Number inf_pr, N
     (void)alpha_du; (void)alpha_pr; (void)ls;
     colloc_ctx *c = user;
     c->iters = iter;
+    if (so_interrupted()) c->interrupted = 1;
     if (c->have_iter) {
         constraints(c, c->x_iter, c->gtmp);
         double viol = max_abs(c->gtmp, c->ng);
@@ -591,7 +587,7 @@ static Bool intermediate(Index alg_mod, Index iter, Number obj, Number inf_pr, N
             c->have_best = 1;
         }
     }
-    return TRUE;
+    return c->interrupted ? FALSE : TRUE; /* FALSE: Ipopt stops (User_Requested_Stop) */
 }
 
 /* ---- public ------------------------------------------------------------ */
@@ -975,6 +971,7 @@ int so_collocate(const so_model *m, const so_swing *sw, const so_colloc_opts *o,
     int success = st == Solve_Succeeded;
     if (o->derivative_only) success = res->derivative_errors >= 0;
     res->converged = st == Solve_Succeeded;
+    res->interrupted = c.interrupted && !res->converged;
     res->point = "solution";
     if (o->derivative_only) {
         res->point = "initial guess (derivative check only)";
@@ -988,10 +985,10 @@ int so_collocate(const so_model *m, const so_swing *sw, const so_colloc_opts *o,
             double f = st2 + c.W * sq2;
             if (!isfinite(f) || better(c.best_viol, c.best_obj, viol, f, o->constr_tol))
                 memcpy(x, c.x_best, sizeof(double) * (size_t)c.nv);
-            res->point = "best iterate (not converged)";
+            res->point = res->interrupted ? "best iterate (interrupted)" : "best iterate (not converged)";
         }
     }
-    res->status = success ? SO_OK : SO_ENUMERIC;
+    res->status = success ? SO_OK : res->interrupted ? SO_EINTERRUPT : SO_ENUMERIC;
 
     /* the point kept: trajectory, torques, statistics */
     constraints(&c, x, g);
@@ -1029,7 +1026,12 @@ int so_collocate(const so_model *m, const so_swing *sw, const so_colloc_opts *o,
         res->id_rms[i] = sqrt(id2 / c.T);
         res->id_max_diff[i] = dmx;
     }
-    if (!success)
+    if (!success && res->interrupted)
+        rc = so_error_set(err, SO_EINTERRUPT,
+                          "collocation was interrupted by a signal after %d Ipopt iterations "
+                          "(kept the %s: constraint violation %.3g, objective %.6g)",
+                          res->iterations, res->point, res->constraint_violation, res->objective);
+    else if (!success)
         rc = so_error_set(err, SO_ENUMERIC,
                           "Ipopt stopped without converging: %s after %d iterations "
                           "(kept the %s: constraint violation %.3g, objective %.6g)",

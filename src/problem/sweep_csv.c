@@ -91,27 +91,15 @@ static int add_row(so_csv_rows *r, int index, const char *line, size_t len)
 int so_csv_rows_read(const char *path, int ncol, so_csv_rows *r, so_error *err)
 {
     memset(r, 0, sizeof *r);
-    FILE *fp = fopen(path, "rb");
-    if (!fp) {
-        if (errno == ENOENT) return -1;
-        return so_error_set(err, SO_EINPUT, "%s: cannot open: %s", path, strerror(errno));
+    char *text = NULL;
+    size_t len = 0;
+    errno = 0;
+    int rc = so_read_file(path, 0, &text, &len, err);
+    if (rc == SO_EINPUT && errno == ENOENT) { /* no file yet: a fresh run */
+        so_error_clear(err);
+        return -1;
     }
-    size_t cap = 1 << 16, len = 0;
-    char *text = malloc(cap);
-    size_t got;
-    while (text && (got = fread(text + len, 1, cap - len - 1, fp)) > 0) {
-        len += got;
-        if (cap - len < 2) {
-            char *nt = realloc(text, cap * 2);
-            if (!nt) { free(text); text = NULL; break; }
-            text = nt;
-            cap *= 2;
-        }
-    }
-    fclose(fp);
-    if (!text) return so_error_set(err, SO_ENUMERIC, "%s: out of memory", path);
-    text[len] = '\0';
-    int rc = SO_OK;
+    if (rc) return rc;
     char *p = text;
     /* header and columns */
     char *nl1 = strchr(p, '\n');

@@ -231,28 +231,6 @@ static void base64(sbuf *b, const unsigned char *p, size_t n)
     }
 }
 
-static unsigned char *read_file(const char *path, size_t *n)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return NULL;
-    unsigned char *buf = NULL;
-    size_t cap = 0, len = 0;
-    for (;;) {
-        if (len + 65536 > cap) {
-            cap = cap ? 2 * cap : 262144;
-            unsigned char *t = realloc(buf, cap);
-            if (!t) { free(buf); fclose(fp); return NULL; }
-            buf = t;
-        }
-        size_t got = fread(buf + len, 1, cap - len, fp);
-        len += got;
-        if (got == 0) break;
-    }
-    fclose(fp);
-    *n = len;
-    return buf;
-}
-
 /* A figure from a PNG in the report's directory: linked in Markdown,
  * embedded as a data URI in HTML. */
 static void doc_fig(doc *d, const char *file, const char *caption)
@@ -261,7 +239,8 @@ static void doc_fig(doc *d, const char *file, const char *caption)
     char path[4300];
     snprintf(path, sizeof path, "%s/%s", d->dir, file);
     size_t n = 0;
-    unsigned char *png = read_file(path, &n);
+    char *png = NULL;
+    so_read_file(path, 0, &png, &n, NULL);
     if (!png || n < 8) {
         free(png);
         doc_p(d, "(Plot `%s` is missing: the step that draws it did not finish.)", file);
@@ -274,7 +253,7 @@ static void doc_fig(doc *d, const char *file, const char *caption)
     sb_str(&d->html, "<figure><img alt=\"");
     html_inline(&d->html, caption);
     sb_str(&d->html, "\" src=\"data:image/png;base64,");
-    base64(&d->html, png, n);
+    base64(&d->html, (const unsigned char *)png, n);
     sb_printf(&d->html, "\"><figcaption>Figure %d. ", d->nfig);
     html_inline(&d->html, caption);
     sb_str(&d->html, "</figcaption></figure>\n");

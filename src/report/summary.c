@@ -282,34 +282,15 @@ int so_summary_parse(const char *text, const char *name, so_summary **out, so_er
 int so_summary_read(const char *path, so_summary **out, so_error *err)
 {
     *out = NULL;
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return so_error_set(err, SO_EINPUT, "%s: cannot open: %s", path, strerror(errno));
-    size_t cap = 4096, n = 0;
-    char *buf = malloc(cap);
-    while (buf) {
-        if (n + 1 >= cap) {
-            char *nb = realloc(buf, cap * 2);
-            if (!nb) { free(buf); buf = NULL; break; }
-            buf = nb;
-            cap *= 2;
-        }
-        size_t got = fread(buf + n, 1, cap - 1 - n, fp);
-        n += got;
-        if (got == 0) break;
-    }
-    int bad = ferror(fp);
-    fclose(fp);
-    if (!buf) return so_error_set(err, SO_ENUMERIC, "%s: out of memory", path);
-    if (bad) {
-        free(buf);
-        return so_error_set(err, SO_EINPUT, "%s: read error", path);
-    }
-    buf[n] = '\0';
+    char *buf = NULL;
+    size_t n = 0;
+    int rc = so_read_file(path, 0, &buf, &n, err);
+    if (rc) return rc;
     if (strlen(buf) != n) {
         free(buf);
         return so_error_set(err, SO_EINPUT, "%s: contains a NUL byte, not JSON text", path);
     }
-    int rc = so_summary_parse(buf, path, out, err);
+    rc = so_summary_parse(buf, path, out, err);
     free(buf);
     return rc;
 }

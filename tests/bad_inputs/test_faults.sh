@@ -7,6 +7,8 @@
 #     the report on stdout);
 #   - SIGINT or SIGTERM during a long passive search: exit 3, the best point
 #     so far written whole and labelled interrupted, no temporary file;
+#   - SIGINT during a long collocation: exit 3, the best iterate written
+#     whole and labelled interrupted;
 #   - SIGINT during a sweep: exit 3, completed rows kept in the journal, no
 #     result CSV; the rerun resumes and equals an uninterrupted run.
 set -u
@@ -75,6 +77,22 @@ done
 "$exe" passive --quiet --plot none --out int.mot --summary int.json; r=$?
 [ $r -eq 0 ] && [ "$(json int.json status)" = converged ] && head -1 int.mot | grep -q '^name int$'
 ok $? "the rerun converges and replaces the interrupted result"
+
+# ---- a long collocation interrupted ----------------------------------------
+# the limited-memory Hessian needs thousands of iterations on this problem
+# (tens of ms each): 300 iterations take ~25 s, the signal comes after 4 s
+rm -f col.mot col.json
+timeout --preserve-status -s INT 4 "$exe" collocate --hessian lbfgs --max-iter 300 --nodes 201 \
+    --plot col.png --out col.mot --summary col.json > out.txt 2> err.txt; r=$?
+[ $r -eq 3 ]; ok $? "SIGINT during collocation: exit 3 (got $r)"
+head -1 col.mot | grep -q 'INTERRUPTED_best_iterate$' && whole col.mot && [ -s col.png ] &&
+    [ "$(json col.json status)" = interrupted ] && [ "$(json col.json point)" = "best iterate (interrupted)" ]
+ok $? "collocation: best iterate written whole, labelled interrupted (motion file, plot, JSON)"
+it=$(json col.json iterations)
+[ "$it" -gt 0 ] && [ "$it" -lt 300 ] && grep -q "INTERRUPTED" out.txt &&
+    grep -q "collocation was interrupted by a signal after $it Ipopt iterations" err.txt
+ok $? "collocation stopped early ($it of 300 iterations); stdout and stderr say so"
+notmp; ok $? "collocation: no temporary files"
 
 # ---- a sweep interrupted by SIGINT and resumed ----------------------------
 cat > long.ini <<'EOF'

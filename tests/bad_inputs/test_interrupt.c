@@ -3,7 +3,9 @@
  * polish stops after evaluating its start, which is the data's initial
  * speeds (no grid point was evaluated).  The result is that point,
  * simulated, labelled interrupted, with SO_EINTERRUPT.  Cleared, the same
- * search converges. */
+ * search converges.  so_collocate likewise: Ipopt stops at its first
+ * iteration and the result is the initial guess, labelled interrupted. */
+#include "swingopt/collocate.h"
 #include "swingopt/model.h"
 #include "swingopt/passive.h"
 #include "swingopt/swing.h"
@@ -47,6 +49,27 @@ int main(void)
     tap_ok(rc == SO_OK && r.converged && !r.interrupted && r.sim_grid == 49,
            "after clearing, the search converges (rc %d, %d grid simulations)", rc, r.sim_grid);
     so_passive_result_free(&r);
+
+    so_colloc_opts co;
+    so_colloc_defaults(&co);
+    so_colloc_result cr;
+    so_interrupt_request();
+    rc = so_collocate(m, s, &co, &cr, &err);
+    tap_ok(rc == SO_EINTERRUPT && cr.status == SO_EINTERRUPT && strstr(err.msg, "interrupted"),
+           "interrupted collocation returns SO_EINTERRUPT (got %d: %s)", rc, err.msg);
+    tap_ok(cr.interrupted == 1 && cr.converged == 0 && cr.iterations == 0 && cr.point &&
+               !strcmp(cr.point, "best iterate (interrupted)"),
+           "result labelled interrupted after %d iterations, point '%s'", cr.iterations,
+           cr.point ? cr.point : "(null)");
+    tap_ok(cr.t != NULL && cr.npoint > 0 && isfinite(cr.objective),
+           "the kept iterate is there (%d points, objective %g)", cr.npoint, cr.objective);
+    so_colloc_result_free(&cr);
+    so_interrupt_clear();
+    so_error_clear(&err);
+    rc = so_collocate(m, s, &co, &cr, &err);
+    tap_ok(rc == SO_OK && cr.converged && !cr.interrupted,
+           "after clearing, the collocation converges (rc %d, %d iterations)", rc, cr.iterations);
+    so_colloc_result_free(&cr);
     so_swing_free(s);
     so_model_free(m);
     return tap_done();
