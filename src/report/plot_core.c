@@ -222,8 +222,12 @@ int so_plot_begin(so_plot_ctx *c, const char *path, int width, int height,
     fclose(probe);
 
     /* PNG: PLplot draws with cairo into our own page (extcairo) and
-     * so_png_write_xrgb32 writes the file with settings for plots. */
-    int png = !strcmp(dev, "pngcairo") && device_available("extcairo");
+     * so_png_write_xrgb32 writes the file with settings for plots.
+     * SWINGOPT_PLOT_PNG_DEVICE=pngcairo selects PLplot's own PNG device
+     * instead (the fallback; tests compare the two pixel for pixel). */
+    const char *force = getenv("SWINGOPT_PLOT_PNG_DEVICE");
+    int png = !strcmp(dev, "pngcairo") && !(force && !strcmp(force, "pngcairo")) &&
+              device_available("extcairo");
     if (png) {
         rc = page_open(c, width, height);
         if (rc) {

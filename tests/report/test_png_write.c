@@ -135,6 +135,24 @@ int main(void)
            "plots with and without a preload (same thread, concurrent) are identical: "
            "%ld / %ld / %ld bytes (rc %d %d %d)",
            n1, n2, n3, r1, r2, r3);
+    /* the same plot through PLplot's own pngcairo device (the fallback):
+     * the same pixels */
+    char p4[600];
+    snprintf(p4, sizeof p4, "%s/pngcairo.png", dir);
+    setenv("SWINGOPT_PLOT_PNG_DEVICE", "pngcairo", 1);
+    int r4 = so_plot_angles(p4, tabs, NULL, 2, NULL, &err);
+    unsetenv("SWINGOPT_PLOT_PNG_DEVICE");
+    rgb_image i1 = {0}, i4 = {0};
+    long differ = -1, n4 = file_size(p4);
+    if (!r4 && png_load(p1, &i1) && png_load(p4, &i4) && i1.w == i4.w && i1.h == i4.h) {
+        differ = 0;
+        for (size_t i = 0; i < (size_t)i1.w * i1.h * 3; i++) differ += i1.px[i] != i4.px[i];
+    }
+    tap_ok(differ == 0 && n4 > 1000 && n4 != n1,
+           "pngcairo fallback: the same %dx%d pixels (%ld bytes differ), another encoding "
+           "(%ld against %ld bytes)", i1.w, i1.h, differ, n4, n1);
+    free(i1.px);
+    free(i4.px);
     tap_ok(count_temp_files(dir) == 0, "no temporary files left");
     free(s1);
     free(s2);
