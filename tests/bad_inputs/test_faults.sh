@@ -13,7 +13,8 @@
 #     result CSV; the rerun resumes and equals an uninterrupted run.
 set -u
 export LC_ALL=C
-. "$(dirname "$0")/../cli/tap.sh"
+here=$(cd "$(dirname "$0")" && pwd)
+. "$here/../cli/tap.sh"
 exe=${SWINGOPT_EXE:?}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -95,20 +96,7 @@ ok $? "collocation stopped early ($it of 300 iterations); stdout and stderr say 
 notmp; ok $? "collocation: no temporary files"
 
 # ---- a sweep interrupted by SIGINT and resumed ----------------------------
-cat > long.ini <<'EOF'
-[sweep]
-hip = range 0 450 10
-knee = list -400, -300, -200, -100
-[problem]
-task = forward
-[forward]
-torques = consistent
-prescribe = pelvis_tx,pelvis_ty,pelvis_rotation,ankle_angle
-passive = hip,knee
-init-vel = hip=${hip},knee=${knee}
-rtol = 1e-9
-atol = 1e-11
-EOF
+cp "$here/../sweep/long_sweep.ini" long.ini
 "$exe" sweep long.ini --jobs 2 --out ref.csv --quiet --no-plot > /dev/null; ok $? "reference run of the 184-point sweep"
 "$exe" sweep long.ini --jobs 2 --out int.csv --quiet --no-plot > /dev/null 2> err.txt &
 pid=$!

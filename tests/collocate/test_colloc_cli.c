@@ -2,6 +2,7 @@
  * nothing; a run writes the motion file, plot and summary, whose numbers
  * match each other; an iteration limit gives exit 1 with the best iterate
  * written and labelled as not converged. */
+#include "../files.h"
 #include "../tap.h"
 #include "swingopt/motion.h"
 #include "swingopt/summary.h"
@@ -15,28 +16,14 @@ static char dir[256];
 
 static int run(const char *args)
 {
-    char cmd[8192];
-    snprintf(cmd, sizeof cmd, "'%s' collocate %s >'%s/stdout' 2>'%s/stderr'", exe, args, dir, dir);
-    int st = system(cmd);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
-static int exists(const char *p)
-{
-    struct stat sb;
-    return stat(p, &sb) == 0;
+    return run_in(dir, "'%s' collocate %s", exe, args);
 }
 
 static int stderr_has(const char *s)
 {
-    char p[512], buf[8192] = "";
+    char p[512];
     snprintf(p, sizeof p, "%s/stderr", dir);
-    FILE *fp = fopen(p, "r");
-    if (!fp) return 0;
-    size_t n = fread(buf, 1, sizeof buf - 1, fp);
-    buf[n] = '\0';
-    fclose(fp);
-    return strstr(buf, s) != NULL;
+    return file_has(p, s);
 }
 
 int main(void)
@@ -67,14 +54,14 @@ int main(void)
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         snprintf(args, sizeof args, "%s --out '%s' --plot '%s' --summary '%s'", bad[i].args, out, png, js);
         int rc = run(args);
-        tap_ok(rc == 2 && stderr_has(bad[i].msg) && !exists(out) && !exists(js) && !exists(png),
+        tap_ok(rc == 2 && stderr_has(bad[i].msg) && !file_exists(out) && !file_exists(js) && !file_exists(png),
                "'%s': exit %d (want 2), message names '%s', no output written", bad[i].args, rc, bad[i].msg);
     }
 
     /* a normal run */
     snprintf(args, sizeof args, "--nodes 51 --verify --out '%s' --plot '%s' --summary '%s'", out, png, js);
     int rc = run(args);
-    tap_ok(rc == 0 && exists(out) && exists(png) && exists(js), "default run: exit %d, outputs written", rc);
+    tap_ok(rc == 0 && file_exists(out) && file_exists(png) && file_exists(js), "default run: exit %d, outputs written", rc);
     so_summary *s = NULL;
     so_error err = {0};
     so_motion *mo = NULL;

@@ -3,6 +3,8 @@
 #ifndef SWINGOPT_TEST_LAB_UTIL_H
 #define SWINGOPT_TEST_LAB_UTIL_H
 
+#include "../files.h"
+
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -32,21 +34,6 @@ static inline int exists(const char *dir, const char *file)
     struct stat st;
     snprintf(p, sizeof p, "%s/%s", dir, file);
     return stat(p, &st) == 0 && st.st_size > 0;
-}
-
-static inline char *slurp(const char *path, long *len)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return NULL;
-    fseek(fp, 0, SEEK_END);
-    long n = ftell(fp);
-    fseek(fp, 0, SEEK_SET);
-    char *buf = malloc((size_t)n + 1);
-    if (buf && fread(buf, 1, (size_t)n, fp) != (size_t)n) { free(buf); buf = NULL; }
-    fclose(fp);
-    if (buf) buf[n] = '\0';
-    if (len) *len = n;
-    return buf;
 }
 
 /* Run a shell command line; its exit status (or -1). */

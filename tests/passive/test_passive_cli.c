@@ -6,6 +6,7 @@
 #include "swingopt/motion.h"
 #include "swingopt/summary.h"
 #include "swingopt/swing.h"
+#include "../files.h"
 #include "../tap.h"
 
 #include <sys/stat.h>
@@ -19,27 +20,7 @@ static char tmp[256];
 
 static int run(const char *cmd, const char *args)
 {
-    char line[8192];
-    snprintf(line, sizeof line, "'%s' %s %s >'%s/stdout' 2>'%s/stderr'", exe, cmd, args, tmp, tmp);
-    int st = system(line);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
-static int exists(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0;
-}
-
-static int file_has(const char *path, const char *needle)
-{
-    FILE *fp = fopen(path, "r");
-    if (!fp) return 0;
-    char buf[65536];
-    size_t n = fread(buf, 1, sizeof buf - 1, fp);
-    buf[n] = '\0';
-    fclose(fp);
-    return strstr(buf, needle) != NULL;
+    return run_in(tmp, "'%s' %s %s", exe, cmd, args);
 }
 
 static double num(const so_summary *s, const char *path)
@@ -76,7 +57,7 @@ static void test_bad_options(void)
             fclose(fp);
         }
         msg[strcspn(msg, "\n")] = '\0';
-        tap_ok(rc == 2 && !exists(out) && !exists(sumpath), "'%s' exits 2 (got %d), writes nothing: %s", bad[k], rc,
+        tap_ok(rc == 2 && !file_exists(out) && !file_exists(sumpath), "'%s' exits 2 (got %d), writes nothing: %s", bad[k], rc,
                msg);
     }
     tap_ok(run("passive", "--help") == 0 && file_has(strcat(strcpy(out, tmp), "/stdout"), "--ligament knee"),
@@ -112,7 +93,7 @@ static void test_default_run(void)
     int rc = run("passive", args);
     char so[512];
     snprintf(so, sizeof so, "%s/stdout", tmp);
-    tap_ok(rc == 0 && exists(mot) && exists(png) && exists(js),
+    tap_ok(rc == 0 && file_exists(mot) && file_exists(png) && file_exists(js),
            "default run exits 0 (got %d), writes the motion, the plot beside it and the summary", rc);
     tap_ok(file_has(so, "converged: best initial velocities") && file_has(so, "distinct local minim"),
            "stdout reports the velocities and the number of local minima in words");
@@ -217,7 +198,7 @@ static void test_real_trial(void)
     char ik[1024], grf[1024];
     snprintf(ik, sizeof ik, "%s/opensim-gait10dof/subject01_walk_IK.mot", shared ? shared : "");
     snprintf(grf, sizeof grf, "%s/opensim-gait10dof/subject01_walk_grf.mot", shared ? shared : "");
-    if (!shared || !exists(ik) || !exists(grf)) {
+    if (!shared || !file_exists(ik) || !file_exists(grf)) {
         tap_skip("real trial: ../shared/data/opensim-gait10dof not found (SWINGOPT_SHARED_DATA)");
         return;
     }

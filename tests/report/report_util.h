@@ -1,9 +1,10 @@
-/* Helpers for the report tests: scratch directories, file checks, PNG
- * header and (with libpng) pixels. */
+/* Helpers for the report tests: PNG header and (with libpng) pixels; the
+ * file helpers are in ../files.h. */
 #ifndef SWINGOPT_TEST_REPORT_UTIL_H
 #define SWINGOPT_TEST_REPORT_UTIL_H
 
-#include <dirent.h>
+#include "../files.h"
+
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,69 +15,6 @@
 #ifdef HAVE_LIBPNG
 #include <png.h>
 #endif
-
-/* A fresh scratch directory (removed by scratch_remove). */
-static inline char *scratch_dir(char *buf, size_t n, const char *tag)
-{
-    snprintf(buf, n, "/tmp/swingopt_%s_XXXXXX", tag);
-    return mkdtemp(buf);
-}
-
-static inline void scratch_remove(const char *dir)
-{
-    DIR *d = opendir(dir);
-    if (!d) return;
-    struct dirent *e;
-    char p[4200];
-    while ((e = readdir(d))) {
-        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
-        snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
-        remove(p);
-    }
-    closedir(d);
-    rmdir(dir);
-}
-
-/* Number of entries in dir whose name contains ".tmp." */
-static inline int count_temp_files(const char *dir)
-{
-    DIR *d = opendir(dir);
-    if (!d) return -1;
-    int n = 0;
-    struct dirent *e;
-    while ((e = readdir(d)))
-        if (strstr(e->d_name, ".tmp.")) n++;
-    closedir(d);
-    return n;
-}
-
-static inline int file_exists(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0;
-}
-
-static inline long file_size(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0 ? (long)st.st_size : -1;
-}
-
-/* Whole file as a NUL-terminated string (free it), or NULL. */
-static inline char *slurp(const char *path, long *len)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return NULL;
-    fseek(fp, 0, SEEK_END);
-    long n = ftell(fp);
-    fseek(fp, 0, SEEK_SET);
-    char *buf = malloc((size_t)n + 1);
-    if (buf && fread(buf, 1, (size_t)n, fp) != (size_t)n) { free(buf); buf = NULL; }
-    fclose(fp);
-    if (buf) buf[n] = '\0';
-    if (len) *len = n;
-    return buf;
-}
 
 static inline uint32_t be32(const unsigned char *p)
 {

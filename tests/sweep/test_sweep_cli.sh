@@ -2,7 +2,8 @@
 # swingopt run / sweep / merge: results independent of --jobs and of
 # sharding, resume after an interruption or a kill, bad input.
 set -u
-. "$(dirname "$0")/../cli/tap.sh"
+here=$(cd "$(dirname "$0")" && pwd)
+. "$here/../cli/tap.sh"
 exe=${SWINGOPT_EXE:?}
 src=${SWINGOPT_SOURCE_ROOT:?}
 tmp=$(mktemp -d)
@@ -96,20 +97,7 @@ grep -q "0 run now, 24 from an earlier run" out.txt && cmp -s res.csv j1.csv; ok
 ok $? "--restart discards it"
 
 # killed: SIGKILL in the middle of a longer sweep, rerun
-cat > long.ini <<'EOF'
-[sweep]
-hip = range 0 450 10
-knee = list -400, -300, -200, -100
-[problem]
-task = forward
-[forward]
-torques = consistent
-prescribe = pelvis_tx,pelvis_ty,pelvis_rotation,ankle_angle
-passive = hip,knee
-init-vel = hip=${hip},knee=${knee}
-rtol = 1e-9
-atol = 1e-11
-EOF
+cp "$here/long_sweep.ini" long.ini
 "$exe" sweep long.ini --jobs 2 --out ref.csv --quiet > /dev/null; ok $? "reference run of a 184-point sweep"
 "$exe" sweep long.ini --jobs 2 --out kill.csv --quiet > /dev/null 2>&1 &
 pid=$!

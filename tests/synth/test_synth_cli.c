@@ -1,5 +1,6 @@
 /* swingopt synth: regenerates data/gait_swing.mot and .dat byte for byte;
  * options and bad input. */
+#include "../files.h"
 #include "../tap.h"
 
 #include <stdio.h>
@@ -15,53 +16,21 @@ static char tmpdir[256];
 /* Run `exe synth ARGS` with output to files in tmpdir; exit status. */
 static int run(const char *args)
 {
-    char cmd[8192];
-    snprintf(cmd, sizeof cmd, "'%s' synth %s >'%s/stdout' 2>'%s/stderr'", exe, args, tmpdir,
-             tmpdir);
-    int st = system(cmd);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
-static char *slurp(const char *path, size_t *len)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return NULL;
-    size_t cap = 1 << 16, n = 0;
-    char *buf = malloc(cap + 1);
-    size_t r;
-    while (buf && (r = fread(buf + n, 1, cap - n, fp)) > 0) {
-        n += r;
-        if (n == cap) {
-            char *nb = realloc(buf, 2 * cap + 1);
-            if (!nb) { free(buf); buf = NULL; break; }
-            buf = nb;
-            cap *= 2;
-        }
-    }
-    fclose(fp);
-    if (buf) buf[n] = '\0';
-    if (len) *len = n;
-    return buf;
+    return run_in(tmpdir, "'%s' synth %s", exe, args);
 }
 
 static void same_file(const char *a, const char *b, const char *what)
 {
-    size_t na = 0, nb = 0;
+    long na = 0, nb = 0;
     char *x = slurp(a, &na), *y = slurp(b, &nb);
-    size_t at = 0;
+    long at = 0;
     if (x && y)
         while (at < na && at < nb && x[at] == y[at]) at++;
     tap_ok(x && y && na == nb && at == na,
-           "%s: regenerated %s is byte-identical to %s (%zu and %zu bytes, %zu equal "
+           "%s: regenerated %s is byte-identical to %s (%ld and %ld bytes, %ld equal "
            "leading bytes)", what, a, b, na, nb, at);
     free(x);
     free(y);
-}
-
-static int exists(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0;
 }
 
 int main(void)
@@ -89,7 +58,7 @@ int main(void)
     tap_ok(rc == 0, "swingopt synth --out TMP/gait_swing.mot exits 0 (got %d)", rc);
     same_file(out, ref_mot, ".mot");
     same_file(dat, ref_dat, ".dat (default name beside --out)");
-    size_t n = 0;
+    long n = 0;
     char *err = slurp(strcat(strcpy(args, tmpdir), "/stderr"), &n);
     tap_ok(err && strstr(err, "101 rows") && strstr(err, "swing 0."),
            "summary on stderr names rows and swing duration: %s", err ? err : "(none)");
@@ -101,7 +70,7 @@ int main(void)
     snprintf(args, sizeof args, "--rows 11 --no-dat --quiet --out '%s'", out);
     rc = run(args);
     char *txt = slurp(out, NULL);
-    tap_ok(rc == 0 && txt && strstr(txt, "\ndatarows 11\n") && !exists(dat),
+    tap_ok(rc == 0 && txt && strstr(txt, "\ndatarows 11\n") && !file_exists(dat),
            "--rows 11 --no-dat: datarows 11, no .dat (exit %d)", rc);
     free(txt);
 
@@ -117,7 +86,7 @@ int main(void)
         snprintf(out, sizeof out, "%s/bad%zu.mot", tmpdir, i);
         snprintf(args, sizeof args, "%s --out '%s'", bad[i].args, out);
         rc = run(args);
-        tap_ok(rc == 2 && !exists(out), "%s: exit 2 (got %d), no file written", bad[i].what, rc);
+        tap_ok(rc == 2 && !file_exists(out), "%s: exit 2 (got %d), no file written", bad[i].what, rc);
     }
     /* unwritable destination: exit 2 with the path named */
     rc = run("--out /proc/swingopt-no-such-dir/x.mot");

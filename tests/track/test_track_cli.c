@@ -2,6 +2,7 @@
  * (exit 2, no output left behind). */
 #include "swingopt/motion.h"
 #include "swingopt/summary.h"
+#include "../files.h"
 #include "../tap.h"
 
 #include <stdio.h>
@@ -16,27 +17,7 @@ static char tmpdir[256];
 
 static int run(const char *args)
 {
-    char cmd[8192];
-    snprintf(cmd, sizeof cmd, "'%s' track %s >'%s/stdout' 2>'%s/stderr'", exe, args, tmpdir, tmpdir);
-    int st = system(cmd);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
-static int exists(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0;
-}
-
-static int file_has(const char *path, const char *needle)
-{
-    FILE *fp = fopen(path, "r");
-    if (!fp) return 0;
-    char line[4096];
-    int found = 0;
-    while (!found && fgets(line, sizeof line, fp)) found = strstr(line, needle) != NULL;
-    fclose(fp);
-    return found;
+    return run_in(tmpdir, "'%s' track %s", exe, args);
 }
 
 int main(void)
@@ -143,7 +124,7 @@ int main(void)
         snprintf(o2, sizeof o2, "%s/bad%zu.mot", tmpdir, k);
         snprintf(args, sizeof args, "%s --out '%s'", bad[k].args, o2);
         rc = run(args);
-        tap_ok(rc == 2 && !exists(o2) && file_has(se, "swingopt track"),
+        tap_ok(rc == 2 && !file_exists(o2) && file_has(se, "swingopt track"),
                "%s: exit %d (want 2), no output file, message on stderr", bad[k].what, rc);
     }
 
