@@ -73,6 +73,14 @@ void so_swing_free(so_swing *s);
 void so_swing_eval(const so_swing *s, double t, double *q, double *u,
                    double *udot);
 
+/* The generalized forces in a table's <q>_torque columns (as swingopt
+ * inverse writes them), one per model coordinate: *t (nrow) and *tau
+ * (nrow * ndof, row-major), both to free; *n the row count.  A missing
+ * column is SO_EINPUT "NAME: no column 'hip_angle_torque' (...)", with
+ * NAME the table's file name as given. */
+int so_motion_torques(const so_model *m, const so_motion *mo, const char *name, double **t,
+                      double **tau, int *n, so_error *err);
+
 /* Build a motion table: time, q names, and optionally _vel, _acc, and the
  * given generalized forces (_torque), angles in degrees. */
 so_motion *so_swing_to_motion(const so_model *m, const so_swing *s,

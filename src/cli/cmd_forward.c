@@ -52,32 +52,9 @@ static int read_torques(const so_model *m, const char *path, double **tt, double
 {
     so_motion *mo = NULL;
     int rc = so_motion_read(path, NULL, &mo, err);
-    if (rc) return rc;
-    int col[SO_MAX_DOF];
-    for (int i = 0; i < m->ndof; i++) {
-        char name[SO_NAME_LEN + 8];
-        snprintf(name, sizeof name, "%s_torque", m->dof_name[i]);
-        col[i] = so_motion_column(mo, name);
-        if (col[i] < 0) {
-            rc = so_error_set(err, SO_EINPUT, "%s: no column '%s' (expected the <q>_torque columns "
-                              "of swingopt inverse)", path, name);
-            so_motion_free(mo);
-            return rc;
-        }
-    }
-    *n = mo->nrow;
-    *tt = malloc((size_t)mo->nrow * sizeof **tt);
-    *tau = malloc((size_t)mo->nrow * m->ndof * sizeof **tau);
-    if (!*tt || !*tau) {
-        so_motion_free(mo);
-        return so_error_set(err, SO_ENUMERIC, "out of memory");
-    }
-    for (int k = 0; k < mo->nrow; k++) {
-        (*tt)[k] = so_motion_get(mo, k, 0);
-        for (int i = 0; i < m->ndof; i++) (*tau)[k * m->ndof + i] = so_motion_get(mo, k, col[i]);
-    }
+    if (!rc) rc = so_motion_torques(m, mo, path, tt, tau, n, err);
     so_motion_free(mo);
-    return SO_OK;
+    return rc;
 }
 
 

@@ -27,6 +27,7 @@
 #include "swingopt/swing.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <strings.h>
 
@@ -199,5 +200,36 @@ int so_motion_map(const so_model *m, const so_motion *mo, const so_map_opts *opt
         map->u[i] = find_derivative(mo, mo->label[c], vel_sfx, 3);
         map->udot[i] = find_derivative(mo, mo->label[c], acc_sfx, 3);
     }
+    return SO_OK;
+}
+
+int so_motion_torques(const so_model *m, const so_motion *mo, const char *name, double **t,
+                      double **tau, int *n, so_error *err)
+{
+    *t = *tau = NULL;
+    *n = 0;
+    int col[SO_MAX_DOF];
+    for (int i = 0; i < m->ndof; i++) {
+        char c[SO_NAME_LEN + 8];
+        snprintf(c, sizeof c, "%s_torque", m->dof_name[i]);
+        col[i] = so_motion_column(mo, c);
+        if (col[i] < 0)
+            return so_error_set(err, SO_EINPUT, "%s: no column '%s' (expected the <q>_torque "
+                                "columns of swingopt inverse)", name, c);
+    }
+    double *tt = malloc((size_t)mo->nrow * sizeof *tt);
+    double *ta = malloc((size_t)mo->nrow * (size_t)m->ndof * sizeof *ta);
+    if (!tt || !ta) {
+        free(tt);
+        free(ta);
+        return so_error_set(err, SO_ENUMERIC, "out of memory");
+    }
+    for (int k = 0; k < mo->nrow; k++) {
+        tt[k] = so_motion_get(mo, k, 0);
+        for (int i = 0; i < m->ndof; i++) ta[(size_t)k * m->ndof + i] = so_motion_get(mo, k, col[i]);
+    }
+    *t = tt;
+    *tau = ta;
+    *n = mo->nrow;
     return SO_OK;
 }

@@ -234,38 +234,25 @@ const so_tau_table *so_res_tau(so_resources *r, const so_model *m, const char *p
         pthread_mutex_unlock(&r->mu);
         return NULL;
     }
-    int col[SO_MAX_DOF];
-    for (int i = 0; i < m->ndof; i++) {
-        char name[SO_NAME_LEN + 8];
-        snprintf(name, sizeof name, "%s_torque", m->dof_name[i]);
-        col[i] = so_motion_column(mo, name);
-        if (col[i] < 0) {
-            so_error_at(err, SO_EINPUT, file, line,
-                        "torques: %s has no column '%s' (expected the <q>_torque columns of "
-                        "swingopt inverse)", path, name);
-            so_motion_free(mo);
-            pthread_mutex_unlock(&r->mu);
-            return NULL;
-        }
-    }
     t = calloc(1, sizeof *t);
-    if (t) {
-        t->n = mo->nrow;
-        t->ndof = m->ndof;
-        t->t = malloc((size_t)mo->nrow * sizeof *t->t);
-        t->tau = malloc((size_t)mo->nrow * (size_t)m->ndof * sizeof *t->tau);
-    }
-    if (!t || !t->t || !t->tau || insert(r, RES_TAU, key, t)) {
-        if (t) { free(t->t); free(t->tau); free(t); }
+    if (!t) {
         so_motion_free(mo);
         pthread_mutex_unlock(&r->mu);
         so_error_set(err, SO_ENUMERIC, "out of memory");
         return NULL;
     }
-    for (int k = 0; k < mo->nrow; k++) {
-        t->t[k] = so_motion_get(mo, k, 0);
-        for (int i = 0; i < m->ndof; i++)
-            t->tau[(size_t)k * m->ndof + i] = so_motion_get(mo, k, col[i]);
+    rc = so_motion_torques(m, mo, path, &t->t, &t->tau, &t->n, &e);
+    t->ndof = m->ndof;
+    if (!rc && insert(r, RES_TAU, key, t)) rc = so_error_set(&e, SO_ENUMERIC, "out of memory");
+    if (rc) {
+        if (rc == SO_EINPUT) so_error_at(err, SO_EINPUT, file, line, "torques: %s", e.msg);
+        else so_error_set(err, rc, "%s", e.msg);
+        free(t->t);
+        free(t->tau);
+        free(t);
+        so_motion_free(mo);
+        pthread_mutex_unlock(&r->mu);
+        return NULL;
     }
     so_motion_free(mo);
     pthread_mutex_unlock(&r->mu);

@@ -314,6 +314,23 @@ static void test_round_trip(const so_model *m)
     tap_ok(mt && mt->ncol == 13 && !strcmp(mt->label[7 + H], "hip_angle_torque") &&
            so_motion_get(mt, 2, 7 + H) == tau[2 * 6 + H],
            "to_motion with torques: <q>_torque columns, unscaled");
+    /* and back: so_motion_torques returns the same numbers, in model order */
+    double *bt = NULL, *btau = NULL;
+    int bn = 0;
+    rc = mt ? so_motion_torques(m, mt, "mt.mot", &bt, &btau, &bn, &err) : -1;
+    double dmax = rc == SO_OK ? 0.0 : INFINITY;
+    for (int k = 0; rc == SO_OK && k < n; k++) {
+        dmax = fmax(dmax, fabs(bt[k] - s->t[k]));
+        for (int i = 0; i < 6; i++) dmax = fmax(dmax, fabs(btau[k * 6 + i] - tau[k * 6 + i]));
+    }
+    tap_ok(rc == SO_OK && bn == n && dmax == 0.0,
+           "motion -> so_motion_torques: %d rows, max difference %g (rc %d: %s)", bn, dmax, rc, err.msg);
+    free(bt);
+    free(btau);
+    rc = so_motion_torques(m, mo, "plain.mot", &bt, &btau, &bn, &err);
+    tap_ok(rc == SO_EINPUT && !bt && !btau && bn == 0 &&
+               strstr(err.msg, "plain.mot: no column 'pelvis_tx_torque'"),
+           "no torque columns: SO_EINPUT naming the table and the column ('%s')", err.msg);
     so_motion_free(mt);
     free(tau);
     so_motion_free(mo);
