@@ -5,6 +5,7 @@
 #include "swingopt/ligament.h"
 #include "swingopt/motion.h"
 #include "swingopt/plot.h"
+#include "swingopt/plot_collocate.h"
 #include "swingopt/summary.h"
 
 #include <getopt.h>
@@ -80,55 +81,17 @@ static const char *status_word(const so_colloc_result *r)
     return r->converged ? "converged" : r->interrupted ? "interrupted" : "not_converged";
 }
 
-/* A figure: per free coordinate a torque panel (collocation against inverse
- * dynamics) and an angle panel (collocation against the data). */
+/* The figure (plot_collocate.h), titled with the scheme, N and W. */
 static int write_plot(const char *path, const so_model *m, const so_colloc_result *r, double W,
                       so_error *err)
 {
-    const int n = r->ndof, P = r->npoint;
-    int nfree = 0;
-    for (int i = 0; i < n; i++) nfree += r->free[i] != 0;
-    double *buf = malloc(sizeof(double) * (size_t)P * (size_t)(4 * nfree));
-    so_plot_panel *panels = calloc((size_t)(2 * nfree), sizeof *panels);
-    so_plot_line *ser = calloc((size_t)(4 * nfree), sizeof *ser);
-    char (*titles)[2][160] = calloc((size_t)nfree, sizeof *titles);
-    if (!buf || !panels || !ser || !titles) {
-        free(buf); free(panels); free(ser); free(titles);
-        return so_error_set(err, SO_ENUMERIC, "out of memory");
-    }
-    int k = 0;
-    for (int i = 0; i < n; i++) {
-        if (!r->free[i]) continue;
-        double *tc = buf + (size_t)P * (4 * k), *ti = tc + P, *qc = ti + P, *qd = qc + P;
-        double s = m->dof_kind[i] == SO_AXIS_ROT ? 180.0 / M_PI : 1.0;
-        for (int p = 0; p < P; p++) {
-            tc[p] = r->tau[(size_t)p * n + i];
-            ti[p] = r->tau_id[(size_t)p * n + i];
-            qc[p] = r->q[(size_t)p * n + i] * s;
-            qd[p] = r->q_data[(size_t)p * n + i] * s;
-        }
-        /* the legend is shared by the panels: label the first pair only */
-        ser[4 * k + 0] = (so_plot_line){r->t, ti, P, k ? NULL : "data / its inverse dynamics", 0, 0};
-        ser[4 * k + 1] = (so_plot_line){r->t, tc, P, k ? NULL : "collocation", 2, 0};
-        ser[4 * k + 2] = (so_plot_line){r->t, qd, P, NULL, 0, 0};
-        ser[4 * k + 3] = (so_plot_line){r->t, qc, P, NULL, 2, 0};
-        snprintf(titles[k][0], sizeof titles[k][0], "%s torque", m->dof_name[i]);
-        snprintf(titles[k][1], sizeof titles[k][1], "%s", m->dof_name[i]);
-        panels[2 * k] = (so_plot_panel){titles[k][0], "time (s)", "N m", ser + 4 * k, 2, 1, 0, 0};
-        panels[2 * k + 1] = (so_plot_panel){titles[k][1], "time (s)",
-                                            m->dof_kind[i] == SO_AXIS_ROT ? "deg" : "m", ser + 4 * k + 2, 2, 1, 0, 0};
-        k++;
-    }
     char title[256];
     snprintf(title, sizeof title, "%s, N = %d, W = %.3g%s%s", so_colloc_scheme_name(r->scheme), r->nodes, W,
-             r->ligaments.n ? ", ligament" : "", r->converged ? "" : r->interrupted ? ": INTERRUPTED (best iterate)" : ": NOT CONVERGED (best iterate)");
-    so_plot_opts po = {0};
-    po.title = title;
-    po.height = 260 * 2 * nfree;
-    po.width = 900;
-    int rc = so_plot_panels(path, panels, 2 * nfree, &po, err);
-    free(buf); free(panels); free(ser); free(titles);
-    return rc;
+             r->ligaments.n ? ", ligament" : "",
+             r->converged     ? ""
+             : r->interrupted ? ": INTERRUPTED (best iterate)"
+                              : ": NOT CONVERGED (best iterate)");
+    return so_plot_collocation(path, m, r, title, err);
 }
 
 static int write_summary(const char *path, const so_model *m, const so_colloc_opts *o,

@@ -8,6 +8,7 @@
 #include "swingopt/motion.h"
 #include "swingopt/passive.h"
 #include "swingopt/plot.h"
+#include "swingopt/plot_collocate.h"
 #include "swingopt/prepare.h"
 #include "swingopt/simulate.h"
 #include "swingopt/stick.h"
@@ -973,43 +974,8 @@ static int step_track(lab *L, so_summary *js, so_error *err)
 
 static int plot_colloc(lab *L, const so_colloc_result *r, so_error *err)
 {
-    const so_model *m = L->m;
-    const int n = r->ndof, Pn = r->npoint;
-    int nfree = 0;
-    for (int i = 0; i < n; i++) nfree += r->free[i] != 0;
-    if (nfree > 4) nfree = 4;
-    double *buf = malloc(sizeof(double) * (size_t)Pn * 4 * (size_t)nfree);
-    if (!buf) return oom(err);
-    so_plot_panel pan[8];
-    so_plot_line ser[16];
-    char titles[4][2][128];
-    int k = 0;
-    for (int i = 0; i < n && k < nfree; i++) {
-        if (!r->free[i]) continue;
-        double *tc = buf + (size_t)Pn * (4 * k), *ti = tc + Pn, *qc = ti + Pn, *qd = qc + Pn;
-        for (int p = 0; p < Pn; p++) {
-            tc[p] = r->tau[(size_t)p * n + i];
-            ti[p] = r->tau_id[(size_t)p * n + i];
-            qc[p] = r->q[(size_t)p * n + i] * DEG;
-            qd[p] = r->q_data[(size_t)p * n + i] * DEG;
-        }
-        ser[4 * k + 0] = (so_plot_line){r->t, ti, Pn, k ? NULL : "data / its inverse dynamics", 0, 3.0};
-        ser[4 * k + 1] = (so_plot_line){r->t, tc, Pn, k ? NULL : "collocation (minimal torque)", 2, 2.2};
-        ser[4 * k + 2] = (so_plot_line){r->t, qd, Pn, NULL, 0, 3.0};
-        ser[4 * k + 3] = (so_plot_line){r->t, qc, Pn, NULL, 2, 2.2};
-        snprintf(titles[k][0], sizeof titles[k][0], "%s torque (N m)", m->dof_name[i]);
-        snprintf(titles[k][1], sizeof titles[k][1], "%s (deg)", m->dof_name[i]);
-        pan[2 * k] = (so_plot_panel){titles[k][0], "time (s)", "N m", ser + 4 * k, 2, 1, 0, 0};
-        pan[2 * k + 1] = (so_plot_panel){titles[k][1], "time (s)", "deg", ser + 4 * k + 2, 2, 1, 0, 0};
-        k++;
-    }
-    so_plot_opts po = {0};
-    po.title = r->converged ? "Collocation: minimal hip and knee torques" : "Collocation: NOT CONVERGED (best iterate)";
-    po.width = 1000;
-    po.height = 200 + 250 * 2 * k;
-    int rc = so_plot_panels(P(L, "collocate.png"), pan, 2 * k, &po, err);
-    free(buf);
-    return rc;
+    return so_plot_collocation(P(L, "collocate.png"), L->m, r,
+                               r->converged ? "Collocation: minimal hip and knee torques" : NULL, err);
 }
 
 static int step_collocate(lab *L, so_summary *js, so_error *err)
