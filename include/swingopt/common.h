@@ -30,7 +30,8 @@ typedef struct so_error {
 /* Set err (if not NULL) and return code.  printf-style. */
 int so_error_set(so_error *err, int code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
-/* Same, with "file:line: " prefixed (line <= 0 omits the line). */
+/* Same, with "file:line: " prefixed (line <= 0 omits the line; file NULL
+ * omits the prefix). */
 int so_error_at(so_error *err, int code, const char *file, int line,
                 const char *fmt, ...)
     __attribute__((format(printf, 5, 6)));

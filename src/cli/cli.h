@@ -5,6 +5,7 @@
 
 #include "swingopt/common.h"
 #include "swingopt/model.h"
+#include "swingopt/options.h"
 #include "swingopt/swing.h"
 
 typedef int (*cli_cmd_fn)(int argc, char **argv);
@@ -35,12 +36,17 @@ int cli_load_model(const char *cmd, const char *path, so_model **m);
 int cli_load_swing(const char *cmd, const so_model *m, const char *path,
                    const so_map_opts *map, so_swing **s);
 
-/* Parse a number with full validation (no trailing junk, finite). */
+/* The value parsers of swingopt/options.h, named by opt (e.g. "--rtol")
+ * and reported as usage errors. */
 int cli_parse_double(const char *cmd, const char *opt, const char *s, double *x);
 int cli_parse_int(const char *cmd, const char *opt, const char *s, int *x);
 /* Parse a comma list of coordinate names into a mask over m's dofs. */
 int cli_parse_dof_list(const char *cmd, const char *opt, const so_model *m,
                        const char *list, int *mask);
+
+/* A message from a library option setter (starting with the key) as a
+ * usage error about --key; returns SO_EINPUT. */
+int cli_option_error(const char *cmd, const so_error *err);
 
 /* Parse "NAME=VALUE,..." speeds (deg/s for rotations, m/s for
  * translations) into SI values; set[i] = 1 for every coordinate named. */

@@ -49,56 +49,30 @@ int cli_load_swing(const char *cmd, const so_model *m, const char *path,
     return SO_OK;
 }
 
+/* The parsers of swingopt/options.h with the option's name (--key) in the
+ * message, reported as a usage error. */
 int cli_parse_double(const char *cmd, const char *opt, const char *s, double *x)
 {
-    char *end = NULL;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (end == s || *end != '\0' || errno == ERANGE || !isfinite(v))
-        return cli_usage(cmd, "%s: '%s' is not a finite number", opt, s);
-    *x = v;
-    return SO_OK;
+    so_error e = {0};
+    return so_opt_double(s, opt, NULL, 0, x, &e) ? cli_usage(cmd, "%s", e.msg) : SO_OK;
 }
 
 int cli_parse_int(const char *cmd, const char *opt, const char *s, int *x)
 {
-    char *end = NULL;
-    errno = 0;
-    long v = strtol(s, &end, 10);
-    if (end == s || *end != '\0' || errno == ERANGE || v < -1000000000L || v > 1000000000L)
-        return cli_usage(cmd, "%s: '%s' is not an integer", opt, s);
-    *x = (int)v;
-    return SO_OK;
+    so_error e = {0};
+    return so_opt_int(s, opt, NULL, 0, x, &e) ? cli_usage(cmd, "%s", e.msg) : SO_OK;
 }
 
 int cli_parse_dof_list(const char *cmd, const char *opt, const so_model *m,
                        const char *list, int *mask)
 {
-    char buf[1024];
-    if (strlen(list) >= sizeof buf) return cli_usage(cmd, "%s: list too long", opt);
-    strcpy(buf, list);
-    for (int i = 0; i < m->ndof; i++) mask[i] = 0;
-    if (!strcmp(buf, "none") || buf[0] == '\0') return SO_OK;
-    char *save = NULL;
-    for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-        int k = so_model_dof(m, tok);
-        if (k < 0) {
-            /* accept the short joint names hip, knee, ankle */
-            char longer[SO_NAME_LEN + 8];
-            snprintf(longer, sizeof longer, "%s_angle", tok);
-            k = so_model_dof(m, longer);
-        }
-        if (k < 0) {
-            char names[1024] = "";
-            for (int i = 0; i < m->ndof; i++) {
-                strncat(names, m->dof_name[i], sizeof names - strlen(names) - 2);
-                if (i + 1 < m->ndof) strncat(names, ",", sizeof names - strlen(names) - 1);
-            }
-            return cli_usage(cmd, "%s: unknown coordinate '%s' (the model has %s)", opt, tok, names);
-        }
-        mask[k] = 1;
-    }
-    return SO_OK;
+    so_error e = {0};
+    return so_opt_dofs(m, list, opt, NULL, 0, mask, &e) ? cli_usage(cmd, "%s", e.msg) : SO_OK;
+}
+
+int cli_option_error(const char *cmd, const so_error *err)
+{
+    return cli_usage(cmd, "--%s", err->msg);
 }
 
 int cli_input_option(const char *cmd, int c, const char *arg, cli_inputs *in, int *rc)
@@ -122,48 +96,17 @@ int cli_input_option(const char *cmd, int c, const char *arg, cli_inputs *in, in
 int cli_integrator_option(const char *cmd, int c, const char *arg, double *rtol, double *atol,
                           long *max_steps, int *rc)
 {
-    *rc = SO_OK;
-    int n = 0;
-    switch (c) {
-    case 'r':
-        if (!(*rc = cli_parse_double(cmd, "--rtol", arg, rtol)) && !(*rtol > 0 && *rtol < 1))
-            *rc = cli_usage(cmd, "--rtol must be in (0, 1)");
-        return 1;
-    case 'a':
-        if (!(*rc = cli_parse_double(cmd, "--atol", arg, atol)) && !(*atol > 0))
-            *rc = cli_usage(cmd, "--atol must be positive");
-        return 1;
-    case 'x':
-        if (!(*rc = cli_parse_int(cmd, "--max-steps", arg, &n))) {
-            if (n < 1) *rc = cli_usage(cmd, "--max-steps must be at least 1");
-            else *max_steps = n;
-        }
-        return 1;
-    default: return 0;
-    }
+    const char *key = c == 'r' ? "rtol" : c == 'a' ? "atol" : c == 'x' ? "max-steps" : NULL;
+    so_error e = {0};
+    if (!key || !so_opt_integrator(key, arg, NULL, 0, rtol, atol, max_steps, rc, &e)) return 0;
+    if (*rc) *rc = cli_option_error(cmd, &e);
+    return 1;
 }
 
 int cli_parse_speed_list(const char *cmd, const char *opt, const so_model *m, const char *list,
                          int *set, double *value)
 {
-    char buf[1024];
-    if (strlen(list) >= sizeof buf) return cli_usage(cmd, "%s: list too long", opt);
-    strcpy(buf, list);
-    char *save = NULL;
-    for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-        char *eq = strchr(tok, '=');
-        if (!eq) return cli_usage(cmd, "%s: '%s' is not NAME=VALUE", opt, tok);
-        *eq = '\0';
-        int mask[SO_MAX_DOF];
-        int rc = cli_parse_dof_list(cmd, opt, m, tok, mask);
-        if (rc) return rc;
-        double v = 0;
-        if ((rc = cli_parse_double(cmd, opt, eq + 1, &v))) return rc;
-        for (int i = 0; i < m->ndof; i++)
-            if (mask[i]) {
-                set[i] = 1;
-                value[i] = m->dof_kind[i] == SO_AXIS_ROT ? v * M_PI / 180.0 : v;
-            }
-    }
-    return SO_OK;
+    so_error e = {0};
+    return so_opt_dof_values(m, list, opt, NULL, 0, 1, set, value, &e) ? cli_usage(cmd, "%s", e.msg)
+                                                                        : SO_OK;
 }

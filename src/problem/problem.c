@@ -66,7 +66,7 @@ static int model_spec(const so_ptext *t, const so_vars *v, so_model_spec *s, con
         if ((rc = value_of(e, v, val, err))) return rc;
         if (!strcmp(e->key, "mass") || !strcmp(e->key, "height")) {
             double x;
-            if ((rc = so_pv_double(val, e->key, e->file, e->line, &x, err))) return rc;
+            if ((rc = so_opt_double(val, e->key, e->file, e->line, &x, err))) return rc;
             /* the ranges are checked by so_model_scaled_text */
             if (!strcmp(e->key, "mass")) {
                 s->mass = x;
@@ -134,7 +134,7 @@ static int model_spec(const so_ptext *t, const so_vars *v, so_model_spec *s, con
                                    "%s: expected three numbers X Y Z (m), not '%s'", e->key, val);
             memcpy(s->change[idx].at, p, sizeof p);
         } else {
-            if ((rc = so_pv_double(val, e->key, e->file, e->line, &s->change[idx].value, err)))
+            if ((rc = so_opt_double(val, e->key, e->file, e->line, &s->change[idx].value, err)))
                 return rc;
         }
     }

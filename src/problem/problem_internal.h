@@ -9,6 +9,7 @@
 #include "swingopt/passive.h"
 #include "swingopt/problem.h"
 #include "swingopt/simulate.h"
+#include "swingopt/options.h"
 #include "swingopt/track.h"
 
 #include <stddef.h>
@@ -161,27 +162,7 @@ const so_task_def *so_task_def_of(so_task t);
 int so_problem_build(const so_ptext *t, const so_vars *v, so_resources *res, int task_override,
                      so_problem **out, so_error *err);
 
-/* ---- value parsers (messages "file:line: KEY: ...") ---------------------- */
-
-int so_pv_double(const char *v, const char *key, const char *file, int line, double *x,
-                 so_error *err);
-int so_pv_int(const char *v, const char *key, const char *file, int line, int *x, so_error *err);
-/* The integrator keys rtol, atol, max-steps shared by the simulation tasks:
- * returns 1 and sets *rc if key is one of them, else 0. */
-int so_pv_integrator(const char *key, const char *v, const char *file, int line, double *rtol,
-                     double *atol, long *max_steps, int *rc, so_error *err);
-int so_pv_bool(const char *v, const char *key, const char *file, int line, int *x, so_error *err);
-/* Comma list of coordinate names (hip, knee, ankle short forms too); "none"
- * or "" clears. */
-int so_pv_dofs(const so_model *m, const char *v, const char *key, const char *file, int line,
-               int *mask, so_error *err);
-/* NAME=VALUE,... ; with to_si the VALUEs are deg (deg/s) for rotations and
- * SI for translations, converted to SI (as the command line does); set[i]
- * marks the coordinates given. */
-int so_pv_dof_values(const so_model *m, const char *v, const char *key, const char *file,
-                     int line, int to_si, int *set, double *val, so_error *err);
-int so_pv_choice(const char *v, const char *key, const char *file, int line,
-                 const char *const *names, int n, int *x, so_error *err);
+/* value parsers: swingopt/options.h (so_opt_*) */
 
 /* Ligament keys: "ligament" and "ligament-*".  Returns 1 if key is one. */
 int so_lig_is_key(const char *key);

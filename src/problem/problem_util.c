@@ -12,126 +12,6 @@
 
 const char *const so_joint3[3] = {"hip_angle", "knee_angle", "ankle_angle"};
 
-int so_pv_double(const char *v, const char *key, const char *file, int line, double *x,
-                 so_error *err)
-{
-    char *end = NULL;
-    errno = 0;
-    double d = strtod(v, &end);
-    while (end && (*end == ' ' || *end == '\t')) end++;
-    if (end == v || !end || *end || errno == ERANGE || !isfinite(d))
-        return so_error_at(err, SO_EINPUT, file, line, "%s: '%s' is not a finite number", key, v);
-    *x = d;
-    return SO_OK;
-}
-
-int so_pv_int(const char *v, const char *key, const char *file, int line, int *x, so_error *err)
-{
-    char *end = NULL;
-    errno = 0;
-    long d = strtol(v, &end, 10);
-    while (end && (*end == ' ' || *end == '\t')) end++;
-    if (end == v || !end || *end || errno == ERANGE || d < -1000000000L || d > 1000000000L)
-        return so_error_at(err, SO_EINPUT, file, line, "%s: '%s' is not an integer", key, v);
-    *x = (int)d;
-    return SO_OK;
-}
-
-int so_pv_bool(const char *v, const char *key, const char *file, int line, int *x, so_error *err)
-{
-    static const char *yes[] = {"yes", "true", "on", "1"}, *no[] = {"no", "false", "off", "0"};
-    for (int i = 0; i < 4; i++) {
-        if (!strcasecmp(v, yes[i])) { *x = 1; return SO_OK; }
-        if (!strcasecmp(v, no[i])) { *x = 0; return SO_OK; }
-    }
-    return so_error_at(err, SO_EINPUT, file, line, "%s: '%s' is not yes or no", key, v);
-}
-
-int so_pv_choice(const char *v, const char *key, const char *file, int line,
-                 const char *const *names, int n, int *x, so_error *err)
-{
-    char list[512] = "";
-    for (int i = 0; i < n; i++) {
-        if (!strcmp(v, names[i])) { *x = i; return SO_OK; }
-        strncat(list, names[i], sizeof list - strlen(list) - 1);
-        if (i + 1 < n) strncat(list, i + 2 == n ? " or " : ", ", sizeof list - strlen(list) - 1);
-    }
-    return so_error_at(err, SO_EINPUT, file, line, "%s must be %s, not '%s'", key, list, v);
-}
-
-static int find_dof(const so_model *m, const char *name)
-{
-    int k = so_model_dof(m, name);
-    if (k < 0) {
-        char longer[SO_NAME_LEN + 8];
-        snprintf(longer, sizeof longer, "%s_angle", name);
-        k = so_model_dof(m, longer);
-    }
-    return k;
-}
-
-static int unknown_dof(const so_model *m, const char *tok, const char *key, const char *file,
-                       int line, so_error *err)
-{
-    char names[1024] = "";
-    for (int i = 0; i < m->ndof; i++) {
-        strncat(names, m->dof_name[i], sizeof names - strlen(names) - 2);
-        if (i + 1 < m->ndof) strncat(names, ",", sizeof names - strlen(names) - 1);
-    }
-    return so_error_at(err, SO_EINPUT, file, line, "%s: unknown coordinate '%s' (the model has %s)",
-                       key, tok, names);
-}
-
-static void trim(char *s)
-{
-    char *p = s;
-    while (*p == ' ' || *p == '\t') p++;
-    memmove(s, p, strlen(p) + 1);
-    for (size_t n = strlen(s); n && (s[n - 1] == ' ' || s[n - 1] == '\t'); n--) s[n - 1] = '\0';
-}
-
-int so_pv_dofs(const so_model *m, const char *v, const char *key, const char *file, int line,
-               int *mask, so_error *err)
-{
-    char buf[SO_VALUE_MAX];
-    snprintf(buf, sizeof buf, "%s", v);
-    for (int i = 0; i < m->ndof; i++) mask[i] = 0;
-    trim(buf);
-    if (!strcmp(buf, "none") || !buf[0]) return SO_OK;
-    char *save = NULL;
-    for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-        trim(tok);
-        int k = find_dof(m, tok);
-        if (k < 0) return unknown_dof(m, tok, key, file, line, err);
-        mask[k] = 1;
-    }
-    return SO_OK;
-}
-
-int so_pv_dof_values(const so_model *m, const char *v, const char *key, const char *file,
-                     int line, int to_si, int *set, double *val, so_error *err)
-{
-    char buf[SO_VALUE_MAX];
-    snprintf(buf, sizeof buf, "%s", v);
-    char *save = NULL;
-    for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-        char *eq = strchr(tok, '=');
-        if (!eq) return so_error_at(err, SO_EINPUT, file, line, "%s: '%s' is not NAME=VALUE", key, tok);
-        *eq = '\0';
-        trim(tok);
-        char *num = eq + 1;
-        trim(num);
-        int k = find_dof(m, tok);
-        if (k < 0) return unknown_dof(m, tok, key, file, line, err);
-        double x;
-        int rc = so_pv_double(num, key, file, line, &x, err);
-        if (rc) return rc;
-        set[k] = 1;
-        val[k] = to_si && m->dof_kind[k] == SO_AXIS_ROT ? x * M_PI / 180.0 : x;
-    }
-    return SO_OK;
-}
-
 /* ---- ligaments ---------------------------------------------------------------- */
 
 static const char *const lig_keys[4] = {"ligament-k", "ligament-shape", "ligament-limit",
@@ -147,15 +27,15 @@ int so_lig_set(so_problem *p, const char *key, const char *value, const char *fi
 {
     if (!strcmp(key, "ligament")) {
         static const char *const kinds[2] = {"none", "knee"};
-        return so_pv_choice(value, key, file, line, kinds, 2, &p->ligc.knee, err);
+        return so_opt_choice(value, key, file, line, kinds, 2, &p->ligc.knee, err);
     }
     if (!strcmp(key, "ligament-model")) {
         static const char *const models[2] = {"anderson", "riener"};
-        return so_pv_choice(value, key, file, line, models, 2, &p->ligc.model, err);
+        return so_opt_choice(value, key, file, line, models, 2, &p->ligc.model, err);
     }
     for (int i = 0; i < 4; i++)
         if (!strcmp(key, lig_keys[i])) {
-            int rc = so_pv_double(value, key, file, line, &p->ligc.v[i], err);
+            int rc = so_opt_double(value, key, file, line, &p->ligc.v[i], err);
             if (rc) return rc;
             p->ligc.set[i] = 1;
             return SO_OK;
@@ -312,22 +192,3 @@ so_motion *so_sim_motion(const so_model *m, const so_sim_result *res, const char
     return mo;
 }
 
-int so_pv_integrator(const char *key, const char *v, const char *file, int line, double *rtol,
-                     double *atol, long *max_steps, int *rc, so_error *err)
-{
-    if (!strcmp(key, "rtol")) {
-        if (!(*rc = so_pv_double(v, key, file, line, rtol, err)) && !(*rtol > 0 && *rtol < 1))
-            *rc = so_error_at(err, SO_EINPUT, file, line, "rtol must be in (0, 1)");
-    } else if (!strcmp(key, "atol")) {
-        if (!(*rc = so_pv_double(v, key, file, line, atol, err)) && !(*atol > 0))
-            *rc = so_error_at(err, SO_EINPUT, file, line, "atol must be positive");
-    } else if (!strcmp(key, "max-steps")) {
-        int k = 0;
-        if (!(*rc = so_pv_int(v, key, file, line, &k, err)) && k < 1)
-            *rc = so_error_at(err, SO_EINPUT, file, line, "max-steps must be at least 1");
-        *max_steps = k;
-    } else {
-        return 0;
-    }
-    return 1;
-}

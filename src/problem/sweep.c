@@ -222,7 +222,7 @@ int so_sweep_read(const char *path, so_sweep **out, so_error *err)
         if (!strcmp(e->key, "base")) continue;
         if (!strcmp(e->key, "combine")) {
             static const char *const c[2] = {"grid", "zip"};
-            rc = so_pv_choice(e->value, "combine", e->file, e->line, c, 2, &s->zip, err);
+            rc = so_opt_choice(e->value, "combine", e->file, e->line, c, 2, &s->zip, err);
             continue;
         }
         if (!strcmp(e->key, "out")) {

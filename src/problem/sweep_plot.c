@@ -184,14 +184,14 @@ static int spec_of(const so_sweep *s, plot_spec *p, so_error *err)
     struct { const char *key; int *x; } flags[] = {{"xlog", &p->xlog}, {"zlog", &p->zlog}, {"mark-min", &p->mark_min}};
     p->mark_min = 1;
     for (int k = 0; k < 3; k++)
-        if ((v = pget(s, flags[k].key)) && (rc = so_pv_bool(v, flags[k].key, pfile(s), pline(s, flags[k].key),
+        if ((v = pget(s, flags[k].key)) && (rc = so_opt_bool(v, flags[k].key, pfile(s), pline(s, flags[k].key),
                                                             flags[k].x, err)))
             return rc;
     struct { const char *key; int *x; int lo, hi; } ints[] = {
         {"contours", &p->contours, 0, 64}, {"width", &p->width, 200, 8000}, {"height", &p->height, 200, 8000}};
     for (int k = 0; k < 3; k++)
         if ((v = pget(s, ints[k].key))) {
-            if ((rc = so_pv_int(v, ints[k].key, pfile(s), pline(s, ints[k].key), ints[k].x, err))) return rc;
+            if ((rc = so_opt_int(v, ints[k].key, pfile(s), pline(s, ints[k].key), ints[k].x, err))) return rc;
             if (*ints[k].x < ints[k].lo || *ints[k].x > ints[k].hi)
                 return so_error_at(err, SO_EINPUT, pfile(s), pline(s, ints[k].key), "[plot] %s must be %d..%d",
                                    ints[k].key, ints[k].lo, ints[k].hi);

@@ -49,12 +49,12 @@ static int set(so_problem *p, const char *key, const char *v, const char *file, 
             if (!p->fwd_tau) return err && err->code ? err->code : SO_EINPUT;
         }
     } else if (!strcmp(key, "prescribe")) {
-        rc = so_pv_dofs(m, v, key, file, line, o->prescribed, err);
+        rc = so_opt_dofs(m, v, key, file, line, o->prescribed, err);
     } else if (!strcmp(key, "passive")) {
-        rc = so_pv_dofs(m, v, key, file, line, o->passive, err);
+        rc = so_opt_dofs(m, v, key, file, line, o->passive, err);
     } else if (!strcmp(key, "init-vel")) {
-        rc = so_pv_dof_values(m, v, key, file, line, 1, o->init_u_set, o->init_u, err);
-    } else if (so_pv_integrator(key, v, file, line, &o->rtol, &o->atol, &o->max_steps, &rc, err)) {
+        rc = so_opt_dof_values(m, v, key, file, line, 1, o->init_u_set, o->init_u, err);
+    } else if (so_opt_integrator(key, v, file, line, &o->rtol, &o->atol, &o->max_steps, &rc, err)) {
         /* rtol, atol, max-steps */
     } else {
         rc = so_error_at(err, SO_EINPUT, file, line, "[forward] unhandled key '%s'", key);

@@ -51,7 +51,7 @@ static void defaults(so_problem *p)
 static int named(const so_problem *p, const char *v, const char *key, const char *file, int line,
                  double *val, int *set, so_error *err)
 {
-    return so_pv_dof_values(p->m, v, key, file, line, 0, set ? set : (int[SO_MAX_DOF]){0}, val, err);
+    return so_opt_dof_values(p->m, v, key, file, line, 0, set ? set : (int[SO_MAX_DOF]){0}, val, err);
 }
 
 static int set(so_problem *p, const char *key, const char *v, const char *file, int line,
@@ -64,7 +64,7 @@ static int set(so_problem *p, const char *key, const char *v, const char *file, 
         return so_error_at(err, SO_EINPUT, file, line, "passive: the model needs hip_angle and knee_angle");
     if (!strcmp(key, "free")) {
         int mask[SO_MAX_DOF];
-        if ((rc = so_pv_dofs(m, v, key, file, line, mask, err))) return rc;
+        if ((rc = so_opt_dofs(m, v, key, file, line, mask, err))) return rc;
         int nfree = 0;
         for (int i = 0; i < m->ndof; i++) {
             if (mask[i] && (m->dof_kind[i] != SO_AXIS_ROT || !strncmp(m->dof_name[i], "pelvis", 6)))
@@ -86,7 +86,7 @@ static int set(so_problem *p, const char *key, const char *v, const char *file, 
                 return so_error_at(err, SO_EINPUT, file, line, "weights: weight of %s must be >= 0",
                                    m->dof_name[i]);
     } else if (!strcmp(key, "end-weight")) {
-        if (!(rc = so_pv_double(v, key, file, line, &o->end_weight, err)) && o->end_weight < 0)
+        if (!(rc = so_opt_double(v, key, file, line, &o->end_weight, err)) && o->end_weight < 0)
             rc = so_error_at(err, SO_EINPUT, file, line, "end-weight must be >= 0");
     } else if (!strcmp(key, "algorithm")) {
         char up[64];
@@ -105,7 +105,7 @@ static int set(so_problem *p, const char *key, const char *v, const char *file, 
     } else if (!strcmp(key, "global")) {
         static const char *const g[2] = {"grid", "none"};
         int k = 0;
-        if (!(rc = so_pv_choice(v, key, file, line, g, 2, &k, err)))
+        if (!(rc = so_opt_choice(v, key, file, line, g, 2, &k, err)))
             o->global = k ? SO_PASSIVE_GLOBAL_NONE : SO_PASSIVE_GLOBAL_GRID;
     } else if (!strcmp(key, "bounds")) {
         char buf[SO_VALUE_MAX];
@@ -114,8 +114,8 @@ static int set(so_problem *p, const char *key, const char *v, const char *file, 
         double lo, hi;
         if (!comma) return so_error_at(err, SO_EINPUT, file, line, "bounds: expected LO,HI in deg/s, got '%s'", v);
         *comma = '\0';
-        if ((rc = so_pv_double(buf, key, file, line, &lo, err))) return rc;
-        if ((rc = so_pv_double(comma + 1, key, file, line, &hi, err))) return rc;
+        if ((rc = so_opt_double(buf, key, file, line, &lo, err))) return rc;
+        if ((rc = so_opt_double(comma + 1, key, file, line, &hi, err))) return rc;
         if (!(lo < hi)) return so_error_at(err, SO_EINPUT, file, line, "bounds: LO must be below HI");
         for (int i = 0; i < m->ndof; i++) {
             o->lower[i] = lo / DEG;
@@ -131,24 +131,24 @@ static int set(so_problem *p, const char *key, const char *v, const char *file, 
                 o->start[i] = st[i] / DEG;
             }
     } else if (!strcmp(key, "grid")) {
-        if (!(rc = so_pv_int(v, key, file, line, &o->grid, err)) && (o->grid < 2 || o->grid > 101))
+        if (!(rc = so_opt_int(v, key, file, line, &o->grid, err)) && (o->grid < 2 || o->grid > 101))
             rc = so_error_at(err, SO_EINPUT, file, line, "grid must be 2..101");
     } else if (!strcmp(key, "starts")) {
-        if (!(rc = so_pv_int(v, key, file, line, &o->max_starts, err)) &&
+        if (!(rc = so_opt_int(v, key, file, line, &o->max_starts, err)) &&
             (o->max_starts < 1 || o->max_starts > SO_PASSIVE_MAX_MINIMA))
             rc = so_error_at(err, SO_EINPUT, file, line, "starts must be 1..%d", SO_PASSIVE_MAX_MINIMA);
     } else if (!strcmp(key, "rtol-grid") || !strcmp(key, "rtol-coarse") || !strcmp(key, "rtol")) {
         double *x = !strcmp(key, "rtol") ? &o->rtol : !strcmp(key, "rtol-grid") ? &o->rtol_grid : &o->rtol_coarse;
-        if (!(rc = so_pv_double(v, key, file, line, x, err)) && !(*x > 0 && *x < 0.1))
+        if (!(rc = so_opt_double(v, key, file, line, x, err)) && !(*x > 0 && *x < 0.1))
             rc = so_error_at(err, SO_EINPUT, file, line, "%s must be in (0, 0.1)", key);
     } else if (!strcmp(key, "step-tol")) {
-        if (!(rc = so_pv_double(v, key, file, line, &o->step_tol, err)) && !(o->step_tol > 0))
+        if (!(rc = so_opt_double(v, key, file, line, &o->step_tol, err)) && !(o->step_tol > 0))
             rc = so_error_at(err, SO_EINPUT, file, line, "step-tol must be > 0");
     } else if (!strcmp(key, "maxeval")) {
-        if (!(rc = so_pv_int(v, key, file, line, &o->maxeval, err)) && o->maxeval < 2)
+        if (!(rc = so_opt_int(v, key, file, line, &o->maxeval, err)) && o->maxeval < 2)
             rc = so_error_at(err, SO_EINPUT, file, line, "maxeval must be >= 2");
     } else if (!strcmp(key, "threads")) {
-        if (!(rc = so_pv_int(v, key, file, line, &o->threads, err)) && (o->threads < 1 || o->threads > 16))
+        if (!(rc = so_opt_int(v, key, file, line, &o->threads, err)) && (o->threads < 1 || o->threads > 16))
             rc = so_error_at(err, SO_EINPUT, file, line, "threads must be 1..16");
         p->pas_threads_set = 1;
     } else {

@@ -22,8 +22,9 @@ int so_error_at(so_error *err, int code, const char *file, int line,
                 const char *fmt, ...)
 {
     if (!err) return code;
-    int n = line > 0 ? snprintf(err->msg, sizeof err->msg, "%s:%d: ", file, line)
-                     : snprintf(err->msg, sizeof err->msg, "%s: ", file);
+    int n = !file     ? 0 /* no location: the message alone */
+            : line > 0 ? snprintf(err->msg, sizeof err->msg, "%s:%d: ", file, line)
+                       : snprintf(err->msg, sizeof err->msg, "%s: ", file);
     if (n < 0 || (size_t)n >= sizeof err->msg) n = 0;
     va_list ap;
     va_start(ap, fmt);
