@@ -119,6 +119,18 @@ typedef struct so_passive_opts {
  * if the model lacks them. */
 int so_passive_defaults(const so_model *m, so_passive_opts *o, so_error *err);
 
+/* Set one option from text, as `swingopt passive --KEY VALUE` and a
+ * problem file's [passive] KEY = VALUE take it (swingopt/options.h for the
+ * messages; file NULL for the command line).  Keys: free (joint list),
+ * weights (Q=W,...), end-weight, algorithm (NLopt name, local), global
+ * (grid|none), bounds (LO,HI deg/s, every joint), start (Q=V,... deg/s),
+ * grid (2..101), starts (local searches at least: min_starts), max-starts
+ * (grid minima searched at most), rtol-grid, rtol-coarse, rtol (each in
+ * (0, 0.1)), step-tol, maxeval (>= 2), threads (1..16).  The ligament is
+ * set up with ligament.h. */
+int so_passive_option(so_passive_opts *o, const so_model *m, const char *key, const char *value,
+                      const char *file, int line, so_error *err);
+
 typedef struct so_passive_minimum {
     double p[SO_MAX_DOF];        /* initial speeds (rad/s), free coordinates */
     double objective;            /* f at the coarse tolerance (rad^2) */

@@ -87,9 +87,10 @@ static void help(void)
         "  --grid N           grid points per free joint (7: 49 points for 2 joints,\n"
         "                     343 for 3)\n"
         "  --starts N         at least N local searches: the grid points lower than\n"
-        "                     their neighbours (at most 4), then other low grid points\n"
-        "                     that are not neighbours of a start (default 2 for two\n"
-        "                     free joints, run in parallel; 4 for three)\n"
+        "                     their neighbours (at most --max-starts), then other low\n"
+        "                     grid points that are not neighbours of a start (default\n"
+        "                     2 for two free joints, run in parallel; 4 for three)\n"
+        "  --max-starts N     grid minima searched at most (3)\n"
         "  --rtol-grid R      CVODES relative tolerance of the grid (1e-3)\n"
         "  --rtol-coarse R    of the local searches (1e-6)\n"
         "  --rtol R           of the polish and the written result (1e-8)\n"
@@ -104,31 +105,6 @@ static void help(void)
         "3 interrupted by SIGINT/SIGTERM: the search stops at its next simulation and\n"
         "the best point so far is written, labelled interrupted (a second signal stops\n"
         "at once, writing nothing)\n");
-}
-
-/* "Q=V,Q=V" into values[dof] (set[dof] = 1); names as in --free. */
-static int parse_named(const so_model *m, const char *opt, const char *list, double *values, int *set)
-{
-    char buf[1024];
-    if (strlen(list) >= sizeof buf) return cli_usage(CMD, "%s: list too long", opt);
-    strcpy(buf, list);
-    char *save = NULL;
-    for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-        char *eq = strchr(tok, '=');
-        if (!eq) return cli_usage(CMD, "%s: '%s' is not NAME=VALUE", opt, tok);
-        *eq = '\0';
-        int mask[SO_MAX_DOF];
-        int rc = cli_parse_dof_list(CMD, opt, m, tok, mask);
-        if (rc) return rc;
-        double v;
-        if ((rc = cli_parse_double(CMD, opt, eq + 1, &v))) return rc;
-        for (int i = 0; i < m->ndof; i++)
-            if (mask[i]) {
-                values[i] = v;
-                if (set) set[i] = 1;
-            }
-    }
-    return SO_OK;
 }
 
 static void *preload_plot(void *arg)
@@ -147,14 +123,8 @@ static void progress_line(const char *line, void *user)
 /* the passive simulation as a motion table (q, u, udot, tau) */
 static so_motion *sim_motion(const so_model *m, const so_sim_result *r, const char *name)
 {
-    so_swing *sw = so_swing_alloc(r->n, r->ndof);
-    if (!sw) return NULL;
-    size_t nn = (size_t)r->n * r->ndof;
-    memcpy(sw->t, r->t, (size_t)r->n * sizeof *sw->t);
-    memcpy(sw->q, r->q, nn * sizeof *sw->q);
-    memcpy(sw->u, r->u, nn * sizeof *sw->u);
-    memcpy(sw->udot, r->udot, nn * sizeof *sw->udot);
-    so_motion *mo = so_swing_to_motion(m, sw, 1, 1, r->tau);
+    so_swing *sw = so_sim_to_swing(r);
+    so_motion *mo = sw ? so_swing_to_motion(m, sw, 1, 1, r->tau) : NULL;
     so_swing_free(sw);
     if (mo) snprintf(mo->name, sizeof mo->name, "%s", name);
     return mo;
@@ -162,38 +132,44 @@ static so_motion *sim_motion(const so_model *m, const so_sim_result *r, const ch
 
 int cmd_passive(int argc, char **argv)
 {
+    /* The search's own options are the library's keys (so_passive_option,
+     * the same as a problem file's [passive] section); they are applied
+     * once the model is loaded, in this order (free resets the weights). */
+    static const char *const search_keys[] = {
+        "free", "weights", "end-weight", "algorithm", "global", "bounds", "start", "grid",
+        "starts", "max-starts", "rtol-grid", "rtol-coarse", "rtol", "step-tol", "maxeval", "threads"};
+    enum { NSEARCH = (int)(sizeof search_keys / sizeof *search_keys) };
     enum {
-        O_DATA = 256, O_MODEL, O_OUT, O_PLOT, O_SUMMARY, O_SIDE, O_MAP, O_FREE, O_WEIGHTS, O_ENDW,
-        O_LIG, O_LIGMODEL, O_LIGK, O_LIGS, O_LIGLIM, O_LIGC, O_ALG, O_GLOBAL, O_BOUNDS, O_START,
-        O_GRID, O_STARTS, O_RTOLG, O_RTOLC, O_RTOL, O_STEPTOL, O_MAXEVAL, O_THREADS, O_QUIET
+        O_SEARCH = 256, /* O_SEARCH + k: search_keys[k] */
+        O_DATA = O_SEARCH + NSEARCH, O_MODEL, O_OUT, O_PLOT, O_SUMMARY, O_SIDE, O_MAP, O_LIG,
+        O_LIGMODEL, O_LIGK, O_LIGS, O_LIGLIM, O_LIGC, O_QUIET
     };
-    static const struct option opts[] = {
+    struct option opts[NSEARCH + 16] = {
         {"data", required_argument, 0, O_DATA},         {"model", required_argument, 0, O_MODEL},
         {"out", required_argument, 0, O_OUT},           {"plot", required_argument, 0, O_PLOT},
         {"summary", required_argument, 0, O_SUMMARY},   {"side", required_argument, 0, O_SIDE},
-        {"map", required_argument, 0, O_MAP},           {"free", required_argument, 0, O_FREE},
-        {"weights", required_argument, 0, O_WEIGHTS},   {"end-weight", required_argument, 0, O_ENDW},
+        {"map", required_argument, 0, O_MAP},
         {"ligament", required_argument, 0, O_LIG},      {"ligament-model", required_argument, 0, O_LIGMODEL},
         {"ligament-k", required_argument, 0, O_LIGK},   {"ligament-shape", required_argument, 0, O_LIGS},
         {"ligament-limit", required_argument, 0, O_LIGLIM},
         {"ligament-damping", required_argument, 0, O_LIGC},
-        {"algorithm", required_argument, 0, O_ALG},     {"global", required_argument, 0, O_GLOBAL},
-        {"bounds", required_argument, 0, O_BOUNDS},     {"start", required_argument, 0, O_START},
-        {"grid", required_argument, 0, O_GRID},         {"starts", required_argument, 0, O_STARTS},
-        {"rtol-grid", required_argument, 0, O_RTOLG},   {"rtol-coarse", required_argument, 0, O_RTOLC},
-        {"rtol", required_argument, 0, O_RTOL},         {"step-tol", required_argument, 0, O_STEPTOL},
-        {"maxeval", required_argument, 0, O_MAXEVAL},   {"threads", required_argument, 0, O_THREADS},
-        {"quiet", no_argument, 0, O_QUIET},             {"help", no_argument, 0, 'h'},
-        {0, 0, 0, 0}};
+        {"quiet", no_argument, 0, O_QUIET},             {"help", no_argument, 0, 'h'}};
+    for (int k = 0; k < NSEARCH; k++)
+        opts[15 + k] = (struct option){search_keys[k], required_argument, 0, O_SEARCH + k};
+    opts[15 + NSEARCH] = (struct option){0, 0, 0, 0};
     const char *data = NULL, *model = NULL, *out = "results/for_pass_swing.mot", *plot = NULL,
-               *summary = NULL, *free_list = NULL, *weights = NULL, *ligament = NULL, *ligmodel = "anderson",
-               *algorithm = "LD_SLSQP", *global = "grid", *bounds = NULL, *start = NULL;
-    const char *num_arg[O_QUIET + 1] = {0};
+               *summary = NULL, *ligament = NULL, *ligmodel = "anderson";
+    const char *search_arg[NSEARCH] = {0};
+    const char *lig_arg[4] = {0}; /* k, shape, limit, damping */
     so_map_opts map = {0};
     int c, rc;
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        if (c >= O_SEARCH && c < O_SEARCH + NSEARCH) {
+            search_arg[c - O_SEARCH] = optarg;
+            continue;
+        }
         switch (c) {
         case O_DATA: data = optarg; break;
         case O_MODEL: model = optarg; break;
@@ -206,49 +182,23 @@ int cmd_passive(int argc, char **argv)
             map.side = optarg[0];
             break;
         case O_MAP: map.map = optarg; break;
-        case O_FREE: free_list = optarg; break;
-        case O_WEIGHTS: weights = optarg; break;
         case O_LIG: ligament = optarg; break;
         case O_LIGMODEL: ligmodel = optarg; break;
-        case O_ALG: algorithm = optarg; break;
-        case O_GLOBAL: global = optarg; break;
-        case O_BOUNDS: bounds = optarg; break;
-        case O_START: start = optarg; break;
-        case O_ENDW: case O_LIGK: case O_LIGS: case O_LIGLIM: case O_LIGC: case O_GRID: case O_STARTS:
-        case O_RTOLG: case O_RTOLC: case O_RTOL: case O_STEPTOL: case O_MAXEVAL: case O_THREADS:
-            num_arg[c - O_DATA] = optarg;
-            break;
+        case O_LIGK: case O_LIGS: case O_LIGLIM: case O_LIGC: lig_arg[c - O_LIGK] = optarg; break;
         case O_QUIET: cli_quiet = 1; break;
         case 'h': help(); return 0;
         default: return cli_usage(CMD, "unknown or incomplete option '%s'", argv[optind - 1]);
         }
     }
     if (optind < argc) return cli_usage(CMD, "unexpected argument '%s'", argv[optind]);
-#define NUM(o) num_arg[(o) - O_DATA]
 
     /* options that need no model */
-    double v;
-    int alg = (int)nlopt_algorithm_from_string(algorithm);
-    if (alg < 0) {
-        char up[64];
-        snprintf(up, sizeof up, "%s", algorithm);
-        for (char *p = up; *p; p++)
-            if (*p >= 'a' && *p <= 'z') *p = (char)(*p - 'a' + 'A');
-        alg = (int)nlopt_algorithm_from_string(!strncmp(up, "NLOPT_", 6) ? up + 6 : up);
-    }
-    if (alg < 0) return cli_usage(CMD, "--algorithm: unknown NLopt algorithm '%s' (e.g. LD_SLSQP, LN_BOBYQA)", algorithm);
-    const char *algname = nlopt_algorithm_to_string((nlopt_algorithm)alg);
-    if (algname[0] != 'L' || !strncmp(algname, "LD_AUGLAG", 9) || !strncmp(algname, "LN_AUGLAG", 9))
-        return cli_usage(CMD, "--algorithm: %s is not a local algorithm with its own search (use LD_* or LN_*, "
-                              "e.g. LD_SLSQP, LD_LBFGS, LN_BOBYQA)", algname);
-    if (strcmp(global, "grid") && strcmp(global, "none"))
-        return cli_usage(CMD, "--global must be grid or none, not '%s'", global);
     if (ligament && strcmp(ligament, "knee") && strcmp(ligament, "none"))
         return cli_usage(CMD, "--ligament: only 'knee' (or 'none') is modelled, not '%s'", ligament);
     if (strcmp(ligmodel, "anderson") && strcmp(ligmodel, "riener"))
         return cli_usage(CMD, "--ligament-model must be anderson or riener, not '%s'", ligmodel);
     if (ligament && !strcmp(ligament, "none")) ligament = NULL;
-    if (!ligament && (NUM(O_LIGK) || NUM(O_LIGS) || NUM(O_LIGLIM) || NUM(O_LIGC)))
+    if (!ligament && (lig_arg[0] || lig_arg[1] || lig_arg[2] || lig_arg[3]))
         return cli_usage(CMD, "--ligament-k/-shape/-limit/-damping need --ligament knee");
     if (plot && !strcmp(plot, "none")) plot = "";
     char plot_default[4200];
@@ -274,99 +224,20 @@ int cmd_passive(int argc, char **argv)
         so_model_free(m);
         return cli_fail(CMD, &err);
     }
-    po.algorithm = alg;
-    po.global = strcmp(global, "none") ? SO_PASSIVE_GLOBAL_GRID : SO_PASSIVE_GLOBAL_NONE;
-    rc = SO_OK;
-    if (!rc && free_list) {
-        int mask[SO_MAX_DOF];
-        rc = cli_parse_dof_list(CMD, "--free", m, free_list, mask);
-        for (int i = 0; !rc && i < m->ndof; i++) {
-            if (mask[i] && m->dof_kind[i] != SO_AXIS_ROT)
-                rc = cli_usage(CMD, "--free: %s is not a joint angle (the pelvis always follows the data)",
-                               m->dof_name[i]);
-            else if (mask[i] && !strncmp(m->dof_name[i], "pelvis", 6))
-                rc = cli_usage(CMD, "--free: %s cannot be free (the pelvis follows the data)", m->dof_name[i]);
-        }
-        int nfree = 0;
-        for (int i = 0; !rc && i < m->ndof; i++) nfree += mask[i];
-        if (!rc && nfree == 0) rc = cli_usage(CMD, "--free: no joint given");
-        if (!rc && nfree > SO_PASSIVE_MAX_FREE) rc = cli_usage(CMD, "--free: at most %d joints", SO_PASSIVE_MAX_FREE);
-        for (int i = 0; !rc && i < m->ndof; i++) {
-            po.free[i] = mask[i];
-            po.weight[i] = mask[i] ? 1.0 : 0.0;
-        }
-    }
-    if (!rc && weights) {
-        rc = parse_named(m, "--weights", weights, po.weight, NULL);
-        for (int i = 0; !rc && i < m->ndof; i++)
-            if (po.weight[i] < 0) rc = cli_usage(CMD, "--weights: weight of %s must be >= 0", m->dof_name[i]);
-    }
-    if (!rc && NUM(O_ENDW)) {
-        rc = cli_parse_double(CMD, "--end-weight", NUM(O_ENDW), &po.end_weight);
-        if (!rc && po.end_weight < 0) rc = cli_usage(CMD, "--end-weight must be >= 0");
-    }
-    if (!rc && bounds) {
-        char buf[256];
-        snprintf(buf, sizeof buf, "%s", bounds);
-        char *comma = strchr(buf, ',');
-        double lo, hi;
-        if (!comma) rc = cli_usage(CMD, "--bounds: expected LO,HI in deg/s, got '%s'", bounds);
-        if (!rc) {
-            *comma = '\0';
-            rc = cli_parse_double(CMD, "--bounds", buf, &lo);
-        }
-        if (!rc) rc = cli_parse_double(CMD, "--bounds", comma + 1, &hi);
-        if (!rc && !(lo < hi)) rc = cli_usage(CMD, "--bounds: LO must be below HI (got %g,%g)", lo, hi);
-        for (int i = 0; !rc && i < m->ndof; i++) {
-            po.lower[i] = lo / DEG;
-            po.upper[i] = hi / DEG;
-        }
-    }
-    if (!rc && start) {
-        double st[SO_MAX_DOF] = {0};
-        rc = parse_named(m, "--start", start, st, po.start_set);
-        for (int i = 0; !rc && i < m->ndof; i++) po.start[i] = st[i] / DEG;
-    }
-    if (!rc && NUM(O_GRID)) {
-        rc = cli_parse_int(CMD, "--grid", NUM(O_GRID), &po.grid);
-        if (!rc && (po.grid < 2 || po.grid > 101)) rc = cli_usage(CMD, "--grid must be 2..101");
-    }
-    if (!rc && NUM(O_STARTS)) {
-        rc = cli_parse_int(CMD, "--starts", NUM(O_STARTS), &po.min_starts);
-        if (!rc && (po.min_starts < 1 || po.min_starts > SO_PASSIVE_MAX_MINIMA))
-            rc = cli_usage(CMD, "--starts must be 1..%d", SO_PASSIVE_MAX_MINIMA);
-    }
-    struct { int o; const char *name; double *x; } tols[] = {
-        {O_RTOLG, "--rtol-grid", &po.rtol_grid}, {O_RTOLC, "--rtol-coarse", &po.rtol_coarse},
-        {O_RTOL, "--rtol", &po.rtol}};
-    for (int k = 0; !rc && k < 3; k++)
-        if (NUM(tols[k].o)) {
-            rc = cli_parse_double(CMD, tols[k].name, NUM(tols[k].o), tols[k].x);
-            if (!rc && !(*tols[k].x > 0 && *tols[k].x < 0.1))
-                rc = cli_usage(CMD, "%s must be in (0, 0.1), got %s", tols[k].name, NUM(tols[k].o));
-        }
-    if (!rc && NUM(O_STEPTOL)) {
-        rc = cli_parse_double(CMD, "--step-tol", NUM(O_STEPTOL), &po.step_tol);
-        if (!rc && !(po.step_tol > 0)) rc = cli_usage(CMD, "--step-tol must be > 0");
-    }
-    if (!rc && NUM(O_MAXEVAL)) {
-        rc = cli_parse_int(CMD, "--maxeval", NUM(O_MAXEVAL), &po.maxeval);
-        if (!rc && po.maxeval < 2) rc = cli_usage(CMD, "--maxeval must be >= 2");
-    }
-    if (!rc && NUM(O_THREADS)) {
-        rc = cli_parse_int(CMD, "--threads", NUM(O_THREADS), &po.threads);
-        if (!rc && (po.threads < 1 || po.threads > 16)) rc = cli_usage(CMD, "--threads must be 1..16");
-    }
+    for (int k = 0; !rc && k < NSEARCH; k++)
+        if (search_arg[k] && so_passive_option(&po, m, search_keys[k], search_arg[k], NULL, 0, &err))
+            rc = cli_option_error(CMD, &err);
     if (!rc && ligament) {
         rc = !strcmp(ligmodel, "riener") ? so_ligament_knee_riener(m, &ligs.lig[0], &err)
                                          : so_ligament_knee_default(m, &ligs.lig[0], &err);
         if (rc) rc = cli_fail(CMD, &err);
         so_ligament *l = &ligs.lig[0];
-        if (!rc && NUM(O_LIGK)) rc = cli_parse_double(CMD, "--ligament-k", NUM(O_LIGK), &l->k_upper);
-        if (!rc && NUM(O_LIGS)) rc = cli_parse_double(CMD, "--ligament-shape", NUM(O_LIGS), &l->s_upper);
-        if (!rc && NUM(O_LIGLIM) && !(rc = cli_parse_double(CMD, "--ligament-limit", NUM(O_LIGLIM), &v)))
+        double v = 0;
+        if (!rc && lig_arg[0]) rc = cli_parse_double(CMD, "--ligament-k", lig_arg[0], &l->k_upper);
+        if (!rc && lig_arg[1]) rc = cli_parse_double(CMD, "--ligament-shape", lig_arg[1], &l->s_upper);
+        if (!rc && lig_arg[2] && !(rc = cli_parse_double(CMD, "--ligament-limit", lig_arg[2], &v)))
             l->upper = v / DEG;
-        if (!rc && NUM(O_LIGC)) rc = cli_parse_double(CMD, "--ligament-damping", NUM(O_LIGC), &l->damping);
+        if (!rc && lig_arg[3]) rc = cli_parse_double(CMD, "--ligament-damping", lig_arg[3], &l->damping);
         if (!rc && so_ligament_check(m, l, &err)) rc = cli_usage(CMD, "%s", err.msg);
         if (!rc && !po.free[l->dof])
             rc = cli_usage(CMD, "--ligament knee needs a free knee (--free includes knee)");
@@ -379,6 +250,7 @@ int cmd_passive(int argc, char **argv)
         so_model_free(m);
         return rc;
     }
+    const char *algname = nlopt_algorithm_to_string((nlopt_algorithm)po.algorithm);
     if ((rc = cli_load_swing(CMD, m, data, &map, &s))) {
         so_model_free(m);
         return rc;
