@@ -94,6 +94,17 @@ typedef struct so_colloc_opts {
 
 void so_colloc_defaults(so_colloc_opts *o);
 
+/* Set one option from text, as `swingopt collocate --KEY VALUE` and a
+ * problem file's [collocate] KEY = VALUE take it (swingopt/options.h for
+ * the messages; file NULL for the command line).  Keys: nodes (3..100000),
+ * scheme (trapezoidal|hermite-simpson), track-weight (>= 0), free
+ * (coordinate list), torque-bound (N m), fix-initial, fix-final (yes|no),
+ * hessian (exact|lbfgs), derivatives (cs|fd), tol (also the constraint
+ * tolerance), max-iter, derivative-test (first|second).  The ligament is
+ * set up with ligament.h. */
+int so_colloc_option(so_colloc_opts *o, const so_model *m, const char *key, const char *value,
+                     const char *file, int line, so_error *err);
+
 typedef struct so_colloc_result {
     /* Outcome.  status: SO_OK only when Ipopt reports success (or, with
      * derivative_only, the check ran); SO_EINTERRUPT when so_interrupted()

@@ -179,7 +179,7 @@ int cmd_collocate(int argc, char **argv)
         {"quiet", no_argument, 0, 'q'},             {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0}};
     const char *data = NULL, *model = NULL, *out = "results/collocate_swing.mot",
-               *plot = "results/collocate_swing.png", *summary = NULL, *freelist = NULL,
+               *plot = "results/collocate_swing.png", *summary = NULL,
                *ligament = NULL;
     so_map_opts map = {0};
     so_colloc_opts o;
@@ -187,55 +187,28 @@ int cmd_collocate(int argc, char **argv)
     int c, rc, verify = 0;
     optind = 1;
     opterr = 0;
+    /* the collocation's own options: the library's keys (so_colloc_option,
+     * as in a problem file), applied once the model is loaded */
+    const char *kv[32][2];
+    int nkv = 0;
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        const char *key = NULL, *val = optarg;
         switch (c) {
         case 'd': data = optarg; break;
         case 'm': model = optarg; break;
-        case 'N':
-            if ((rc = cli_parse_int(CMD, "--nodes", optarg, &o.nodes))) return rc;
-            if (o.nodes < 3 || o.nodes > 100000)
-                return cli_usage(CMD, "--nodes must be 3..100000, not %d", o.nodes);
-            break;
-        case 'c':
-            if (so_colloc_scheme_parse(optarg, &o.scheme))
-                return cli_usage(CMD, "--scheme must be trapezoidal or hermite-simpson, not '%s'", optarg);
-            break;
-        case 'W':
-            if ((rc = cli_parse_double(CMD, "--track-weight", optarg, &o.track_weight))) return rc;
-            if (o.track_weight < 0) return cli_usage(CMD, "--track-weight must be >= 0");
-            break;
-        case 'F': freelist = optarg; break;
+        case 'N': key = "nodes"; break;
+        case 'c': key = "scheme"; break;
+        case 'W': key = "track-weight"; break;
+        case 'F': key = "free"; break;
+        case 'T': key = "torque-bound"; break;
+        case 'i': key = "fix-initial"; val = "yes"; break;
+        case 'f': key = "fix-final"; val = "yes"; break;
+        case 'H': key = "hessian"; break;
+        case 'D': key = "derivatives"; break;
+        case 't': key = "tol"; break;
+        case 'k': key = "max-iter"; break;
+        case 'X': key = "derivative-test"; break;
         case 'L': ligament = optarg; break;
-        case 'T':
-            if ((rc = cli_parse_double(CMD, "--torque-bound", optarg, &o.torque_bound))) return rc;
-            if (!(o.torque_bound > 0)) return cli_usage(CMD, "--torque-bound must be positive (N m)");
-            break;
-        case 'i': o.fix_initial = 1; break;
-        case 'f': o.fix_final = 1; break;
-        case 'H':
-            if (!strcmp(optarg, "exact")) o.hessian = SO_COLLOC_HESS_EXACT;
-            else if (!strcmp(optarg, "lbfgs") || !strcmp(optarg, "limited-memory")) o.hessian = SO_COLLOC_HESS_LBFGS;
-            else return cli_usage(CMD, "--hessian must be exact or lbfgs, not '%s'", optarg);
-            break;
-        case 'D':
-            if (!strcmp(optarg, "cs")) o.deriv = SO_COLLOC_DERIV_CS;
-            else if (!strcmp(optarg, "fd")) o.deriv = SO_COLLOC_DERIV_FD;
-            else return cli_usage(CMD, "--derivatives must be cs or fd, not '%s'", optarg);
-            break;
-        case 't':
-            if ((rc = cli_parse_double(CMD, "--tol", optarg, &o.tol))) return rc;
-            if (!(o.tol > 0)) return cli_usage(CMD, "--tol must be positive");
-            o.constr_tol = o.tol;
-            break;
-        case 'k':
-            if ((rc = cli_parse_int(CMD, "--max-iter", optarg, &o.max_iter))) return rc;
-            if (o.max_iter < 0) return cli_usage(CMD, "--max-iter must be >= 0");
-            break;
-        case 'X':
-            if (!strcmp(optarg, "first") || !strcmp(optarg, "first-order")) o.derivative_test = 1;
-            else if (!strcmp(optarg, "second") || !strcmp(optarg, "second-order")) o.derivative_test = 2;
-            else return cli_usage(CMD, "--derivative-test must be first or second, not '%s'", optarg);
-            break;
         case 'V': verify = 1; break;
         case 'o': out = optarg; break;
         case 'p': plot = strcmp(optarg, "none") ? optarg : NULL; break;
@@ -250,6 +223,11 @@ int cmd_collocate(int argc, char **argv)
         case 'q': cli_quiet = 1; break;
         case 'h': help(); return 0;
         default: return cli_usage(CMD, "unknown or incomplete option '%s'", argv[optind - 1]);
+        }
+        if (key) {
+            if (nkv == 32) return cli_usage(CMD, "too many options");
+            kv[nkv][0] = key;
+            kv[nkv++][1] = val;
         }
     }
     if (optind < argc) return cli_usage(CMD, "unexpected argument '%s'", argv[optind]);
@@ -267,16 +245,12 @@ int cmd_collocate(int argc, char **argv)
     so_colloc_check chk;
     int have_chk = 0;
     if ((rc = cli_load_model(CMD, model, &m))) return rc;
-    if ((rc = cli_load_swing(CMD, m, data, &map, &s))) goto out;
-    if (freelist) {
-        if ((rc = cli_parse_dof_list(CMD, "--free", m, freelist, o.free))) goto out;
-        int any = 0;
-        for (int i = 0; i < m->ndof; i++) any |= o.free[i];
-        if (!any) {
-            rc = cli_usage(CMD, "--free: at least one coordinate must be free");
+    for (int k = 0; k < nkv; k++)
+        if (so_colloc_option(&o, m, kv[k][0], kv[k][1], NULL, 0, &err)) {
+            rc = cli_option_error(CMD, &err);
             goto out;
         }
-    }
+    if ((rc = cli_load_swing(CMD, m, data, &map, &s))) goto out;
     if (ligament) {
         ligs.ndof = m->ndof;
         ligs.n = 1;

@@ -129,11 +129,16 @@ int so_passive_option(so_passive_opts *o, const so_model *m, const char *key, co
             o->global = k ? SO_PASSIVE_GLOBAL_NONE : SO_PASSIVE_GLOBAL_GRID;
         return rc;
     }
-    if (!strcmp(key, "end-weight") || !strcmp(key, "step-tol")) {
+    if (!strcmp(key, "end-weight")) {
         if ((rc = so_opt_double(v, key, file, line, &x, err))) return rc;
-        if (key[0] == 'e' ? !(x >= 0) : !(x > 0))
-            return so_error_at(err, SO_EINPUT, file, line, "%s must be %s", key, key[0] == 'e' ? ">= 0" : "> 0");
-        *(key[0] == 'e' ? &o->end_weight : &o->step_tol) = x;
+        if (!(x >= 0)) return so_error_at(err, SO_EINPUT, file, line, "end-weight must be >= 0");
+        o->end_weight = x;
+        return SO_OK;
+    }
+    if (!strcmp(key, "step-tol")) {
+        if ((rc = so_opt_double(v, key, file, line, &x, err))) return rc;
+        if (!(x > 0)) return so_error_at(err, SO_EINPUT, file, line, "step-tol must be > 0");
+        o->step_tol = x;
         return SO_OK;
     }
     if (!strcmp(key, "rtol-grid") || !strcmp(key, "rtol-coarse") || !strcmp(key, "rtol")) {

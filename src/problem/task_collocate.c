@@ -45,52 +45,8 @@ static void defaults(so_problem *p)
 static int set(so_problem *p, const char *key, const char *v, const char *file, int line,
                so_error *err)
 {
-    so_colloc_opts *o = &p->col;
-    int rc = SO_OK;
-    if (!strcmp(key, "nodes")) {
-        if (!(rc = so_opt_int(v, key, file, line, &o->nodes, err)) && (o->nodes < 3 || o->nodes > 100000))
-            rc = so_error_at(err, SO_EINPUT, file, line, "nodes must be 3..100000, not %d", o->nodes);
-    } else if (!strcmp(key, "scheme")) {
-        if (so_colloc_scheme_parse(v, &o->scheme))
-            rc = so_error_at(err, SO_EINPUT, file, line,
-                             "scheme must be trapezoidal or hermite-simpson, not '%s'", v);
-    } else if (!strcmp(key, "track-weight")) {
-        if (!(rc = so_opt_double(v, key, file, line, &o->track_weight, err)) && o->track_weight < 0)
-            rc = so_error_at(err, SO_EINPUT, file, line, "track-weight must be >= 0");
-    } else if (!strcmp(key, "free")) {
-        if (!(rc = so_opt_dofs(p->m, v, key, file, line, o->free, err))) {
-            int any = 0;
-            for (int i = 0; i < p->m->ndof; i++) any |= o->free[i];
-            if (!any) rc = so_error_at(err, SO_EINPUT, file, line, "free: at least one coordinate");
-        }
-    } else if (!strcmp(key, "torque-bound")) {
-        if (!(rc = so_opt_double(v, key, file, line, &o->torque_bound, err)) && !(o->torque_bound > 0))
-            rc = so_error_at(err, SO_EINPUT, file, line, "torque-bound must be positive (N m)");
-    } else if (!strcmp(key, "fix-initial")) {
-        rc = so_opt_bool(v, key, file, line, &o->fix_initial, err);
-    } else if (!strcmp(key, "fix-final")) {
-        rc = so_opt_bool(v, key, file, line, &o->fix_final, err);
-    } else if (!strcmp(key, "hessian")) {
-        if (!strcmp(v, "exact")) o->hessian = SO_COLLOC_HESS_EXACT;
-        else if (!strcmp(v, "lbfgs") || !strcmp(v, "limited-memory")) o->hessian = SO_COLLOC_HESS_LBFGS;
-        else rc = so_error_at(err, SO_EINPUT, file, line, "hessian must be exact or lbfgs, not '%s'", v);
-    } else if (!strcmp(key, "derivatives")) {
-        if (!strcmp(v, "cs")) o->deriv = SO_COLLOC_DERIV_CS;
-        else if (!strcmp(v, "fd")) o->deriv = SO_COLLOC_DERIV_FD;
-        else rc = so_error_at(err, SO_EINPUT, file, line, "derivatives must be cs or fd, not '%s'", v);
-    } else if (!strcmp(key, "tol")) {
-        if (!(rc = so_opt_double(v, key, file, line, &o->tol, err)) && !(o->tol > 0))
-            rc = so_error_at(err, SO_EINPUT, file, line, "tol must be positive");
-        o->constr_tol = o->tol;
-    } else if (!strcmp(key, "max-iter")) {
-        if (!(rc = so_opt_int(v, key, file, line, &o->max_iter, err)) && o->max_iter < 0)
-            rc = so_error_at(err, SO_EINPUT, file, line, "max-iter must be >= 0");
-    } else if (!strcmp(key, "verify")) {
-        rc = so_opt_bool(v, key, file, line, &p->verify, err);
-    } else {
-        rc = so_error_at(err, SO_EINPUT, file, line, "[collocate] unhandled key '%s'", key);
-    }
-    return rc;
+    if (!strcmp(key, "verify")) return so_opt_bool(v, key, file, line, &p->verify, err);
+    return so_colloc_option(&p->col, p->m, key, v, file, line, err);
 }
 
 static int finish(so_problem *p, so_error *err)

@@ -1,0 +1,68 @@
+/* Options of the collocation given as text (see so_colloc_option in
+ * collocate.h): what `swingopt collocate --KEY VALUE` and a problem file's
+ * [collocate] KEY = VALUE both mean. */
+#include "swingopt/collocate.h"
+#include "swingopt/options.h"
+
+#include <string.h>
+
+int so_colloc_option(so_colloc_opts *o, const so_model *m, const char *key, const char *v,
+                     const char *file, int line, so_error *err)
+{
+    int rc = SO_OK;
+    if (!strcmp(key, "nodes")) {
+        int n = 0;
+        if ((rc = so_opt_int(v, key, file, line, &n, err))) return rc;
+        if (n < 3 || n > 100000)
+            return so_error_at(err, SO_EINPUT, file, line, "nodes must be 3..100000, not %d", n);
+        o->nodes = n;
+    } else if (!strcmp(key, "scheme")) {
+        if (so_colloc_scheme_parse(v, &o->scheme))
+            return so_error_at(err, SO_EINPUT, file, line,
+                               "scheme must be trapezoidal or hermite-simpson, not '%s'", v);
+    } else if (!strcmp(key, "track-weight") || !strcmp(key, "torque-bound") || !strcmp(key, "tol")) {
+        double x = 0;
+        if ((rc = so_opt_double(v, key, file, line, &x, err))) return rc;
+        if (!strcmp(key, "track-weight")) {
+            if (x < 0) return so_error_at(err, SO_EINPUT, file, line, "track-weight must be >= 0");
+            o->track_weight = x;
+        } else if (!strcmp(key, "torque-bound")) {
+            if (!(x > 0)) return so_error_at(err, SO_EINPUT, file, line, "torque-bound must be positive (N m)");
+            o->torque_bound = x;
+        } else {
+            if (!(x > 0)) return so_error_at(err, SO_EINPUT, file, line, "tol must be positive");
+            o->tol = o->constr_tol = x;
+        }
+    } else if (!strcmp(key, "free")) {
+        int mask[SO_MAX_DOF];
+        if ((rc = so_opt_dofs(m, v, key, file, line, mask, err))) return rc;
+        int any = 0;
+        for (int i = 0; i < m->ndof; i++) any |= mask[i];
+        if (!any) return so_error_at(err, SO_EINPUT, file, line, "free: at least one coordinate must be free");
+        memcpy(o->free, mask, sizeof(int) * (size_t)m->ndof);
+    } else if (!strcmp(key, "fix-initial")) {
+        rc = so_opt_bool(v, key, file, line, &o->fix_initial, err);
+    } else if (!strcmp(key, "fix-final")) {
+        rc = so_opt_bool(v, key, file, line, &o->fix_final, err);
+    } else if (!strcmp(key, "hessian")) {
+        if (!strcmp(v, "exact")) o->hessian = SO_COLLOC_HESS_EXACT;
+        else if (!strcmp(v, "lbfgs") || !strcmp(v, "limited-memory")) o->hessian = SO_COLLOC_HESS_LBFGS;
+        else return so_error_at(err, SO_EINPUT, file, line, "hessian must be exact or lbfgs, not '%s'", v);
+    } else if (!strcmp(key, "derivatives")) {
+        if (!strcmp(v, "cs")) o->deriv = SO_COLLOC_DERIV_CS;
+        else if (!strcmp(v, "fd")) o->deriv = SO_COLLOC_DERIV_FD;
+        else return so_error_at(err, SO_EINPUT, file, line, "derivatives must be cs or fd, not '%s'", v);
+    } else if (!strcmp(key, "max-iter")) {
+        int k = 0;
+        if ((rc = so_opt_int(v, key, file, line, &k, err))) return rc;
+        if (k < 0) return so_error_at(err, SO_EINPUT, file, line, "max-iter must be >= 0");
+        o->max_iter = k;
+    } else if (!strcmp(key, "derivative-test")) {
+        if (!strcmp(v, "first") || !strcmp(v, "first-order")) o->derivative_test = 1;
+        else if (!strcmp(v, "second") || !strcmp(v, "second-order")) o->derivative_test = 2;
+        else return so_error_at(err, SO_EINPUT, file, line, "derivative-test must be first or second, not '%s'", v);
+    } else {
+        return so_error_at(err, SO_EINPUT, file, line, "%s: not an option of the collocation", key);
+    }
+    return rc;
+}
