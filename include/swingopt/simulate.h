@@ -59,6 +59,17 @@ typedef struct so_sim_opts {
 
 void so_sim_defaults(so_sim_opts *o);
 
+/* Set one option from text, as `swingopt forward --KEY VALUE` and a problem
+ * file's [forward] KEY = VALUE take it (swingopt/options.h for the
+ * messages; file NULL for the command line).  Keys: prescribe, passive
+ * (coordinate lists), init-vel (NAME=DEG_S,...; m/s for translations),
+ * rtol, atol, max-steps.  The torques are the caller's (data, files). */
+int so_sim_option(so_sim_opts *o, const so_model *m, const char *key, const char *value,
+                  const char *file, int line, so_error *err);
+/* After the options: no coordinate both prescribed and passive, no initial
+ * speed for a prescribed one.  file: named in the message (NULL: none). */
+int so_sim_check_options(const so_sim_opts *o, const so_model *m, const char *file, so_error *err);
+
 typedef struct so_sim_result {
     int n, ndof;
     double *t;                   /* n */

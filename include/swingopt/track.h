@@ -59,6 +59,7 @@ typedef struct so_track_opts {
     double bandwidth_hz;         /* default SO_TRACK_DEFAULT_BANDWIDTH_HZ */
     double damping;              /* zeta, default 1 */
     int gains_set;
+    int bandwidth_set;           /* bandwidth or damping given (so_track_option) */
     double kp, kd;
     /* Initial state: the swing at its start, then these offsets (to test
      * the error decay).  SI units; only free coordinates may be offset. */
@@ -69,6 +70,17 @@ typedef struct so_track_opts {
 } so_track_opts;
 
 void so_track_defaults(so_track_opts *o);
+
+/* Set one option from text, as `swingopt track --KEY VALUE` and a problem
+ * file's [track] KEY = VALUE take it (swingopt/options.h for the messages;
+ * file NULL for the command line).  Keys: torques (consistent|sampled),
+ * prescribe (coordinate list), bandwidth (Hz, >= 0), damping (> 0), gains
+ * (KP,KD), init-vel-offset (NAME=DEG_S,...), rtol, atol, max-steps. */
+int so_track_option(so_track_opts *o, const so_model *m, const char *key, const char *value,
+                    const char *file, int line, so_error *err);
+/* After the options: gains exclude bandwidth/damping; no speed offset on a
+ * prescribed coordinate.  file: named in the message (NULL: none). */
+int so_track_check_options(const so_track_opts *o, const so_model *m, const char *file, so_error *err);
 
 typedef struct so_track_result {
     so_sim_result sim;           /* trajectory at the swing's samples; sim.tau

@@ -48,6 +48,15 @@ int cli_parse_dof_list(const char *cmd, const char *opt, const so_model *m,
  * usage error about --key; returns SO_EINPUT. */
 int cli_option_error(const char *cmd, const so_error *err);
 
+/* Options kept as KEY VALUE pairs until the model is loaded, then given to
+ * the library's option setter of the command (so_sim_option, ...). */
+typedef struct cli_keyvals {
+    int n;
+    const char *key[32], *value[32];
+} cli_keyvals;
+/* Append one pair (usage error when more than 32). */
+int cli_keyval_add(const char *cmd, cli_keyvals *kv, const char *key, const char *value);
+
 /* Parse "NAME=VALUE,..." speeds (deg/s for rotations, m/s for
  * translations) into SI values; set[i] = 1 for every coordinate named. */
 int cli_parse_speed_list(const char *cmd, const char *opt, const so_model *m, const char *list,
@@ -62,9 +71,6 @@ typedef struct cli_inputs {
 /* 1 if getopt code c is one of those (then *rc is 0 or a usage error), 0 if
  * not. */
 int cli_input_option(const char *cmd, int c, const char *arg, cli_inputs *in, int *rc);
-/* Integrator options --rtol (r), --atol (a), --max-steps (x); same contract. */
-int cli_integrator_option(const char *cmd, int c, const char *arg, double *rtol, double *atol,
-                          long *max_steps, int *rc);
 
 extern int cli_quiet;  /* --quiet: no progress on stderr */
 

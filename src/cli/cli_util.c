@@ -93,20 +93,18 @@ int cli_input_option(const char *cmd, int c, const char *arg, cli_inputs *in, in
     }
 }
 
-int cli_integrator_option(const char *cmd, int c, const char *arg, double *rtol, double *atol,
-                          long *max_steps, int *rc)
-{
-    const char *key = c == 'r' ? "rtol" : c == 'a' ? "atol" : c == 'x' ? "max-steps" : NULL;
-    so_error e = {0};
-    if (!key || !so_opt_integrator(key, arg, NULL, 0, rtol, atol, max_steps, rc, &e)) return 0;
-    if (*rc) *rc = cli_option_error(cmd, &e);
-    return 1;
-}
-
 int cli_parse_speed_list(const char *cmd, const char *opt, const so_model *m, const char *list,
                          int *set, double *value)
 {
     so_error e = {0};
     return so_opt_dof_values(m, list, opt, NULL, 0, 1, set, value, &e) ? cli_usage(cmd, "%s", e.msg)
                                                                         : SO_OK;
+}
+
+int cli_keyval_add(const char *cmd, cli_keyvals *kv, const char *key, const char *value)
+{
+    if (kv->n == (int)(sizeof kv->key / sizeof kv->key[0])) return cli_usage(cmd, "too many options");
+    kv->key[kv->n] = key;
+    kv->value[kv->n++] = value;
+    return SO_OK;
 }

@@ -189,8 +189,7 @@ int cmd_collocate(int argc, char **argv)
     opterr = 0;
     /* the collocation's own options: the library's keys (so_colloc_option,
      * as in a problem file), applied once the model is loaded */
-    const char *kv[32][2];
-    int nkv = 0;
+    cli_keyvals kv = {0};
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
         const char *key = NULL, *val = optarg;
         switch (c) {
@@ -224,11 +223,7 @@ int cmd_collocate(int argc, char **argv)
         case 'h': help(); return 0;
         default: return cli_usage(CMD, "unknown or incomplete option '%s'", argv[optind - 1]);
         }
-        if (key) {
-            if (nkv == 32) return cli_usage(CMD, "too many options");
-            kv[nkv][0] = key;
-            kv[nkv++][1] = val;
-        }
+        if (key && (rc = cli_keyval_add(CMD, &kv, key, val))) return rc;
     }
     if (optind < argc) return cli_usage(CMD, "unexpected argument '%s'", argv[optind]);
     if (ligament && strcmp(ligament, "knee"))
@@ -245,8 +240,8 @@ int cmd_collocate(int argc, char **argv)
     so_colloc_check chk;
     int have_chk = 0;
     if ((rc = cli_load_model(CMD, model, &m))) return rc;
-    for (int k = 0; k < nkv; k++)
-        if (so_colloc_option(&o, m, kv[k][0], kv[k][1], NULL, 0, &err)) {
+    for (int k = 0; k < kv.n; k++)
+        if (so_colloc_option(&o, m, kv.key[k], kv.value[k], NULL, 0, &err)) {
             rc = cli_option_error(CMD, &err);
             goto out;
         }

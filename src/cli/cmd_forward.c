@@ -71,32 +71,37 @@ int cmd_forward(int argc, char **argv)
         {"max-steps", required_argument, 0, 'x'}, {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0}};
     cli_inputs in = {0};
-    const char *out = "results/for_swing.mot", *plot = NULL,
-               *summary = NULL, *torques = "sampled", *prescribe = NULL, *passive = NULL,
-               *initvel = NULL;
+    const char *out = "results/for_swing.mot", *plot = NULL, *summary = NULL, *torques = "sampled";
+    /* the simulation's own options: the library's keys (so_sim_option, as
+     * in a problem file), applied once the model is loaded */
+    cli_keyvals kv = {0};
     so_sim_opts o;
     so_sim_defaults(&o);
     int c, rc;
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        const char *key = NULL;
         switch (c) {
         case 't': torques = optarg; break;
-        case 'P': prescribe = optarg; break;
-        case 'Z': passive = optarg; break;
-        case 'v': initvel = optarg; break;
+        case 'P': key = "prescribe"; break;
+        case 'Z': key = "passive"; break;
+        case 'v': key = "init-vel"; break;
+        case 'r': key = "rtol"; break;
+        case 'a': key = "atol"; break;
+        case 'x': key = "max-steps"; break;
         case 'o': out = optarg; break;
         case 'p': plot = optarg; break;
         case 's': summary = optarg; break;
         case 'h': help(); return 0;
         default:
-            if (cli_input_option("forward", c, optarg, &in, &rc) ||
-                cli_integrator_option("forward", c, optarg, &o.rtol, &o.atol, &o.max_steps, &rc)) {
+            if (cli_input_option("forward", c, optarg, &in, &rc)) {
                 if (rc) return rc;
                 break;
             }
             return cli_usage("forward", "unknown or incomplete option '%s'", argv[optind - 1]);
         }
+        if (key && (rc = cli_keyval_add("forward", &kv, key, optarg))) return rc;
     }
     if (optind < argc) return cli_usage("forward", "unexpected argument '%s'", argv[optind]);
     if (plot && !so_plot_device_for(plot))
@@ -109,21 +114,16 @@ int cmd_forward(int argc, char **argv)
     so_motion *mo = NULL, *dmo = NULL;
     so_error err = {0};
     if ((rc = cli_load_model("forward", in.model, &m))) return rc;
+    for (int k = 0; k < kv.n; k++)
+        if (so_sim_option(&o, m, kv.key[k], kv.value[k], NULL, 0, &err)) {
+            rc = cli_option_error("forward", &err);
+            goto out;
+        }
+    if (so_sim_check_options(&o, m, NULL, &err)) {
+        rc = cli_option_error("forward", &err);
+        goto out;
+    }
     if ((rc = cli_load_swing("forward", m, in.data, &in.map, &s))) goto out;
-    if (prescribe && (rc = cli_parse_dof_list("forward", "--prescribe", m, prescribe, o.prescribed))) goto out;
-    if (passive && (rc = cli_parse_dof_list("forward", "--passive", m, passive, o.passive))) goto out;
-    for (int i = 0; i < m->ndof; i++)
-        if (o.passive[i] && o.prescribed[i]) {
-            rc = cli_usage("forward", "'%s' cannot be both prescribed and passive", m->dof_name[i]);
-            goto out;
-        }
-    if (initvel && (rc = cli_parse_speed_list("forward", "--init-vel", m, initvel, o.init_u_set, o.init_u))) goto out;
-    for (int i = 0; i < m->ndof; i++)
-        if (o.init_u_set[i] && o.prescribed[i]) {
-            rc = cli_usage("forward", "--init-vel: '%s' is prescribed, its speed comes from the data",
-                           m->dof_name[i]);
-            goto out;
-        }
     int nt = 0;
     if (!strcmp(torques, "consistent")) {
         o.drive = SO_DRIVE_CONSISTENT;

@@ -59,22 +59,6 @@ static void help(void)
         SO_TRACK_DEFAULT_BANDWIDTH_HZ);
 }
 
-static int parse_gains(const char *s, double *kp, double *kd)
-{
-    char buf[256];
-    if (strlen(s) >= sizeof buf) return cli_usage("track", "--gains: too long");
-    strcpy(buf, s);
-    char *comma = strchr(buf, ',');
-    if (!comma) return cli_usage("track", "--gains: '%s' is not KP,KD", s);
-    *comma = '\0';
-    int rc;
-    if ((rc = cli_parse_double("track", "--gains", buf, kp))) return rc;
-    if ((rc = cli_parse_double("track", "--gains", comma + 1, kd))) return rc;
-    if (*kp < 0 || *kd < 0) return cli_usage("track", "--gains: KP and KD must be >= 0");
-    return SO_OK;
-}
-
-
 /* The tracked motion with <q>_feedback_torque columns appended. */
 static so_motion *track_motion(const so_model *m, const so_track_result *r)
 {
@@ -152,54 +136,42 @@ int cmd_track(int argc, char **argv)
         {"quiet", no_argument, 0, 'q'},           {"max-steps", required_argument, 0, 'x'},
         {"help", no_argument, 0, 'h'},            {0, 0, 0, 0}};
     cli_inputs in = {0};
-    const char *out = "results/track_swing.mot", *plot = NULL,
-               *plot_tau = NULL, *summary = NULL, *torques = "consistent", *prescribe = NULL,
-               *veloff = NULL;
-    int have_bw = 0, have_damp = 0;
+    const char *out = "results/track_swing.mot", *plot = NULL, *plot_tau = NULL, *summary = NULL;
+    /* the tracking's own options: the library's keys (so_track_option, as
+     * in a problem file), applied once the model is loaded */
+    cli_keyvals kv = {0};
     so_track_opts o;
     so_track_defaults(&o);
     int c, rc;
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        const char *key = NULL;
         switch (c) {
-        case 't': torques = optarg; break;
-        case 'P': prescribe = optarg; break;
-        case 'v': veloff = optarg; break;
-        case 'b':
-            if ((rc = cli_parse_double("track", "--bandwidth", optarg, &o.bandwidth_hz))) return rc;
-            if (o.bandwidth_hz < 0) return cli_usage("track", "--bandwidth must be >= 0 Hz");
-            have_bw = 1;
-            break;
-        case 'z':
-            if ((rc = cli_parse_double("track", "--damping", optarg, &o.damping))) return rc;
-            if (!(o.damping > 0)) return cli_usage("track", "--damping must be positive");
-            have_damp = 1;
-            break;
-        case 'g':
-            if ((rc = parse_gains(optarg, &o.kp, &o.kd))) return rc;
-            o.gains_set = 1;
-            break;
+        case 't': key = "torques"; break;
+        case 'P': key = "prescribe"; break;
+        case 'v': key = "init-vel-offset"; break;
+        case 'b': key = "bandwidth"; break;
+        case 'z': key = "damping"; break;
+        case 'g': key = "gains"; break;
+        case 'r': key = "rtol"; break;
+        case 'a': key = "atol"; break;
+        case 'x': key = "max-steps"; break;
         case 'o': out = optarg; break;
         case 'p': plot = optarg; break;
         case 'T': plot_tau = optarg; break;
         case 's': summary = optarg; break;
         case 'h': help(); return 0;
         default:
-            if (cli_input_option("track", c, optarg, &in, &rc) ||
-                cli_integrator_option("track", c, optarg, &o.rtol, &o.atol, &o.max_steps, &rc)) {
+            if (cli_input_option("track", c, optarg, &in, &rc)) {
                 if (rc) return rc;
                 break;
             }
             return cli_usage("track", "unknown or incomplete option '%s'", argv[optind - 1]);
         }
+        if (key && (rc = cli_keyval_add("track", &kv, key, optarg))) return rc;
     }
     if (optind < argc) return cli_usage("track", "unexpected argument '%s'", argv[optind]);
-    if (o.gains_set && (have_bw || have_damp))
-        return cli_usage("track", "give either --gains or --bandwidth/--damping, not both");
-    if (!strcmp(torques, "consistent")) o.feedforward = SO_DRIVE_CONSISTENT;
-    else if (!strcmp(torques, "sampled")) o.feedforward = SO_DRIVE_SAMPLED;
-    else return cli_usage("track", "--torques must be consistent or sampled, not '%s'", torques);
     const char *const plots[2] = {plot, plot_tau};
     for (int k = 0; k < 2; k++)
         if (plots[k] && !so_plot_device_for(plots[k]))
@@ -212,19 +184,16 @@ int cmd_track(int argc, char **argv)
     so_motion *mo = NULL, *dmo = NULL;
     so_error err = {0};
     if ((rc = cli_load_model("track", in.model, &m))) return rc;
-    if ((rc = cli_load_swing("track", m, in.data, &in.map, &s))) goto out;
-    if (prescribe && (rc = cli_parse_dof_list("track", "--prescribe", m, prescribe, o.prescribed)))
-        goto out;
-    int offset_set[SO_MAX_DOF] = {0};
-    if (veloff && (rc = cli_parse_speed_list("track", "--init-vel-offset", m, veloff, offset_set,
-                                             o.init_u_offset)))
-        goto out;
-    for (int i = 0; i < m->ndof; i++)
-        if (o.init_u_offset[i] != 0 && o.prescribed[i]) {
-            rc = cli_usage("track", "--init-vel-offset: '%s' is prescribed, its speed comes from the data",
-                           m->dof_name[i]);
+    for (int k = 0; k < kv.n; k++)
+        if (so_track_option(&o, m, kv.key[k], kv.value[k], NULL, 0, &err)) {
+            rc = cli_option_error("track", &err);
             goto out;
         }
+    if (so_track_check_options(&o, m, NULL, &err)) {
+        rc = cli_option_error("track", &err);
+        goto out;
+    }
+    if ((rc = cli_load_swing("track", m, in.data, &in.map, &s))) goto out;
     if ((rc = so_track(m, s, &o, &r, &err))) goto fail;
     if (!(mo = track_motion(m, &r))) { rc = so_error_set(&err, SO_ENUMERIC, "out of memory"); goto fail; }
     if ((rc = so_motion_write_simm(out, mo, &err))) goto fail;

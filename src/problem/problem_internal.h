@@ -125,7 +125,6 @@ struct so_problem {
     int pas_defaults_rc;       /* so_passive_defaults failed (no hip/knee) */
     /* track */
     so_track_opts trk;
-    int trk_bw_set, trk_damp_set;
     /* collocate */
     so_colloc_opts col;
     int verify;

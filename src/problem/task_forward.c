@@ -48,16 +48,8 @@ static int set(so_problem *p, const char *key, const char *v, const char *file, 
             p->fwd_tau = so_res_tau(p->res, m, v, file, line, err);
             if (!p->fwd_tau) return err && err->code ? err->code : SO_EINPUT;
         }
-    } else if (!strcmp(key, "prescribe")) {
-        rc = so_opt_dofs(m, v, key, file, line, o->prescribed, err);
-    } else if (!strcmp(key, "passive")) {
-        rc = so_opt_dofs(m, v, key, file, line, o->passive, err);
-    } else if (!strcmp(key, "init-vel")) {
-        rc = so_opt_dof_values(m, v, key, file, line, 1, o->init_u_set, o->init_u, err);
-    } else if (so_opt_integrator(key, v, file, line, &o->rtol, &o->atol, &o->max_steps, &rc, err)) {
-        /* rtol, atol, max-steps */
     } else {
-        rc = so_error_at(err, SO_EINPUT, file, line, "[forward] unhandled key '%s'", key);
+        rc = so_sim_option(o, m, key, v, file, line, err);
     }
     return rc;
 }
@@ -66,15 +58,7 @@ static int finish(so_problem *p, so_error *err)
 {
     const so_model *m = p->m;
     so_sim_opts *o = &p->sim;
-    for (int i = 0; i < m->ndof; i++) {
-        if (o->passive[i] && o->prescribed[i])
-            return so_error_at(err, SO_EINPUT, p->file, 0,
-                               "[forward] '%s' cannot be both prescribed and passive", m->dof_name[i]);
-        if (o->init_u_set[i] && o->prescribed[i])
-            return so_error_at(err, SO_EINPUT, p->file, 0,
-                               "[forward] init-vel: '%s' is prescribed, its speed comes from the data",
-                               m->dof_name[i]);
-    }
+    if (so_sim_check_options(o, m, p->file, err)) return SO_EINPUT;
     int rc = so_lig_finish(p, err);
     if (rc) return rc;
     if (p->lig.n) {

@@ -39,61 +39,12 @@ static void defaults(so_problem *p)
 static int set(so_problem *p, const char *key, const char *v, const char *file, int line,
                so_error *err)
 {
-    const so_model *m = p->m;
-    so_track_opts *o = &p->trk;
-    int rc = SO_OK;
-    if (!strcmp(key, "torques")) {
-        static const char *const names[2] = {"consistent", "sampled"};
-        int k = 0;
-        if (!(rc = so_opt_choice(v, key, file, line, names, 2, &k, err)))
-            o->feedforward = k ? SO_DRIVE_SAMPLED : SO_DRIVE_CONSISTENT;
-    } else if (!strcmp(key, "prescribe")) {
-        rc = so_opt_dofs(m, v, key, file, line, o->prescribed, err);
-    } else if (!strcmp(key, "bandwidth")) {
-        if (!(rc = so_opt_double(v, key, file, line, &o->bandwidth_hz, err)) && o->bandwidth_hz < 0)
-            rc = so_error_at(err, SO_EINPUT, file, line, "bandwidth must be >= 0 Hz");
-        p->trk_bw_set = 1;
-    } else if (!strcmp(key, "damping")) {
-        if (!(rc = so_opt_double(v, key, file, line, &o->damping, err)) && !(o->damping > 0))
-            rc = so_error_at(err, SO_EINPUT, file, line, "damping must be positive");
-        p->trk_damp_set = 1;
-    } else if (!strcmp(key, "gains")) {
-        char buf[SO_VALUE_MAX];
-        snprintf(buf, sizeof buf, "%s", v);
-        char *comma = strchr(buf, ',');
-        if (!comma) return so_error_at(err, SO_EINPUT, file, line, "gains: '%s' is not KP,KD", v);
-        *comma = '\0';
-        if ((rc = so_opt_double(buf, key, file, line, &o->kp, err))) return rc;
-        if ((rc = so_opt_double(comma + 1, key, file, line, &o->kd, err))) return rc;
-        if (o->kp < 0 || o->kd < 0)
-            return so_error_at(err, SO_EINPUT, file, line, "gains: KP and KD must be >= 0");
-        o->gains_set = 1;
-    } else if (!strcmp(key, "init-vel-offset")) {
-        int setm[SO_MAX_DOF] = {0};
-        double val[SO_MAX_DOF] = {0};
-        if (!(rc = so_opt_dof_values(m, v, key, file, line, 1, setm, val, err)))
-            for (int i = 0; i < m->ndof; i++)
-                if (setm[i]) o->init_u_offset[i] = val[i];
-    } else if (so_opt_integrator(key, v, file, line, &o->rtol, &o->atol, &o->max_steps, &rc, err)) {
-        /* rtol, atol, max-steps */
-    } else {
-        rc = so_error_at(err, SO_EINPUT, file, line, "[track] unhandled key '%s'", key);
-    }
-    return rc;
+    return so_track_option(&p->trk, p->m, key, v, file, line, err);
 }
 
 static int finish(so_problem *p, so_error *err)
 {
-    const so_track_opts *o = &p->trk;
-    if (o->gains_set && (p->trk_bw_set || p->trk_damp_set))
-        return so_error_at(err, SO_EINPUT, p->file, 0,
-                           "[track] give either gains or bandwidth/damping, not both");
-    for (int i = 0; i < p->m->ndof; i++)
-        if (o->init_u_offset[i] != 0 && o->prescribed[i])
-            return so_error_at(err, SO_EINPUT, p->file, 0,
-                               "[track] init-vel-offset: '%s' is prescribed, its speed comes from "
-                               "the data", p->m->dof_name[i]);
-    return SO_OK;
+    return so_track_check_options(&p->trk, p->m, p->file, err);
 }
 
 static int run(const so_problem *p, int want_motion, so_run_result *r, so_error *err)

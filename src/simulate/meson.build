@@ -1,1 +1,1 @@
-so_sources += files('simulate.c')
+so_sources += files('simulate.c', 'sim_options.c')
