@@ -70,6 +70,27 @@ int so_ligament_knee_riener(const so_model *m, so_ligament *l, so_error *err);
  * dof inside the model).  SO_EINPUT with a message naming the field. */
 int so_ligament_check(const so_model *m, const so_ligament *l, so_error *err);
 
+/* The knee ligament as options give it, on the command line and in
+ * problem files alike: ligament = none|knee, ligament-model =
+ * anderson|riener, and overrides ligament-k (N m), ligament-shape (1/rad),
+ * ligament-limit (deg of extension), ligament-damping (N m s/rad). */
+typedef struct so_ligament_spec {
+    int knee;           /* 1: ligament = knee */
+    int model;          /* 0 anderson (the default above), 1 riener */
+    int set[4];         /* k, shape, limit, damping given */
+    double v[4];
+} so_ligament_spec;
+/* 1 if key is one of those keys. */
+int so_ligament_is_key(const char *key);
+/* Set one of them from text (swingopt/options.h for the messages). */
+int so_ligament_option(so_ligament_spec *s, const char *key, const char *value, const char *file,
+                       int line, so_error *err);
+/* The set it describes for model m: empty, or the knee element with the
+ * overrides applied and checked.  Overrides without ligament = knee are an
+ * error; file is named in messages (NULL: none). */
+int so_ligament_build(const so_model *m, const so_ligament_spec *s, so_ligaments *out, const char *file,
+                      so_error *err);
+
 /* Moment of one element; *dq, *du (may be NULL) get d tau/d q and
  * d tau/d u. */
 double so_ligament_torque(const so_ligament *l, double q, double u, double *dq,

@@ -226,8 +226,6 @@ int cmd_collocate(int argc, char **argv)
         if (key && (rc = cli_keyval_add(CMD, &kv, key, val))) return rc;
     }
     if (optind < argc) return cli_usage(CMD, "unexpected argument '%s'", argv[optind]);
-    if (ligament && strcmp(ligament, "knee"))
-        return cli_usage(CMD, "--ligament: only 'knee' is available, not '%s'", ligament);
 
     so_model *m = NULL;
     so_swing *s = NULL;
@@ -247,10 +245,14 @@ int cmd_collocate(int argc, char **argv)
         }
     if ((rc = cli_load_swing(CMD, m, data, &map, &s))) goto out;
     if (ligament) {
-        ligs.ndof = m->ndof;
-        ligs.n = 1;
-        if ((rc = so_ligament_knee_default(m, &ligs.lig[0], &err))) goto fail;
-        o.ligaments = &ligs;
+        so_ligament_spec lspec;
+        memset(&lspec, 0, sizeof lspec);
+        if (so_ligament_option(&lspec, "ligament", ligament, NULL, 0, &err) ||
+            so_ligament_build(m, &lspec, &ligs, NULL, &err)) {
+            rc = cli_option_error(CMD, &err);
+            goto out;
+        }
+        o.ligaments = ligs.n ? &ligs : NULL;
     }
 
     so_interrupt_install();

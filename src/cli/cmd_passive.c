@@ -137,30 +137,27 @@ int cmd_passive(int argc, char **argv)
      * once the model is loaded, in this order (free resets the weights). */
     static const char *const search_keys[] = {
         "free", "weights", "end-weight", "algorithm", "global", "bounds", "start", "grid",
-        "starts", "max-starts", "rtol-grid", "rtol-coarse", "rtol", "step-tol", "maxeval", "threads"};
+        "starts", "max-starts", "rtol-grid", "rtol-coarse", "rtol", "step-tol", "maxeval", "threads",
+        /* the knee ligament (so_ligament_option) */
+        "ligament", "ligament-model", "ligament-k", "ligament-shape", "ligament-limit",
+        "ligament-damping"};
     enum { NSEARCH = (int)(sizeof search_keys / sizeof *search_keys) };
     enum {
         O_SEARCH = 256, /* O_SEARCH + k: search_keys[k] */
-        O_DATA = O_SEARCH + NSEARCH, O_MODEL, O_OUT, O_PLOT, O_SUMMARY, O_SIDE, O_MAP, O_LIG,
-        O_LIGMODEL, O_LIGK, O_LIGS, O_LIGLIM, O_LIGC, O_QUIET
+        O_DATA = O_SEARCH + NSEARCH, O_MODEL, O_OUT, O_PLOT, O_SUMMARY, O_SIDE, O_MAP, O_QUIET
     };
-    struct option opts[NSEARCH + 16] = {
+    struct option opts[NSEARCH + 10] = {
         {"data", required_argument, 0, O_DATA},         {"model", required_argument, 0, O_MODEL},
         {"out", required_argument, 0, O_OUT},           {"plot", required_argument, 0, O_PLOT},
         {"summary", required_argument, 0, O_SUMMARY},   {"side", required_argument, 0, O_SIDE},
-        {"map", required_argument, 0, O_MAP},
-        {"ligament", required_argument, 0, O_LIG},      {"ligament-model", required_argument, 0, O_LIGMODEL},
-        {"ligament-k", required_argument, 0, O_LIGK},   {"ligament-shape", required_argument, 0, O_LIGS},
-        {"ligament-limit", required_argument, 0, O_LIGLIM},
-        {"ligament-damping", required_argument, 0, O_LIGC},
-        {"quiet", no_argument, 0, O_QUIET},             {"help", no_argument, 0, 'h'}};
+        {"map", required_argument, 0, O_MAP},           {"quiet", no_argument, 0, O_QUIET},
+        {"help", no_argument, 0, 'h'}};
     for (int k = 0; k < NSEARCH; k++)
-        opts[15 + k] = (struct option){search_keys[k], required_argument, 0, O_SEARCH + k};
-    opts[15 + NSEARCH] = (struct option){0, 0, 0, 0};
+        opts[9 + k] = (struct option){search_keys[k], required_argument, 0, O_SEARCH + k};
+    opts[9 + NSEARCH] = (struct option){0, 0, 0, 0};
     const char *data = NULL, *model = NULL, *out = "results/for_pass_swing.mot", *plot = NULL,
-               *summary = NULL, *ligament = NULL, *ligmodel = "anderson";
+               *summary = NULL;
     const char *search_arg[NSEARCH] = {0};
-    const char *lig_arg[4] = {0}; /* k, shape, limit, damping */
     so_map_opts map = {0};
     int c, rc;
     optind = 1;
@@ -182,9 +179,6 @@ int cmd_passive(int argc, char **argv)
             map.side = optarg[0];
             break;
         case O_MAP: map.map = optarg; break;
-        case O_LIG: ligament = optarg; break;
-        case O_LIGMODEL: ligmodel = optarg; break;
-        case O_LIGK: case O_LIGS: case O_LIGLIM: case O_LIGC: lig_arg[c - O_LIGK] = optarg; break;
         case O_QUIET: cli_quiet = 1; break;
         case 'h': help(); return 0;
         default: return cli_usage(CMD, "unknown or incomplete option '%s'", argv[optind - 1]);
@@ -192,14 +186,6 @@ int cmd_passive(int argc, char **argv)
     }
     if (optind < argc) return cli_usage(CMD, "unexpected argument '%s'", argv[optind]);
 
-    /* options that need no model */
-    if (ligament && strcmp(ligament, "knee") && strcmp(ligament, "none"))
-        return cli_usage(CMD, "--ligament: only 'knee' (or 'none') is modelled, not '%s'", ligament);
-    if (strcmp(ligmodel, "anderson") && strcmp(ligmodel, "riener"))
-        return cli_usage(CMD, "--ligament-model must be anderson or riener, not '%s'", ligmodel);
-    if (ligament && !strcmp(ligament, "none")) ligament = NULL;
-    if (!ligament && (lig_arg[0] || lig_arg[1] || lig_arg[2] || lig_arg[3]))
-        return cli_usage(CMD, "--ligament-k/-shape/-limit/-damping need --ligament knee");
     if (plot && !strcmp(plot, "none")) plot = "";
     char plot_default[4200];
     if (!plot) {
@@ -224,25 +210,18 @@ int cmd_passive(int argc, char **argv)
         so_model_free(m);
         return cli_fail(CMD, &err);
     }
-    for (int k = 0; !rc && k < NSEARCH; k++)
-        if (search_arg[k] && so_passive_option(&po, m, search_keys[k], search_arg[k], NULL, 0, &err))
+    so_ligament_spec lspec;
+    memset(&lspec, 0, sizeof lspec);
+    for (int k = 0; !rc && k < NSEARCH; k++) {
+        if (!search_arg[k]) continue;
+        if (so_ligament_is_key(search_keys[k]) ? so_ligament_option(&lspec, search_keys[k], search_arg[k], NULL, 0, &err)
+                                               : so_passive_option(&po, m, search_keys[k], search_arg[k], NULL, 0, &err))
             rc = cli_option_error(CMD, &err);
-    if (!rc && ligament) {
-        rc = !strcmp(ligmodel, "riener") ? so_ligament_knee_riener(m, &ligs.lig[0], &err)
-                                         : so_ligament_knee_default(m, &ligs.lig[0], &err);
-        if (rc) rc = cli_fail(CMD, &err);
-        so_ligament *l = &ligs.lig[0];
-        double v = 0;
-        if (!rc && lig_arg[0]) rc = cli_parse_double(CMD, "--ligament-k", lig_arg[0], &l->k_upper);
-        if (!rc && lig_arg[1]) rc = cli_parse_double(CMD, "--ligament-shape", lig_arg[1], &l->s_upper);
-        if (!rc && lig_arg[2] && !(rc = cli_parse_double(CMD, "--ligament-limit", lig_arg[2], &v)))
-            l->upper = v / DEG;
-        if (!rc && lig_arg[3]) rc = cli_parse_double(CMD, "--ligament-damping", lig_arg[3], &l->damping);
-        if (!rc && so_ligament_check(m, l, &err)) rc = cli_usage(CMD, "%s", err.msg);
-        if (!rc && !po.free[l->dof])
+    }
+    if (!rc && so_ligament_build(m, &lspec, &ligs, NULL, &err)) rc = cli_option_error(CMD, &err);
+    if (!rc && ligs.n) {
+        if (!po.free[ligs.lig[0].dof])
             rc = cli_usage(CMD, "--ligament knee needs a free knee (--free includes knee)");
-        ligs.n = 1;
-        ligs.ndof = m->ndof;
         po.extra = so_ligament_extra;
         po.extra_user = &ligs;
     }
@@ -297,7 +276,7 @@ int cmd_passive(int argc, char **argv)
         char title[256];
         int ankle = so_model_dof(m, "ankle_angle");
         snprintf(title, sizeof title, "Passive swing%s%s vs measured", ankle >= 0 && po.free[ankle] ? ", free ankle," : "",
-                 ligament ? ", knee ligament," : "");
+                 ligs.n ? ", knee ligament," : "");
         so_plot_opts popt = {0};
         popt.title = title;
         rc = so_plot_angles(plot, tabs, labels, 2, &popt, &err);
@@ -372,10 +351,10 @@ int cmd_passive(int argc, char **argv)
             so_summary_set_number(js, "search.step_tol_rad_s", res.step_tol, &err);
             so_summary_set_number(js, "search.end_weight", po.end_weight, &err);
             if (res.note[0]) so_summary_set_string(js, "note", res.note, &err);
-            if (ligament) {
+            if (ligs.n) {
                 const so_ligament *l = &ligs.lig[0];
                 so_summary_set_string(js, "ligament.joint", m->dof_name[l->dof], &err);
-                so_summary_set_string(js, "ligament.model", ligmodel, &err);
+                so_summary_set_string(js, "ligament.model", lspec.model ? "riener" : "anderson", &err);
                 so_summary_set_number(js, "ligament.k_Nm", l->k_upper, &err);
                 so_summary_set_number(js, "ligament.shape_per_rad", l->s_upper, &err);
                 so_summary_set_number(js, "ligament.limit_deg", l->upper * DEG, &err);
@@ -403,11 +382,11 @@ int cmd_passive(int argc, char **argv)
                 printf(", %s", m->dof_name[i]);
         printf(" follow the data; ");
         for (int j = 0; j < res.nfree; j++) printf("%s%s", j ? ", " : "", m->dof_name[res.free_dof[j]]);
-        printf(" free with zero torque%s\n", ligament ? " plus the knee ligament moment" : "");
-        if (ligament) {
+        printf(" free with zero torque%s\n", ligs.n ? " plus the knee ligament moment" : "");
+        if (ligs.n) {
             const so_ligament *l = &ligs.lig[0];
             printf("  knee ligament (%s): %.3g N m x exp(%.4g/rad x (knee_angle - %.2f deg)), damping %.3g N m s/rad\n",
-                   ligmodel, l->k_upper, l->s_upper, l->upper * DEG, l->damping);
+                   lspec.model ? "riener" : "anderson", l->k_upper, l->s_upper, l->upper * DEG, l->damping);
         }
         printf("  %s: best initial velocities",
                res.converged ? "converged" : res.interrupted ? "INTERRUPTED" : "NOT CONVERGED");

@@ -1,6 +1,7 @@
 /* Passive joint moments: exponential stops beyond joint limits plus
  * damping.  Model, constants and sources in swingopt/ligament.h. */
 #include "swingopt/ligament.h"
+#include "swingopt/options.h"
 
 #include <math.h>
 #include <string.h>
@@ -96,4 +97,62 @@ int so_ligament_extra(double t, const double *q, const double *u, double *tau, d
         if (dtau_du) dtau_du[i * set->ndof + i] += du;
     }
     return 0;
+}
+
+/* ---- options ----------------------------------------------------------- */
+
+static const char *const lig_keys[4] = {"ligament-k", "ligament-shape", "ligament-limit",
+                                        "ligament-damping"};
+
+int so_ligament_is_key(const char *key)
+{
+    return !strncmp(key, "ligament", 8);
+}
+
+int so_ligament_option(so_ligament_spec *s, const char *key, const char *value, const char *file,
+                       int line, so_error *err)
+{
+    if (!strcmp(key, "ligament")) {
+        static const char *const kinds[2] = {"none", "knee"};
+        return so_opt_choice(value, key, file, line, kinds, 2, &s->knee, err);
+    }
+    if (!strcmp(key, "ligament-model")) {
+        static const char *const models[2] = {"anderson", "riener"};
+        return so_opt_choice(value, key, file, line, models, 2, &s->model, err);
+    }
+    for (int i = 0; i < 4; i++)
+        if (!strcmp(key, lig_keys[i])) {
+            int rc = so_opt_double(value, key, file, line, &s->v[i], err);
+            if (rc) return rc;
+            s->set[i] = 1;
+            return SO_OK;
+        }
+    return so_error_at(err, SO_EINPUT, file, line, "%s: not a ligament option", key);
+}
+
+int so_ligament_build(const so_model *m, const so_ligament_spec *s, so_ligaments *out, const char *file,
+                      so_error *err)
+{
+    memset(out, 0, sizeof *out);
+    int any_set = s->model != 0;
+    for (int i = 0; i < 4; i++) any_set |= s->set[i];
+    if (!s->knee) {
+        if (any_set)
+            return so_error_at(err, SO_EINPUT, file, 0,
+                               "ligament-k/-shape/-limit/-damping and -model need ligament = knee");
+        return SO_OK;
+    }
+    so_ligament l;
+    so_error e2 = {0};
+    int rc = s->model == 0 ? so_ligament_knee_default(m, &l, &e2) : so_ligament_knee_riener(m, &l, &e2);
+    if (rc) return so_error_at(err, SO_EINPUT, file, 0, "ligament: %s", e2.msg);
+    if (s->set[0]) l.k_upper = s->v[0];
+    if (s->set[1]) l.s_upper = s->v[1];
+    if (s->set[2]) l.upper = s->v[2] * M_PI / 180.0;
+    if (s->set[3]) l.damping = s->v[3];
+    if (so_ligament_check(m, &l, &e2)) return so_error_at(err, SO_EINPUT, file, 0, "ligament: %s", e2.msg);
+    out->n = 1;
+    out->lig[0] = l;
+    out->ndof = m->ndof;
+    return SO_OK;
 }

@@ -233,7 +233,7 @@ int so_problem_build(const so_ptext *t, const so_vars *v, so_resources *res, int
         if (strcmp(e->section, so_task_name(task))) continue;
         if ((rc = value_of(e, v, val, err))) goto fail;
         if (so_output_set(p, e->key, val)) continue;
-        if (so_lig_is_key(e->key)) rc = so_lig_set(p, e->key, val, e->file, e->line, err);
+        if (so_ligament_is_key(e->key)) rc = so_ligament_option(&p->ligc, e->key, val, e->file, e->line, err);
         else rc = p->def->set(p, e->key, val, e->file, e->line, err);
         if (rc) goto fail;
     }

@@ -101,13 +101,6 @@ typedef struct so_task_def so_task_def;
 /* Ligament choice shared by forward, passive and collocate (the keys of
  * swingopt passive: ligament, ligament-model, ligament-k, -shape, -limit,
  * -damping). */
-typedef struct so_lig_choice {
-    int knee;              /* ligament = knee */
-    int model;             /* 0 anderson (ligament.h default), 1 riener */
-    int set[4];
-    double v[4];           /* k (N m), shape (1/rad), limit (deg), damping */
-} so_lig_choice;
-
 struct so_problem {
     so_task task;
     const so_task_def *def;
@@ -129,7 +122,7 @@ struct so_problem {
     so_colloc_opts col;
     int verify;
     /* passive moments (forward, passive, collocate) */
-    so_lig_choice ligc;
+    so_ligament_spec ligc;
     so_ligaments lig;
     /* outputs (for swingopt run) */
     char out[SO_PATH_MAX], summary[SO_PATH_MAX], plot[SO_PATH_MAX];
@@ -163,10 +156,7 @@ int so_problem_build(const so_ptext *t, const so_vars *v, so_resources *res, int
 
 /* value parsers: swingopt/options.h (so_opt_*) */
 
-/* Ligament keys: "ligament" and "ligament-*".  Returns 1 if key is one. */
-int so_lig_is_key(const char *key);
-int so_lig_set(so_problem *p, const char *key, const char *value, const char *file, int line,
-               so_error *err);
+/* Ligament keys: so_ligament_is_key, so_ligament_option (ligament.h). */
 /* Build p->lig from p->ligc for p->m. */
 int so_lig_finish(so_problem *p, so_error *err);
 /* Table rows for the ligament keys (appended by the tasks that take them). */

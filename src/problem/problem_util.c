@@ -12,64 +12,11 @@
 
 const char *const so_joint3[3] = {"hip_angle", "knee_angle", "ankle_angle"};
 
-/* ---- ligaments ---------------------------------------------------------------- */
-
-static const char *const lig_keys[4] = {"ligament-k", "ligament-shape", "ligament-limit",
-                                        "ligament-damping"};
-
-int so_lig_is_key(const char *key)
-{
-    return !strncmp(key, "ligament", 8);
-}
-
-int so_lig_set(so_problem *p, const char *key, const char *value, const char *file, int line,
-               so_error *err)
-{
-    if (!strcmp(key, "ligament")) {
-        static const char *const kinds[2] = {"none", "knee"};
-        return so_opt_choice(value, key, file, line, kinds, 2, &p->ligc.knee, err);
-    }
-    if (!strcmp(key, "ligament-model")) {
-        static const char *const models[2] = {"anderson", "riener"};
-        return so_opt_choice(value, key, file, line, models, 2, &p->ligc.model, err);
-    }
-    for (int i = 0; i < 4; i++)
-        if (!strcmp(key, lig_keys[i])) {
-            int rc = so_opt_double(value, key, file, line, &p->ligc.v[i], err);
-            if (rc) return rc;
-            p->ligc.set[i] = 1;
-            return SO_OK;
-        }
-    return so_error_at(err, SO_EINPUT, file, line, "unknown key '%s'", key);
-}
+/* ---- ligaments: the library's option setter (ligament.h) ------------------- */
 
 int so_lig_finish(so_problem *p, so_error *err)
 {
-    memset(&p->lig, 0, sizeof p->lig);
-    int any_set = p->ligc.model != 0;
-    for (int i = 0; i < 4; i++) any_set |= p->ligc.set[i];
-    if (!p->ligc.knee) {
-        if (any_set)
-            return so_error_at(err, SO_EINPUT, p->file, 0,
-                               "[%s] ligament-model/-k/-shape/-limit/-damping need ligament = knee",
-                               so_task_name(p->task));
-        return SO_OK;
-    }
-    so_ligament l;
-    so_error e2 = {0};
-    int rc = p->ligc.model == 0 ? so_ligament_knee_default(p->m, &l, &e2)
-                                : so_ligament_knee_riener(p->m, &l, &e2);
-    if (rc) return so_error_at(err, SO_EINPUT, p->file, 0, "ligament: %s", e2.msg);
-    if (p->ligc.set[0]) l.k_upper = p->ligc.v[0];
-    if (p->ligc.set[1]) l.s_upper = p->ligc.v[1];
-    if (p->ligc.set[2]) l.upper = p->ligc.v[2] * M_PI / 180.0;
-    if (p->ligc.set[3]) l.damping = p->ligc.v[3];
-    if (so_ligament_check(p->m, &l, &e2))
-        return so_error_at(err, SO_EINPUT, p->file, 0, "ligament: %s", e2.msg);
-    p->lig.n = 1;
-    p->lig.lig[0] = l;
-    p->lig.ndof = p->m->ndof;
-    return SO_OK;
+    return so_ligament_build(p->m, &p->ligc, &p->lig, p->file, err);
 }
 
 int so_output_set(so_problem *p, const char *key, const char *value)
