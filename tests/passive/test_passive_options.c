@@ -1,9 +1,11 @@
 /* so_passive_option: the text options that swingopt passive and a problem
  * file's [passive] section share.  Each key lands in its field in SI units,
  * the two "starts" keys mean what their help says, and bad values are
- * refused with the key first (and file:line for problem files). */
+ * refused with the key first (and file:line for problem files).  The
+ * ligament options likewise (so_ligament_option, so_ligament_build). */
 #include "../tap.h"
 
+#include "swingopt/ligament.h"
 #include "swingopt/model.h"
 #include "swingopt/passive.h"
 
@@ -73,6 +75,32 @@ int main(void)
     tap_ok(rc == SO_EINPUT && !strcmp(err.msg, "p.ini:7: grid must be 2..101"),
            "with a file: the message starts with file:line ('%s')", err.msg);
     tap_ok(o.grid == 9, "a refused value leaves the option as it was (grid %d)", o.grid);
+
+    /* ligament */
+    so_ligament_spec ls;
+    memset(&ls, 0, sizeof ls);
+    so_ligaments set;
+    so_ligament dflt;
+    so_ligament_knee_default(m, &dflt, &err);
+    rc = so_ligament_option(&ls, "ligament-k", "3.5", NULL, 0, &err);
+    int rc2 = so_ligament_build(m, &ls, &set, "p.ini", &err);
+    tap_ok(!rc && rc2 == SO_EINPUT && strstr(err.msg, "p.ini: ligament-k") && set.n == 0,
+           "ligament override without ligament = knee refused ('%s')", err.msg);
+    rc = so_ligament_option(&ls, "ligament", "knee", NULL, 0, &err) ||
+         so_ligament_option(&ls, "ligament-limit", "10", NULL, 0, &err) ||
+         so_ligament_build(m, &ls, &set, NULL, &err);
+    tap_ok(!rc && set.n == 1 && set.lig[0].dof == knee && set.lig[0].k_upper == 3.5 &&
+               fabs(set.lig[0].upper - 10 / DEG) < 1e-15 && set.lig[0].s_upper == dflt.s_upper &&
+               set.lig[0].damping == dflt.damping && set.ndof == m->ndof,
+           "knee ligament: k and limit (deg -> rad) overridden, shape and damping the defaults");
+    so_error_clear(&err);
+    rc = so_ligament_option(&ls, "ligament-model", "hill", NULL, 0, &err);
+    tap_ok(rc == SO_EINPUT && !strcmp(err.msg, "ligament-model must be anderson or riener, not 'hill'"),
+           "unknown ligament model refused ('%s')", err.msg);
+    rc = so_ligament_option(&ls, "ligament-damping", "-1", NULL, 0, &err) ||
+         so_ligament_build(m, &ls, &set, NULL, &err);
+    tap_ok(rc && err.code == SO_EINPUT && strstr(err.msg, "ligament: ") && set.n == 0,
+           "negative damping refused by the check ('%s')", err.msg);
     so_model_free(m);
     return tap_done();
 }
