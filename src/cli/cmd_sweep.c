@@ -76,17 +76,6 @@ static void help(void)
 
 static volatile sig_atomic_t stop_flag = 0;
 
-static void on_signal(int sig)
-{
-    (void)sig;
-    if (stop_flag) _exit(SO_EINTERRUPT); /* second signal: the journal holds whole lines */
-    stop_flag = 1;
-    static const char msg[] =
-        "\nswingopt sweep: stopping: running points finish, their rows are kept (signal again to stop now)\n";
-    ssize_t w = write(2, msg, sizeof msg - 1);
-    (void)w;
-}
-
 typedef struct prog {
     int tty;
     double last;
@@ -194,12 +183,9 @@ int cmd_sweep(int argc, char **argv)
         so.out = out;
     }
     if (!plot_only) {
-        struct sigaction sa;
-        memset(&sa, 0, sizeof sa);
-        sa.sa_handler = on_signal;
-        sigemptyset(&sa.sa_mask);
-        sigaction(SIGINT, &sa, NULL);
-        sigaction(SIGTERM, &sa, NULL);
+        /* the journal holds whole lines: a second signal may end it at once */
+        so_interrupt_install_flag(&stop_flag, "\nswingopt sweep: stopping: running points finish, their "
+                                              "rows are kept (signal again to stop now)\n");
         so.stop = &stop_flag;
         prog pr = {isatty(2), 0};
         if (!cli_quiet) {

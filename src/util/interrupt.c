@@ -4,21 +4,43 @@
 #include <signal.h>
 #include <stdatomic.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 static atomic_int interrupted;  /* lock-free on every target we build for */
+static atomic_llong first_ns;   /* CLOCK_MONOTONIC time of the first signal, 0: none */
+
+/* One interruption often arrives twice within microseconds: timeout(1),
+ * job schedulers and wrapper scripts signal the process and its process
+ * group, and two threads may take one each.  So only a signal that comes
+ * at least half a second after the first one means "stop at once". */
+#define SAME_INTERRUPTION_NS 500000000LL
+
+static const char default_msg[] =
+    "\nswingopt: interrupted: stopping at the next check, keeping the best result so far "
+    "(signal again to stop at once)\n";
+/* so_interrupt_install_flag: the caller's flag and message instead */
+static volatile sig_atomic_t *custom_flag;
+static const char *msg = default_msg;
+static size_t msg_len = sizeof default_msg - 1;
 
 static void on_signal(int sig)
 {
-    static const char msg[] =
-        "\nswingopt: interrupted: stopping at the next check, keeping the best result so far "
-        "(signal again to stop at once)\n";
-    if (atomic_exchange(&interrupted, sig)) _exit(SO_EINTERRUPT);
-    ssize_t r = write(STDERR_FILENO, msg, sizeof msg - 1);
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts); /* async-signal-safe */
+    long long now = (long long)ts.tv_sec * 1000000000LL + ts.tv_nsec, first = 0;
+    if (now <= 0) now = 1;
+    if (!atomic_compare_exchange_strong(&first_ns, &first, now)) {
+        if (now - first >= SAME_INTERRUPTION_NS) _exit(SO_EINTERRUPT);
+        return; /* the same interruption delivered twice */
+    }
+    if (custom_flag) *custom_flag = 1;
+    else atomic_store(&interrupted, sig);
+    ssize_t r = write(STDERR_FILENO, msg, msg_len);
     (void)r;
 }
 
-void so_interrupt_install(void)
+static void install(void)
 {
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
@@ -28,8 +50,28 @@ void so_interrupt_install(void)
     sigaction(SIGTERM, &sa, NULL);
 }
 
+void so_interrupt_install(void)
+{
+    custom_flag = NULL;
+    msg = default_msg;
+    msg_len = sizeof default_msg - 1;
+    install();
+}
+
+void so_interrupt_install_flag(volatile sig_atomic_t *flag, const char *message)
+{
+    custom_flag = flag;
+    msg = message ? message : default_msg;
+    msg_len = strlen(msg);
+    install();
+}
+
 int so_interrupted(void) { return atomic_load(&interrupted) != 0; }
 
 void so_interrupt_request(void) { atomic_store(&interrupted, SIGINT); }
 
-void so_interrupt_clear(void) { atomic_store(&interrupted, 0); }
+void so_interrupt_clear(void)
+{
+    atomic_store(&interrupted, 0);
+    atomic_store(&first_ns, 0);
+}

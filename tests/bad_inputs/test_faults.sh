@@ -75,6 +75,16 @@ for sig in INT TERM; do
     ok $? "SIG$sig: stopped early ($(json int.json simulations) of 1030301 grid simulations)"
     notmp; ok $? "SIG$sig: no temporary files"
 done
+# the same interruption delivered twice within microseconds (a wrapper
+# signalling the process and its group) is one interruption, not "stop now"
+rm -f int.mot int.json int.png
+"$exe" "${long[@]}" > out.txt 2> err.txt &
+pid=$!
+sleep 4
+kill -INT $pid; kill -INT $pid; wait $pid; r=$?
+[ $r -eq 3 ] && head -1 int.mot | grep -q '^name int_interrupted$' && whole int.mot &&
+    [ "$(json int.json status)" = interrupted ]
+ok $? "two SIGINTs at once: exit 3 (got $r), the best point still written and labelled interrupted"
 "$exe" passive --quiet --plot none --out int.mot --summary int.json; r=$?
 [ $r -eq 0 ] && [ "$(json int.json status)" = converged ] && head -1 int.mot | grep -q '^name int$'
 ok $? "the rerun converges and replaces the interrupted result"

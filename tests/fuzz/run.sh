@@ -41,7 +41,8 @@ if [ ! -f "$out/default_model.c" ] || [ "$root/problems/leg_model.sd" -nt "$out/
     "$out/so-embed" "$root/problems/leg_model.sd" "$out/default_model.c" so_embedded_model
 fi
 model_src=("$root/src/model/sd_parse.c" "$root/src/model/model.c" "$root/src/model/scale.c"
-           "$out/default_model.c" "$root/src/util/error.c" "$root/src/util/outfile.c")
+           "$out/default_model.c" "$root/src/util/error.c" "$root/src/util/outfile.c"
+           "$root/src/util/files.c")
 for t in "${targets[@]}"; do
     case $t in
     sd) src=("${model_src[@]}"); libs=(-lm) ;;
