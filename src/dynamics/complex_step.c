@@ -47,37 +47,24 @@ void so_data_cs_free(so_data_cs *d) { free(d); }
 void so_inverse_cs(const so_model *m, so_data_cs *d, const double complex *q,
                    const double complex *u, const double complex *udot, double complex *tau)
 {
-    dyn_transforms(m, d, q);
-    dyn_rnea(m, d, u, udot, 1, tau);
+    dyn_inverse(m, d, q, u, udot, tau);
 }
 
 void so_mass_matrix_cs(const so_model *m, so_data_cs *d, const double complex *q,
                        double complex *M)
 {
-    dyn_transforms(m, d, q);
-    dyn_crba(m, d, M);
+    dyn_mass_matrix(m, d, q, M);
 }
 
 int so_forward_cs(const so_model *m, so_data_cs *d, const double complex *q,
                   const double complex *u, const double complex *tau, double complex *udot)
 {
-    dyn_transforms(m, d, q);
-    if (m->planar) {
-        for (int i = 0; i < m->ndof; i++) d->tmp[1][i] = tau[i];
-        return so_pl_aba(m, d, u, NULL, udot, d->tmp[1]);
-    }
-    dyn_rnea(m, d, u, NULL, 1, d->c);
-    dyn_crba(m, d, d->M);
-    return so_solve_forward(m, d, tau, udot);
+    return dyn_forward(m, d, q, u, tau, udot);
 }
 
 int so_mixed_cs(const so_model *m, so_data_cs *d, const double complex *q,
                 const double complex *u, const int *prescribed, double complex *udot,
                 double complex *tau)
 {
-    dyn_transforms(m, d, q);
-    if (m->planar) return so_pl_aba(m, d, u, prescribed, udot, tau);
-    dyn_rnea(m, d, u, NULL, 1, d->c);
-    dyn_crba(m, d, d->M);
-    return so_solve_mixed(m, d, prescribed, udot, tau);
+    return dyn_mixed(m, d, q, u, prescribed, udot, tau);
 }

@@ -17,3 +17,42 @@ static inline void dyn_crba(const so_model *m, DATA *d, T *M)
     if (m->planar) so_pl_crba(m, d, M);
     else so_crba(m, d, M);
 }
+
+/* The public algorithms, written once for both instantiations (so_inverse
+ * and the others in inverse.c, mass.c, forward.c; the _cs versions in
+ * complex_step.c). */
+static inline void dyn_inverse(const so_model *m, DATA *d, const T *q, const T *u, const T *udot,
+                               T *tau)
+{
+    dyn_transforms(m, d, q);
+    dyn_rnea(m, d, u, udot, 1, tau);
+}
+
+static inline void dyn_mass_matrix(const so_model *m, DATA *d, const T *q, T *M)
+{
+    dyn_transforms(m, d, q);
+    dyn_crba(m, d, M);
+}
+
+static inline int dyn_forward(const so_model *m, DATA *d, const T *q, const T *u, const T *tau,
+                              T *udot)
+{
+    dyn_transforms(m, d, q);
+    if (m->planar) {
+        for (int i = 0; i < m->ndof; i++) d->tmp[1][i] = tau[i];
+        return so_pl_aba(m, d, u, NULL, udot, d->tmp[1]);
+    }
+    dyn_rnea(m, d, u, NULL, 1, d->c);
+    dyn_crba(m, d, d->M);
+    return so_solve_forward(m, d, tau, udot);
+}
+
+static inline int dyn_mixed(const so_model *m, DATA *d, const T *q, const T *u, const int *prescribed,
+                            T *udot, T *tau)
+{
+    dyn_transforms(m, d, q);
+    if (m->planar) return so_pl_aba(m, d, u, prescribed, udot, tau);
+    dyn_rnea(m, d, u, NULL, 1, d->c);
+    dyn_crba(m, d, d->M);
+    return so_solve_mixed(m, d, prescribed, udot, tau);
+}

@@ -8,12 +8,10 @@
 void so_inverse(const so_model *m, so_data *d, const double *q, const double *u,
                 const double *udot, double *tau)
 {
-    dyn_transforms(m, d, q);
-    dyn_rnea(m, d, u, udot, 1, tau);
+    dyn_inverse(m, d, q, u, udot, tau);
 }
 
 void so_bias(const so_model *m, so_data *d, const double *q, const double *u, double *c)
 {
-    dyn_transforms(m, d, q);
-    dyn_rnea(m, d, u, NULL, 1, c);
+    dyn_inverse(m, d, q, u, NULL, c); /* udot = 0 */
 }

@@ -6,6 +6,5 @@
 
 void so_mass_matrix(const so_model *m, so_data *d, const double *q, double *M)
 {
-    dyn_transforms(m, d, q);
-    dyn_crba(m, d, M);
+    dyn_mass_matrix(m, d, q, M);
 }
