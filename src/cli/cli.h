@@ -4,6 +4,8 @@
 #define SWINGOPT_CLI_H
 
 #include "swingopt/common.h"
+
+#include <getopt.h>
 #include "swingopt/model.h"
 #include "swingopt/options.h"
 #include "swingopt/swing.h"
@@ -54,8 +56,12 @@ typedef struct cli_keyvals {
     int n;
     const char *key[32], *value[32];
 } cli_keyvals;
-/* Append one pair (usage error when more than 32). */
-int cli_keyval_add(const char *cmd, cli_keyvals *kv, const char *key, const char *value);
+/* getopt_long val of the options that are library keys: their long name
+ * is the key. */
+#define CLI_KEY 0x10000
+/* Append (o->name, value) for option o: a flag without argument is
+ * "yes" (usage error when more than 32). */
+int cli_keyval_option(const char *cmd, cli_keyvals *kv, const struct option *o, const char *value);
 
 /* Parse "NAME=VALUE,..." speeds (deg/s for rotations, m/s for
  * translations) into SI values; set[i] = 1 for every coordinate named. */

@@ -101,10 +101,10 @@ int cli_parse_speed_list(const char *cmd, const char *opt, const so_model *m, co
                                                                         : SO_OK;
 }
 
-int cli_keyval_add(const char *cmd, cli_keyvals *kv, const char *key, const char *value)
+int cli_keyval_option(const char *cmd, cli_keyvals *kv, const struct option *o, const char *value)
 {
     if (kv->n == (int)(sizeof kv->key / sizeof kv->key[0])) return cli_usage(cmd, "too many options");
-    kv->key[kv->n] = key;
-    kv->value[kv->n++] = value;
+    kv->key[kv->n] = o->name;
+    kv->value[kv->n++] = o->has_arg == no_argument ? "yes" : value;
     return SO_OK;
 }

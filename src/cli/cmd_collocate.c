@@ -166,13 +166,13 @@ int cmd_collocate(int argc, char **argv)
 {
     static const struct option opts[] = {
         {"data", required_argument, 0, 'd'},        {"model", required_argument, 0, 'm'},
-        {"nodes", required_argument, 0, 'N'},       {"scheme", required_argument, 0, 'c'},
-        {"track-weight", required_argument, 0, 'W'}, {"free", required_argument, 0, 'F'},
-        {"ligament", required_argument, 0, 'L'},    {"torque-bound", required_argument, 0, 'T'},
-        {"fix-initial", no_argument, 0, 'i'},       {"fix-final", no_argument, 0, 'f'},
-        {"hessian", required_argument, 0, 'H'},     {"derivatives", required_argument, 0, 'D'},
-        {"tol", required_argument, 0, 't'},         {"max-iter", required_argument, 0, 'k'},
-        {"derivative-test", required_argument, 0, 'X'}, {"verify", no_argument, 0, 'V'},
+        {"nodes", required_argument, 0, CLI_KEY},       {"scheme", required_argument, 0, CLI_KEY},
+        {"track-weight", required_argument, 0, CLI_KEY}, {"free", required_argument, 0, CLI_KEY},
+        {"ligament", required_argument, 0, 'L'},    {"torque-bound", required_argument, 0, CLI_KEY},
+        {"fix-initial", no_argument, 0, CLI_KEY},       {"fix-final", no_argument, 0, CLI_KEY},
+        {"hessian", required_argument, 0, CLI_KEY},     {"derivatives", required_argument, 0, CLI_KEY},
+        {"tol", required_argument, 0, CLI_KEY},         {"max-iter", required_argument, 0, CLI_KEY},
+        {"derivative-test", required_argument, 0, CLI_KEY}, {"verify", no_argument, 0, 'V'},
         {"out", required_argument, 0, 'o'},         {"plot", required_argument, 0, 'p'},
         {"summary", required_argument, 0, 's'},     {"side", required_argument, 0, 'S'},
         {"map", required_argument, 0, 'M'},         {"verbose", no_argument, 0, 'v'},
@@ -190,23 +190,14 @@ int cmd_collocate(int argc, char **argv)
     /* the collocation's own options: the library's keys (so_colloc_option,
      * as in a problem file), applied once the model is loaded */
     cli_keyvals kv = {0};
-    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
-        const char *key = NULL, *val = optarg;
+    int li = 0;
+    while ((c = getopt_long(argc, argv, "h", opts, &li)) != -1) {
         switch (c) {
+        case CLI_KEY:
+            if ((rc = cli_keyval_option(CMD, &kv, &opts[li], optarg))) return rc;
+            break;
         case 'd': data = optarg; break;
         case 'm': model = optarg; break;
-        case 'N': key = "nodes"; break;
-        case 'c': key = "scheme"; break;
-        case 'W': key = "track-weight"; break;
-        case 'F': key = "free"; break;
-        case 'T': key = "torque-bound"; break;
-        case 'i': key = "fix-initial"; val = "yes"; break;
-        case 'f': key = "fix-final"; val = "yes"; break;
-        case 'H': key = "hessian"; break;
-        case 'D': key = "derivatives"; break;
-        case 't': key = "tol"; break;
-        case 'k': key = "max-iter"; break;
-        case 'X': key = "derivative-test"; break;
         case 'L': ligament = optarg; break;
         case 'V': verify = 1; break;
         case 'o': out = optarg; break;
@@ -223,7 +214,6 @@ int cmd_collocate(int argc, char **argv)
         case 'h': help(); return 0;
         default: return cli_usage(CMD, "unknown or incomplete option '%s'", argv[optind - 1]);
         }
-        if (key && (rc = cli_keyval_add(CMD, &kv, key, val))) return rc;
     }
     if (optind < argc) return cli_usage(CMD, "unexpected argument '%s'", argv[optind]);
 

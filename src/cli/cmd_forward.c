@@ -62,13 +62,13 @@ int cmd_forward(int argc, char **argv)
 {
     static const struct option opts[] = {
         {"data", required_argument, 0, 'd'},     {"model", required_argument, 0, 'm'},
-        {"torques", required_argument, 0, 't'},  {"prescribe", required_argument, 0, 'P'},
-        {"passive", required_argument, 0, 'Z'},  {"init-vel", required_argument, 0, 'v'},
-        {"rtol", required_argument, 0, 'r'},     {"atol", required_argument, 0, 'a'},
+        {"torques", required_argument, 0, 't'},  {"prescribe", required_argument, 0, CLI_KEY},
+        {"passive", required_argument, 0, CLI_KEY},  {"init-vel", required_argument, 0, CLI_KEY},
+        {"rtol", required_argument, 0, CLI_KEY},     {"atol", required_argument, 0, CLI_KEY},
         {"out", required_argument, 0, 'o'},      {"plot", required_argument, 0, 'p'},
         {"summary", required_argument, 0, 's'},  {"side", required_argument, 0, 'S'},
         {"map", required_argument, 0, 'M'},      {"quiet", no_argument, 0, 'q'},
-        {"max-steps", required_argument, 0, 'x'}, {"help", no_argument, 0, 'h'},
+        {"max-steps", required_argument, 0, CLI_KEY}, {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0}};
     cli_inputs in = {0};
     const char *out = "results/for_swing.mot", *plot = NULL, *summary = NULL, *torques = "sampled";
@@ -80,16 +80,13 @@ int cmd_forward(int argc, char **argv)
     int c, rc;
     optind = 1;
     opterr = 0;
-    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
-        const char *key = NULL;
+    int li = 0;
+    while ((c = getopt_long(argc, argv, "h", opts, &li)) != -1) {
         switch (c) {
+        case CLI_KEY:
+            if ((rc = cli_keyval_option("forward", &kv, &opts[li], optarg))) return rc;
+            break;
         case 't': torques = optarg; break;
-        case 'P': key = "prescribe"; break;
-        case 'Z': key = "passive"; break;
-        case 'v': key = "init-vel"; break;
-        case 'r': key = "rtol"; break;
-        case 'a': key = "atol"; break;
-        case 'x': key = "max-steps"; break;
         case 'o': out = optarg; break;
         case 'p': plot = optarg; break;
         case 's': summary = optarg; break;
@@ -101,7 +98,6 @@ int cmd_forward(int argc, char **argv)
             }
             return cli_usage("forward", "unknown or incomplete option '%s'", argv[optind - 1]);
         }
-        if (key && (rc = cli_keyval_add("forward", &kv, key, optarg))) return rc;
     }
     if (optind < argc) return cli_usage("forward", "unexpected argument '%s'", argv[optind]);
     if (plot && !so_plot_device_for(plot))

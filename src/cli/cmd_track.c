@@ -126,14 +126,14 @@ int cmd_track(int argc, char **argv)
 {
     static const struct option opts[] = {
         {"data", required_argument, 0, 'd'},      {"model", required_argument, 0, 'm'},
-        {"torques", required_argument, 0, 't'},   {"prescribe", required_argument, 0, 'P'},
-        {"bandwidth", required_argument, 0, 'b'}, {"damping", required_argument, 0, 'z'},
-        {"gains", required_argument, 0, 'g'},     {"init-vel-offset", required_argument, 0, 'v'},
-        {"rtol", required_argument, 0, 'r'},      {"atol", required_argument, 0, 'a'},
+        {"torques", required_argument, 0, CLI_KEY},   {"prescribe", required_argument, 0, CLI_KEY},
+        {"bandwidth", required_argument, 0, CLI_KEY}, {"damping", required_argument, 0, CLI_KEY},
+        {"gains", required_argument, 0, CLI_KEY},     {"init-vel-offset", required_argument, 0, CLI_KEY},
+        {"rtol", required_argument, 0, CLI_KEY},      {"atol", required_argument, 0, CLI_KEY},
         {"out", required_argument, 0, 'o'},       {"plot", required_argument, 0, 'p'},
         {"plot-torques", required_argument, 0, 'T'}, {"summary", required_argument, 0, 's'},
         {"side", required_argument, 0, 'S'},      {"map", required_argument, 0, 'M'},
-        {"quiet", no_argument, 0, 'q'},           {"max-steps", required_argument, 0, 'x'},
+        {"quiet", no_argument, 0, 'q'},           {"max-steps", required_argument, 0, CLI_KEY},
         {"help", no_argument, 0, 'h'},            {0, 0, 0, 0}};
     cli_inputs in = {0};
     const char *out = "results/track_swing.mot", *plot = NULL, *plot_tau = NULL, *summary = NULL;
@@ -145,18 +145,12 @@ int cmd_track(int argc, char **argv)
     int c, rc;
     optind = 1;
     opterr = 0;
-    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
-        const char *key = NULL;
+    int li = 0;
+    while ((c = getopt_long(argc, argv, "h", opts, &li)) != -1) {
         switch (c) {
-        case 't': key = "torques"; break;
-        case 'P': key = "prescribe"; break;
-        case 'v': key = "init-vel-offset"; break;
-        case 'b': key = "bandwidth"; break;
-        case 'z': key = "damping"; break;
-        case 'g': key = "gains"; break;
-        case 'r': key = "rtol"; break;
-        case 'a': key = "atol"; break;
-        case 'x': key = "max-steps"; break;
+        case CLI_KEY:
+            if ((rc = cli_keyval_option("track", &kv, &opts[li], optarg))) return rc;
+            break;
         case 'o': out = optarg; break;
         case 'p': plot = optarg; break;
         case 'T': plot_tau = optarg; break;
@@ -169,7 +163,6 @@ int cmd_track(int argc, char **argv)
             }
             return cli_usage("track", "unknown or incomplete option '%s'", argv[optind - 1]);
         }
-        if (key && (rc = cli_keyval_add("track", &kv, key, optarg))) return rc;
     }
     if (optind < argc) return cli_usage("track", "unexpected argument '%s'", argv[optind]);
     const char *const plots[2] = {plot, plot_tau};
