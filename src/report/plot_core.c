@@ -185,6 +185,62 @@ static void page_close(so_plot_ctx *c)
     c->page = NULL;
 }
 
+/* A new PLplot stream on device dev (PNG: extcairo on c's page) with our
+ * colours, initialised, advanced to its page, character size set; stderr
+ * captured.  stream_close ends it. */
+static void stream_open(so_plot_ctx *c, const char *dev, int png, int width, int height,
+                        double font_scale)
+{
+    capture_stderr(c);
+    PLINT old = 0, strm = 0;
+    plgstrm(&old);
+    plmkstrm(&strm);
+    c->old_stream = old;
+    c->stream = strm;
+    if (png) {
+        plsdev("extcairo");
+        plspage(0, 0, width, height, 0, 0);
+    } else {
+        plsdev(dev);
+        plsfnam(c->tmp);
+        /* Vector devices take the size in points; 0.75 pt per pixel keeps
+         * the nominal size equal to the PNG's at 96 dpi. */
+        if (!strcmp(dev, "pngcairo"))
+            plspage(0, 0, width, height, 0, 0);
+        else
+            plspage(0, 0, (PLINT)lround(0.75 * width), (PLINT)lround(0.75 * height), 0, 0);
+    }
+    plspause(0);
+    plscolbg(255, 255, 255);
+    plscmap0n(16);
+    plscol0(SO_PLOT_COL_FG, 0, 0, 0);
+    plscol0(SO_PLOT_COL_GRID, 200, 200, 200);
+    for (int k = 0; k < SO_PLOT_NCOLOURS; k++)
+        plscol0(SO_PLOT_COL_SERIES + k, palette[k][0], palette[k][1], palette[k][2]);
+    plinit();
+    if (png) pl_cmd(PLESC_DEVINIT, c->cairo);
+    c->begun = 1;
+    pladv(0);
+    PLFLT def = 0, ht = 0;
+    plgchr(&def, &ht);
+    plschr(def, font_scale);
+    plgchr(&def, &ht);
+    PLFLT x0, x1, y0, y1;
+    plgspa(&x0, &x1, &y0, &y1);
+    c->ch_x = x1 > x0 ? ht / (x1 - x0) : 0.02;
+    c->ch_y = y1 > y0 ? ht / (y1 - y0) : 0.02;
+    plcol0(SO_PLOT_COL_FG);
+}
+
+static void stream_close(so_plot_ctx *c)
+{
+    if (c->begun) {
+        plend1();
+        plsstrm(c->old_stream);
+        c->begun = 0;
+    }
+}
+
 int so_plot_begin(so_plot_ctx *c, const char *path, int width, int height,
                   double font_scale, so_error *err)
 {
@@ -239,55 +295,13 @@ int so_plot_begin(so_plot_ctx *c, const char *path, int width, int height,
         }
     }
 
-    capture_stderr(c);
-    PLINT old = 0, strm = 0;
-    plgstrm(&old);
-    plmkstrm(&strm);
-    c->old_stream = old;
-    c->stream = strm;
-    if (png) {
-        plsdev("extcairo");
-        plspage(0, 0, width, height, 0, 0);
-    } else {
-        plsdev(dev);
-        plsfnam(c->tmp);
-        /* Vector devices take the size in points; 0.75 pt per pixel keeps
-         * the nominal size equal to the PNG's at 96 dpi. */
-        if (!strcmp(dev, "pngcairo"))
-            plspage(0, 0, width, height, 0, 0);
-        else
-            plspage(0, 0, (PLINT)lround(0.75 * width), (PLINT)lround(0.75 * height), 0, 0);
-    }
-    plspause(0);
-    plscolbg(255, 255, 255);
-    plscmap0n(16);
-    plscol0(SO_PLOT_COL_FG, 0, 0, 0);
-    plscol0(SO_PLOT_COL_GRID, 200, 200, 200);
-    for (int k = 0; k < SO_PLOT_NCOLOURS; k++)
-        plscol0(SO_PLOT_COL_SERIES + k, palette[k][0], palette[k][1], palette[k][2]);
-    plinit();
-    if (png) pl_cmd(PLESC_DEVINIT, c->cairo);
-    c->begun = 1;
-    pladv(0);
-    PLFLT def = 0, ht = 0;
-    plgchr(&def, &ht);
-    plschr(def, font_scale);
-    plgchr(&def, &ht);
-    PLFLT x0, x1, y0, y1;
-    plgspa(&x0, &x1, &y0, &y1);
-    c->ch_x = x1 > x0 ? ht / (x1 - x0) : 0.02;
-    c->ch_y = y1 > y0 ? ht / (y1 - y0) : 0.02;
-    plcol0(SO_PLOT_COL_FG);
+    stream_open(c, dev, png, width, height, font_scale);
     return SO_OK;
 }
 
 int so_plot_end(so_plot_ctx *c, int ok, so_error *err)
 {
-    if (c->begun) {
-        plend1();
-        plsstrm(c->old_stream);
-        c->begun = 0;
-    }
+    stream_close(c);
     char captured[512];
     release_stderr(c, captured, sizeof captured);
     int rc = SO_OK;
@@ -375,21 +389,11 @@ void so_plot_preload(void)
         pthread_mutex_unlock(&plot_mutex);
         return;
     }
-    capture_stderr(&c);
-    PLINT old = 0, strm = 0;
-    plgstrm(&old);
-    plmkstrm(&strm);
-    plsdev("extcairo");
-    plspage(0, 0, 64, 64, 0, 0);
-    plspause(0);
-    plinit();
-    pl_cmd(PLESC_DEVINIT, c.cairo);
-    pladv(0);
+    stream_open(&c, "extcairo", 1, 64, 64, 1.0);
     plvpor(0.1, 0.9, 0.1, 0.9);
     plwind(0.0, 1.0, 0.0, 1.0);
     plmtex("t", 1.0, 0.5, 0.5, "0.5 deg");
-    plend1();
-    plsstrm(old);
+    stream_close(&c);
     release_stderr(&c, NULL, 0);
     page_close(&c);
     pthread_mutex_unlock(&plot_mutex);
