@@ -101,6 +101,10 @@ int so_swing_inverse(const so_model *m, const so_swing *s, double *tau, so_error
 /* The result's trajectory as a swing (for writing, plotting, feeding
  * back as data). */
 so_swing *so_sim_to_swing(const so_sim_result *res);
+/* The result as a motion table named name: time, q, _vel, _acc and the
+ * generalized forces res->tau as _torque (angles in degrees); NULL when
+ * out of memory. */
+so_motion *so_sim_motion(const so_model *m, const so_sim_result *res, const char *name);
 
 #ifdef __cplusplus
 }

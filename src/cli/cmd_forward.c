@@ -139,11 +139,7 @@ int cmd_forward(int argc, char **argv)
     o.tau_t = tt;
     o.tau = tau;
     if ((rc = so_simulate(m, s, &o, &r, &err))) goto fail;
-    so_swing *sim = so_sim_to_swing(&r);
-    mo = sim ? so_swing_to_motion(m, sim, 1, 1, r.tau) : NULL;
-    so_swing_free(sim);
-    if (!mo) { rc = so_error_set(&err, SO_ENUMERIC, "out of memory"); goto fail; }
-    snprintf(mo->name, sizeof mo->name, "for_swing");
+    if (!(mo = so_sim_motion(m, &r, "for_swing"))) { rc = so_error_set(&err, SO_ENUMERIC, "out of memory"); goto fail; }
     if ((rc = so_motion_write_simm(out, mo, &err))) goto fail;
     double rms[SO_MAX_DOF], mx[SO_MAX_DOF];
     so_sim_error(m, s, &r, rms, mx);

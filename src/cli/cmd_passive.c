@@ -120,16 +120,6 @@ static void progress_line(const char *line, void *user)
     fprintf(stderr, "swingopt passive: %s\n", line);
 }
 
-/* the passive simulation as a motion table (q, u, udot, tau) */
-static so_motion *sim_motion(const so_model *m, const so_sim_result *r, const char *name)
-{
-    so_swing *sw = so_sim_to_swing(r);
-    so_motion *mo = sw ? so_swing_to_motion(m, sw, 1, 1, r->tau) : NULL;
-    so_swing_free(sw);
-    if (mo) snprintf(mo->name, sizeof mo->name, "%s", name);
-    return mo;
-}
-
 int cmd_passive(int argc, char **argv)
 {
     /* The search's own options are the library's keys (so_passive_option,
@@ -264,7 +254,7 @@ int cmd_passive(int argc, char **argv)
     so_path_stem(out, name, sizeof name);
     if (!res.converged)
         strncat(name, res.interrupted ? "_interrupted" : "_not_converged", sizeof name - strlen(name) - 1);
-    so_motion *mo = sim_motion(m, &res.sim, name);
+    so_motion *mo = so_sim_motion(m, &res.sim, name);
     so_motion *md = so_swing_to_motion(m, s, 0, 0, NULL);
     rc = (mo && md) ? SO_OK : so_error_set(&err, SO_ENUMERIC, "out of memory");
     if (!rc) rc = so_motion_write_simm(out, mo, &err);

@@ -62,9 +62,7 @@ static void help(void)
 /* The tracked motion with <q>_feedback_torque columns appended. */
 static so_motion *track_motion(const so_model *m, const so_track_result *r)
 {
-    so_swing *sim = so_sim_to_swing(&r->sim);
-    so_motion *base = sim ? so_swing_to_motion(m, sim, 1, 1, r->sim.tau) : NULL;
-    so_swing_free(sim);
+    so_motion *base = so_sim_motion(m, &r->sim, "track_swing");
     if (!base) return NULL;
     int n = m->ndof, nc = base->ncol + n;
     char **labels = calloc((size_t)nc, sizeof *labels);

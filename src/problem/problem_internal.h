@@ -193,8 +193,6 @@ int so_metric_index(so_task t, const char *name);
  * RMS and max, and the RMS over the free (not prescribed) rotations. */
 void so_sim_metrics(const so_model *m, const so_swing *s, const so_sim_result *res,
                     const int *prescribed, double *err_rms_deg, double rms3[3], double max3[3]);
-/* The result's trajectory (with res->tau as <q>_torque) as a motion table. */
-so_motion *so_sim_motion(const so_model *m, const so_sim_result *res, const char *name);
 
 /* Serialise collocations (MUMPS is not thread-safe). */
 void so_colloc_lock(void);

@@ -130,12 +130,3 @@ void so_sim_metrics(const so_model *m, const so_swing *s, const so_sim_result *r
     *err_rms_deg = nf ? sqrt(ss / nf) * deg : NAN;
 }
 
-so_motion *so_sim_motion(const so_model *m, const so_sim_result *res, const char *name)
-{
-    so_swing *sw = so_sim_to_swing(res);
-    so_motion *mo = sw ? so_swing_to_motion(m, sw, 1, 1, res->tau) : NULL;
-    so_swing_free(sw);
-    if (mo) snprintf(mo->name, sizeof mo->name, "%s", name);
-    return mo;
-}
-

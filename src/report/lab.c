@@ -134,16 +134,6 @@ static void error_detail(const lab *L, const so_sim_result *r, double *tmax, dou
     }
 }
 
-/* A simulation as a motion table (q, u, udot, tau). */
-static so_motion *sim_motion(const lab *L, const so_sim_result *r, const char *name)
-{
-    so_swing *sw = so_sim_to_swing(r);
-    so_motion *mo = sw ? so_swing_to_motion(L->m, sw, 1, 1, r->tau) : NULL;
-    so_swing_free(sw);
-    if (mo) snprintf(mo->name, sizeof mo->name, "%s", name);
-    return mo;
-}
-
 /* The common summary of a forward-type result. */
 static void sim_summary(lab *L, so_summary *js, const so_sim_result *r, double rtol, double atol,
                         so_error *err)
@@ -616,7 +606,7 @@ static int run_forward(lab *L, int which, so_summary *js, so_error *err)
     int rc = so_simulate(m, L->s, &o, r, err);
     if (rc) return rc;
     L->have_fwd[which] = 1;
-    so_motion *mo = sim_motion(L, r, name[which]);
+    so_motion *mo = so_sim_motion(L->m, r, name[which]);
     if (!mo) return oom(err);
     rc = so_motion_write_simm(P(L, file[which]), mo, err);
     so_motion_free(mo);
@@ -642,7 +632,7 @@ static int plot_forward(lab *L, so_error *err)
     int nt = 1, rc = SO_OK;
     for (int w = 0; w < 3; w++)
         if (L->have_fwd[w]) {
-            mos[w] = sim_motion(L, &L->fwd[w], lab_[w]);
+            mos[w] = so_sim_motion(L->m, &L->fwd[w], lab_[w]);
             if (!mos[w]) { rc = oom(err); break; }
             tabs[nt] = mos[w];
             labels[nt++] = lab_[w];
@@ -853,7 +843,7 @@ static int step_passive(lab *L, int which, so_summary *js, so_error *err)
     char name[128];
     snprintf(name, sizeof name, "%.*s%s", (int)(strlen(file[which]) - 4), file[which],
              res->converged ? "" : "_not_converged");
-    so_motion *mo = sim_motion(L, &res->sim, name);
+    so_motion *mo = so_sim_motion(L->m, &res->sim, name);
     if (!mo) return oom(err);
     rc = so_motion_write_simm(P(L, file[which]), mo, err);
     passive_summary(L, js, &po, res, which == 2 ? &ligs : NULL, file[which], err);
@@ -884,7 +874,7 @@ static int step_passive(lab *L, int which, so_summary *js, so_error *err)
         int nt = 1;
         for (int w = 0; w < 3 && !rc; w++)
             if (L->have_pas[w]) {
-                mos[w] = sim_motion(L, &L->pas[w].sim, lab_[w]);
+                mos[w] = so_sim_motion(L->m, &L->pas[w].sim, lab_[w]);
                 if (!mos[w]) rc = oom(err);
                 else tabs[nt] = mos[w], labels[nt++] = lab_[w];
             }
@@ -908,7 +898,7 @@ static int step_track(lab *L, so_summary *js, so_error *err)
     memset(&r, 0, sizeof r);
     int rc = so_track(m, L->s, &o, &r, err);
     if (rc) return rc;
-    so_motion *mo = sim_motion(L, &r.sim, "track_swing");
+    so_motion *mo = so_sim_motion(L->m, &r.sim, "track_swing");
     if (!mo) rc = oom(err);
     if (!rc) rc = so_motion_write_simm(P(L, "track_swing.mot"), mo, err);
     so_motion_free(mo);

@@ -446,3 +446,12 @@ so_swing *so_sim_to_swing(const so_sim_result *r)
     snprintf(s->source, sizeof s->source, "simulation");
     return s;
 }
+
+so_motion *so_sim_motion(const so_model *m, const so_sim_result *res, const char *name)
+{
+    so_swing *sw = so_sim_to_swing(res);
+    so_motion *mo = sw ? so_swing_to_motion(m, sw, 1, 1, res->tau) : NULL;
+    so_swing_free(sw);
+    if (mo) snprintf(mo->name, sizeof mo->name, "%s", name);
+    return mo;
+}
