@@ -12,8 +12,9 @@
 extern "C" {
 #endif
 
-/* title NULL: "Collocation: minimal torques", with "NOT CONVERGED" or
- * "INTERRUPTED (best iterate)" appended when the result is not converged.
+/* The title is title (NULL: "Collocation: minimal torques") with
+ * ": NOT CONVERGED (best iterate)" or ": INTERRUPTED (best iterate)"
+ * appended when the result did not converge.
  * Size 1000 x (200 + 500 per free coordinate) pixels.  Output format by
  * extension (.png, .svg, .pdf), written atomically. */
 int so_plot_collocation(const char *path, const so_model *m, const so_colloc_result *r,

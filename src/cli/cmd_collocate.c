@@ -86,11 +86,8 @@ static int write_plot(const char *path, const so_model *m, const so_colloc_resul
                       so_error *err)
 {
     char title[256];
-    snprintf(title, sizeof title, "%s, N = %d, W = %.3g%s%s", so_colloc_scheme_name(r->scheme), r->nodes, W,
-             r->ligaments.n ? ", ligament" : "",
-             r->converged     ? ""
-             : r->interrupted ? ": INTERRUPTED (best iterate)"
-                              : ": NOT CONVERGED (best iterate)");
+    snprintf(title, sizeof title, "%s, N = %d, W = %.3g%s", so_colloc_scheme_name(r->scheme), r->nodes, W,
+             r->ligaments.n ? ", ligament" : "");
     return so_plot_collocation(path, m, r, title, err);
 }
 

@@ -964,8 +964,7 @@ static int step_track(lab *L, so_summary *js, so_error *err)
 
 static int plot_colloc(lab *L, const so_colloc_result *r, so_error *err)
 {
-    return so_plot_collocation(P(L, "collocate.png"), L->m, r,
-                               r->converged ? "Collocation: minimal hip and knee torques" : NULL, err);
+    return so_plot_collocation(P(L, "collocate.png"), L->m, r, "Collocation: minimal hip and knee torques", err);
 }
 
 static int step_collocate(lab *L, so_summary *js, so_error *err)

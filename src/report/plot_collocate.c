@@ -45,13 +45,13 @@ int so_plot_collocation(const char *path, const so_model *m, const so_colloc_res
                                             0, 0};
         k++;
     }
-    char deftitle[160];
-    snprintf(deftitle, sizeof deftitle, "Collocation: minimal torques%s",
+    char full[320];
+    snprintf(full, sizeof full, "%s%s", title ? title : "Collocation: minimal torques",
              r->converged     ? ""
              : r->interrupted ? ": INTERRUPTED (best iterate)"
                               : ": NOT CONVERGED (best iterate)");
     so_plot_opts po = {0};
-    po.title = title ? title : deftitle;
+    po.title = full;
     po.width = 1000;
     po.height = 200 + 500 * nfree;
     rc = so_plot_panels(path, panels, 2 * nfree, &po, err);
