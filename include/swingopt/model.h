@@ -40,6 +40,20 @@ typedef enum so_pres_flag {
     SO_PRES_SWITCH = 2  /* "?" : chosen at run time */
 } so_pres_flag;
 
+/* What a coordinate is for the gait tasks, whatever the model calls it (our
+ * .sd names, or OpenSim's pelvis_tilt, hip_flexion_r, ...).  The library
+ * finds the hip, knee, ankle and pelvis coordinates by role, never by name. */
+typedef enum so_role {
+    SO_ROLE_NONE = 0,
+    SO_ROLE_PELVIS_TX,   /* forward translation of the pelvis */
+    SO_ROLE_PELVIS_TY,   /* vertical translation of the pelvis */
+    SO_ROLE_PELVIS_TILT, /* sagittal rotation of the pelvis */
+    SO_ROLE_HIP,         /* hip flexion */
+    SO_ROLE_KNEE,        /* knee angle */
+    SO_ROLE_ANKLE,       /* ankle dorsiflexion */
+    SO_ROLE_COUNT
+} so_role;
+
 typedef struct so_body {
     char name[SO_NAME_LEN];
     int inboard;              /* body index, -1 = ground */
@@ -70,6 +84,8 @@ typedef struct so_model {
     double dof_axis[SO_MAX_DOF][3];
     double dof_offset[SO_MAX_DOF][3]; /* joint point in parent link frame */
     int dof_prescribed[SO_MAX_DOF];   /* so_pres_flag */
+    int dof_role[SO_MAX_DOF];         /* so_role (the builder sets it from the
+                                       * canonical names; importers set it) */
     /* Link inertia in the link frame (origin at the joint point): mass,
      * COM position, rotational inertia about the COM.  Zero on massless
      * intermediate links. */
@@ -104,6 +120,14 @@ void so_model_free(so_model *m);
 
 /* Coordinate index by SIMM name, or -1. */
 int so_model_dof(const so_model *m, const char *name);
+/* The coordinate with role r, or -1. */
+int so_model_role_dof(const so_model *m, so_role r);
+/* The canonical name of a role, as in the built-in model and the summaries'
+ * keys: "pelvis_tx", "pelvis_ty", "pelvis_rotation", "hip_angle",
+ * "knee_angle", "ankle_angle" ("" for SO_ROLE_NONE). */
+const char *so_role_name(so_role r);
+/* The role whose canonical name is name, or SO_ROLE_NONE. */
+so_role so_role_from_name(const char *name);
 int so_model_body(const so_model *m, const char *name);
 
 /* Anthropometric scaling (Winter 1990 fractions for femur and tibia; pelvis

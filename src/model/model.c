@@ -138,6 +138,9 @@ int so_model_build(so_model *m, const so_model_names *nm, so_error *err)
                                    "coordinate name '%s' used twice", m->dof_name[i]);
     if (m->ndof == 0)
         return so_error_at(err, SO_EINPUT, m->source, 0, "the model has no coordinates");
+    /* roles: an importer's, else from the canonical names */
+    for (int i = 0; i < m->ndof; i++)
+        if (!m->dof_role[i]) m->dof_role[i] = (int)so_role_from_name(m->dof_name[i]);
     m->planar = fabs(m->gravity[2]) == 0.0;
     for (int i = 0; i < m->ndof; i++) {
         const double *a = m->dof_axis[i];
@@ -189,6 +192,26 @@ int so_model_dof(const so_model *m, const char *name)
 {
     for (int i = 0; i < m->ndof; i++)
         if (!strcmp(m->dof_name[i], name)) return i;
+    return -1;
+}
+
+static const char *const role_names[SO_ROLE_COUNT] = {
+    "", "pelvis_tx", "pelvis_ty", "pelvis_rotation", "hip_angle", "knee_angle", "ankle_angle"};
+
+const char *so_role_name(so_role r) { return r > 0 && r < SO_ROLE_COUNT ? role_names[r] : ""; }
+
+so_role so_role_from_name(const char *name)
+{
+    for (int r = 1; r < SO_ROLE_COUNT; r++)
+        if (!strcmp(role_names[r], name)) return (so_role)r;
+    return SO_ROLE_NONE;
+}
+
+int so_model_role_dof(const so_model *m, so_role r)
+{
+    if (r <= SO_ROLE_NONE || r >= SO_ROLE_COUNT) return -1;
+    for (int i = 0; i < m->ndof; i++)
+        if (m->dof_role[i] == (int)r) return i;
     return -1;
 }
 
