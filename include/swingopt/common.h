@@ -41,6 +41,10 @@ void so_error_clear(so_error *err);
 /* Wall clock in seconds (monotonic). */
 double so_wall_seconds(void);
 
+/* A cancellation test polled by long computations: non-zero stops them at
+ * their next step (they keep their best point and say so). */
+typedef int (*so_cancel_fn)(void *user);
+
 /* Atomic output: open "path.tmp.PID" for writing; so_file_commit renames it
  * into place, so_file_abort removes it.  No half-written file ever appears
  * under the final name. */

@@ -32,52 +32,14 @@
 #include "swingopt/model.h"
 #include "swingopt/motion.h"
 #include "swingopt/swing.h"
+#include "swingopt/task.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-typedef enum so_task {
-    SO_TASK_INVERSE = 0,
-    SO_TASK_FORWARD,
-    SO_TASK_PASSIVE,
-    SO_TASK_TRACK,
-    SO_TASK_COLLOCATE,
-    SO_TASK_COUNT
-} so_task;
 
-const char *so_task_name(so_task t);               /* "inverse", ... */
-int so_task_from_name(const char *name, so_task *t); /* 0 ok, -1 unknown */
 
-/* One option of a task: the INI key in the task's section.  With cli = 1 it
- * is also the flag --KEY of `swingopt TASK` with the same meaning and
- * default (the test suite checks that the flag exists). */
-typedef struct so_task_option {
-    const char *key;
-    const char *arg;    /* "N", "LIST", ...; NULL: a switch (yes/no) */
-    int cli;
-    const char *help;   /* meaning, unit, default */
-} so_task_option;
-
-/* The option table of task t; returns its length. */
-int so_task_options(so_task t, const so_task_option **opts);
-
-/* The metrics a run of task t reports, in a fixed order (the columns of a
- * sweep's CSV).  Dotted names as in the JSON summaries, e.g.
- * "rms_error_deg.hip_angle".  Returns the count. */
-int so_task_metrics(so_task t, const char *const **names);
-
-#define SO_RUN_MAX_METRICS 48
-
-/* Outcome of one run. */
-typedef enum so_run_state {
-    SO_RUN_OK = 0,            /* converged / finished */
-    SO_RUN_NOT_CONVERGED = 1, /* optimiser stopped early: metrics of the
-                                 best point found */
-    SO_RUN_FAILED = 2         /* numerical failure: metrics are NaN */
-} so_run_state;
-
-const char *so_run_state_name(so_run_state s); /* "ok", "not_converged", "failed" */
 
 typedef struct so_run_result {
     so_run_state state;
@@ -105,6 +67,9 @@ const so_model *so_problem_model(const so_problem *p);
 const so_swing *so_problem_swing(const so_problem *p);
 /* Output paths given in the task section (out, summary, plot), or NULL. */
 const char *so_problem_output(const so_problem *p, const char *key);
+/* The task description the problem file built (src/task). */
+const so_task_spec *so_problem_spec(const so_problem *p);
+so_task_spec *so_problem_spec_mut(so_problem *p);
 
 /* Run the task with library calls only (thread-safe: many problems may run
  * at once; collocations are serialised, since MUMPS inside Ipopt is not

@@ -19,7 +19,7 @@ int cmd_forward(int argc, char **argv);
 int cmd_track(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
 int cmd_synth(int argc, char **argv);
-int cmd_passive(int argc, char **argv);
+
 int cmd_collocate(int argc, char **argv);
 int cmd_lab(int argc, char **argv);
 int cmd_run(int argc, char **argv);
@@ -79,5 +79,14 @@ typedef struct cli_inputs {
 int cli_input_option(const char *cmd, int c, const char *arg, cli_inputs *in, int *rc);
 
 extern int cli_quiet;  /* --quiet: no progress on stderr */
+
+/* swingopt TASK for the tasks of the task layer (cli_task.c). */
+#include "swingopt/task.h"
+int cli_task_main(so_task task, int argc, char **argv);
+
+/* SIGINT/SIGTERM: install the handler; cli_cancelled is the tasks' cancel
+ * test (so_task_set_cancel). */
+void cli_interrupt_install(void);
+int cli_cancelled(void *user);
 
 #endif

@@ -108,3 +108,11 @@ int cli_keyval_option(const char *cmd, cli_keyvals *kv, const struct option *o, 
     kv->value[kv->n++] = o->has_arg == no_argument ? "yes" : value;
     return SO_OK;
 }
+
+void cli_interrupt_install(void) { so_interrupt_install(); }
+
+int cli_cancelled(void *user)
+{
+    (void)user;
+    return so_interrupted();
+}

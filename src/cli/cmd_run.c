@@ -44,22 +44,8 @@ static void help(void)
 
 static void list_keys(const char *only)
 {
-    for (int t = 0; t < SO_TASK_COUNT; t++) {
-        if (only && strcmp(only, so_task_name((so_task)t))) continue;
-        const so_task_option *o;
-        int n = so_task_options((so_task)t, &o);
-        printf("[%s]%s\n", so_task_name((so_task)t), "");
-        for (int i = 0; i < n; i++) {
-            char lhs[96];
-            snprintf(lhs, sizeof lhs, "%s = %s", o[i].key, o[i].arg ? o[i].arg : "yes|no");
-            printf("  %-40s %s%s\n", lhs, o[i].help, o[i].cli ? "" : "  [problem files only]");
-        }
-        const char *const *mn;
-        int nm = so_task_metrics((so_task)t, &mn);
-        printf("  metrics:");
-        for (int i = 0; i < nm; i++) printf("%s %s", i ? "," : "", mn[i]);
-        printf("\n\n");
-    }
+    for (int t = 0; t < SO_TASK_COUNT; t++)
+        if (!only || !strcmp(only, so_task_name((so_task)t))) so_task_print_keys((so_task)t, stdout);
 }
 
 static int write_summary(const char *path, const so_problem *p, const char *file, const so_run_result *r,
@@ -77,7 +63,7 @@ static int write_summary(const char *path, const so_problem *p, const char *file
     rc |= so_summary_set_string(js, "model", so_problem_model(p)->source, err);
     rc |= so_summary_set_string(js, "data", so_problem_swing(p)->source, err);
     const char *const *mn;
-    int nm = so_task_metrics(t, &mn);
+    int nm = so_task_metrics_names(t, &mn);
     for (int i = 0; i < nm && i < r->nmetric; i++) {
         char key[160];
         snprintf(key, sizeof key, "metrics.%s", mn[i]);
@@ -171,7 +157,7 @@ int cmd_run(int argc, char **argv)
         printf("%s: task %s, %s (%.3f s)\n", file, so_task_name(t), so_run_state_name(r.state), r.wall_seconds);
         if (r.note[0]) printf("  note: %s\n", r.note);
         const char *const *mn;
-        int nm = so_task_metrics(t, &mn);
+        int nm = so_task_metrics_names(t, &mn);
         for (int i = 0; i < nm && i < r.nmetric; i++)
             if (!isnan(r.metric[i])) printf("  %-42s %.6g\n", mn[i], r.metric[i]);
         if (!rc) {

@@ -4,6 +4,8 @@
 #include <stdio.h>
 #include <string.h>
 
+static int cmd_passive(int argc, char **argv) { return cli_task_main(SO_TASK_PASSIVE, argc, argv); }
+
 static const struct {
     const char *name;
     cli_cmd_fn fn;

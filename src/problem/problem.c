@@ -17,19 +17,21 @@ static int known_section(const char *s)
            !strcmp(s, "plot") || so_task_from_name(s, &t) == 0;
 }
 
-static int key_in_table(const so_task_def *d, const char *key)
+static int key_in_table(so_task t, const char *key)
 {
-    for (int i = 0; i < d->nopts; i++)
-        if (!strcmp(d->opts[i].key, key)) return 1;
-    return 0;
+    const so_task_option *o = so_task_option_find(t, key);
+    return o && (o->where & SO_OPT_INI);
 }
 
-static int unknown_key(const so_task_def *d, const so_entry *e, so_error *err)
+static int unknown_key(so_task t, const so_entry *e, so_error *err)
 {
+    const so_task_option *o;
+    int n = so_task_options(t, &o);
     char list[1400] = "";
-    for (int i = 0; i < d->nopts; i++) {
-        strncat(list, d->opts[i].key, sizeof list - strlen(list) - 3);
-        if (i + 1 < d->nopts) strncat(list, ", ", sizeof list - strlen(list) - 1);
+    for (int i = 0; i < n; i++) {
+        if (!(o[i].where & SO_OPT_INI)) continue;
+        if (list[0]) strncat(list, ", ", sizeof list - strlen(list) - 1);
+        strncat(list, o[i].key, sizeof list - strlen(list) - 3);
     }
     return so_error_at(err, SO_EINPUT, e->file, e->line, "[%s] unknown key '%s' (keys: %s)",
                        e->section, e->key, list);
@@ -170,8 +172,8 @@ int so_problem_build(const so_ptext *t, const so_vars *v, so_resources *res, int
                                    "[problem] unknown key '%s' (task, model, data, side, map)", e->key);
         }
         so_task tt;
-        if (so_task_from_name(e->section, &tt) == 0 && !key_in_table(so_task_def_of(tt), e->key))
-            return unknown_key(so_task_def_of(tt), e, err);
+        if (so_task_from_name(e->section, &tt) == 0 && !key_in_table(tt, e->key))
+            return unknown_key(tt, e, err);
     }
     so_task task;
     const so_entry *te = so_ptext_find(t, "problem", "task");
@@ -193,8 +195,6 @@ int so_problem_build(const so_ptext *t, const so_vars *v, so_resources *res, int
     so_problem *p = calloc(1, sizeof *p);
     if (!p) return so_error_set(err, SO_ENUMERIC, "out of memory");
     p->task = task;
-    p->def = so_task_def_of(task);
-    p->res = res;
     snprintf(p->file, sizeof p->file, "%s", te ? te->file : pfile);
 
     so_model_spec *spec = malloc(sizeof *spec);
@@ -227,20 +227,26 @@ int so_problem_build(const so_ptext *t, const so_vars *v, so_resources *res, int
     p->s = so_res_swing(res, p->m, data[0] ? data : NULL, side, map, wf, wl, err);
     if (!p->s) { rc = err && err->code ? err->code : SO_EINPUT; goto fail; }
 
-    p->def->defaults(p);
+    p->spec = so_task_create(task, p->m, p->s, err);
+    if (!p->spec) {
+        if (err && err->code == SO_EINPUT && !strstr(err->msg, p->file)) {
+            so_error e = *err;
+            so_error_at(err, SO_EINPUT, p->file, 0, "%s", e.msg);
+        }
+        rc = err && err->code ? err->code : SO_EINPUT;
+        goto fail;
+    }
     for (int i = 0; i < t->n; i++) {
         const so_entry *e = &t->e[i];
         if (strcmp(e->section, so_task_name(task))) continue;
         if ((rc = value_of(e, v, val, err))) goto fail;
-        if (so_output_set(p, e->key, val)) continue;
-        if (so_ligament_is_key(e->key)) rc = so_ligament_option(&p->ligc, e->key, val, e->file, e->line, err);
-        else rc = p->def->set(p, e->key, val, e->file, e->line, err);
-        if (rc) goto fail;
+        if ((rc = so_task_set(p->spec, e->key, val, e->file, e->line, err))) goto fail;
     }
-    if ((rc = p->def->finish(p, err))) goto fail;
+    if ((rc = so_task_check(p->spec, p->file, err))) goto fail;
     *out = p;
     return SO_OK;
 fail:
+    so_task_free(p->spec);
     free(p);
     return rc ? rc : SO_EINPUT;
 }
@@ -280,6 +286,7 @@ int so_problem_read(const char *path, const char *const *overrides, int n, so_pr
 void so_problem_free(so_problem *p)
 {
     if (!p) return;
+    so_task_free(p->spec);
     so_resources_free(p->own);
     free(p);
 }
@@ -288,21 +295,37 @@ so_task so_problem_task(const so_problem *p) { return p->task; }
 const so_model *so_problem_model(const so_problem *p) { return p->m; }
 const so_swing *so_problem_swing(const so_problem *p) { return p->s; }
 
-const char *so_problem_output(const so_problem *p, const char *key)
-{
-    const char *v = !strcmp(key, "out") ? p->out : !strcmp(key, "summary") ? p->summary
-                  : !strcmp(key, "plot") ? p->plot : "";
-    return v[0] ? v : NULL;
-}
+const so_task_spec *so_problem_spec(const so_problem *p) { return p->spec; }
+so_task_spec *so_problem_spec_mut(so_problem *p) { return p->spec; }
+
+const char *so_problem_output(const so_problem *p, const char *key) { return so_task_output(p->spec, key); }
 
 int so_problem_run(const so_problem *p, int want_motion, so_run_result *r, so_error *err)
 {
     memset(r, 0, sizeof *r);
-    so_metrics_nan(r, p->def->nmetrics);
-    double t0 = so_wall_seconds();
-    int rc = p->def->run(p, want_motion, r, err);
-    r->wall_seconds = so_wall_seconds() - t0;
-    if (rc && r->state == SO_RUN_OK) r->state = SO_RUN_FAILED;
-    if (rc && !r->note[0] && err) snprintf(r->note, sizeof r->note, "%.500s", err->msg);
+    so_task_result *tr = NULL;
+    int rc = so_task_run(p->spec, &tr, err);
+    const char *const *names;
+    r->nmetric = so_task_metrics_names(p->task, &names);
+    for (int i = 0; i < r->nmetric; i++) r->metric[i] = NAN;
+    if (!tr) {
+        r->state = SO_RUN_FAILED;
+        if (err) snprintf(r->note, sizeof r->note, "%.500s", err->msg);
+        return rc;
+    }
+    /* the sweeps' three states: an interrupted point did not converge */
+    r->state = so_task_state(tr) == SO_RUN_INTERRUPTED ? SO_RUN_NOT_CONVERGED : so_task_state(tr);
+    snprintf(r->note, sizeof r->note, "%s", so_task_note(tr));
+    r->wall_seconds = so_task_wall_seconds(tr);
+    so_task_metrics(tr, r->metric);
+    if (want_motion && r->state != SO_RUN_FAILED) {
+        so_error e = {0};
+        r->motion = so_task_motion(tr, &e);
+        if (!r->motion) {
+            r->state = SO_RUN_FAILED;
+            rc = so_error_set(err, SO_ENUMERIC, "%s", e.msg);
+        }
+    }
+    so_task_result_free(tr);
     return rc;
 }

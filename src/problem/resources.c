@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { RES_MODEL = 0, RES_SWING, RES_TAU };
+enum { RES_MODEL = 0, RES_SWING };
 
 typedef struct res_item {
     int kind;
@@ -42,11 +42,7 @@ void so_resources_free(so_resources *r)
     if (!r) return;
     for (int i = 0; i < r->n; i++) {
         if (r->it[i].kind == RES_MODEL) so_model_free(r->it[i].ptr);
-        else if (r->it[i].kind == RES_SWING) so_swing_free(r->it[i].ptr);
-        else {
-            so_tau_table *t = r->it[i].ptr;
-            if (t) { free(t->t); free(t->tau); free(t); }
-        }
+        else so_swing_free(r->it[i].ptr);
         free(r->it[i].key);
     }
     free(r->it);
@@ -214,47 +210,3 @@ const so_swing *so_res_swing(so_resources *r, const so_model *m, const char *dat
     return s;
 }
 
-const so_tau_table *so_res_tau(so_resources *r, const so_model *m, const char *path,
-                               const char *file, int line, so_error *err)
-{
-    char key[SO_PATH_MAX + 2100], dk[2048];
-    dof_key(m, dk, sizeof dk);
-    snprintf(key, sizeof key, "%s|%s", path, dk);
-    pthread_mutex_lock(&r->mu);
-    so_tau_table *t = lookup(r, RES_TAU, key);
-    if (t) {
-        pthread_mutex_unlock(&r->mu);
-        return t;
-    }
-    so_motion *mo = NULL;
-    so_error e = {0};
-    int rc = so_motion_read(path, NULL, &mo, &e);
-    if (rc) {
-        so_error_at(err, SO_EINPUT, file, line, "torques: %s", e.msg);
-        pthread_mutex_unlock(&r->mu);
-        return NULL;
-    }
-    t = calloc(1, sizeof *t);
-    if (!t) {
-        so_motion_free(mo);
-        pthread_mutex_unlock(&r->mu);
-        so_error_set(err, SO_ENUMERIC, "out of memory");
-        return NULL;
-    }
-    rc = so_motion_torques(m, mo, path, &t->t, &t->tau, &t->n, &e);
-    t->ndof = m->ndof;
-    if (!rc && insert(r, RES_TAU, key, t)) rc = so_error_set(&e, SO_ENUMERIC, "out of memory");
-    if (rc) {
-        if (rc == SO_EINPUT) so_error_at(err, SO_EINPUT, file, line, "torques: %s", e.msg);
-        else so_error_set(err, rc, "%s", e.msg);
-        free(t->t);
-        free(t->tau);
-        free(t);
-        so_motion_free(mo);
-        pthread_mutex_unlock(&r->mu);
-        return NULL;
-    }
-    so_motion_free(mo);
-    pthread_mutex_unlock(&r->mu);
-    return t;
-}

@@ -174,8 +174,7 @@ static int build_point(const so_sweep *s, int i, so_problem **p, so_error *err)
     for (int k = 0; k < s->nparam; k++) names[k] = s->param[k].name;
     so_vars v = {s->nparam, names, values};
     int rc = so_problem_build(&s->text, &v, s->res, -1, p, err);
-    if (!rc && (*p)->task == SO_TASK_PASSIVE && !(*p)->pas_threads_set)
-        (*p)->pas.threads = 1; /* the sweep runs the points in parallel */
+    if (!rc) so_task_set_default_threads((*p)->spec, 1); /* the points run in parallel */
     return rc;
 }
 
@@ -330,7 +329,7 @@ int so_sweep_read(const char *path, so_sweep **out, so_error *err)
 
     /* columns, header and id */
     const char *const *mn;
-    int nm = so_task_metrics(s->task, &mn);
+    int nm = so_task_metrics_names(s->task, &mn);
     char *c = s->columns;
     size_t cs = sizeof s->columns;
     snprintf(c, cs, "index");
@@ -389,8 +388,9 @@ static char *run_point(const so_sweep *s, int i)
     so_run_result r;
     memset(&r, 0, sizeof r);
     const char *const *mn;
-    int nm = so_task_metrics(s->task, &mn);
-    so_metrics_nan(&r, nm);
+    int nm = so_task_metrics_names(s->task, &mn);
+    r.nmetric = nm;
+    for (int k = 0; k < nm; k++) r.metric[k] = NAN;
     r.state = SO_RUN_FAILED;
     if (build_point(s, i, &p, &err) == SO_OK) {
         so_problem_run(p, 0, &r, &err);

@@ -70,7 +70,7 @@ static int param_of(const so_sweep *s, const char *name)
 static const char *default_metric(const so_sweep *s)
 {
     const char *const *mn;
-    int nm = so_task_metrics(s->task, &mn);
+    int nm = so_task_metrics_names(s->task, &mn);
     if (so_metric_index(s->task, "error_rms_deg") >= 0) return "error_rms_deg";
     return nm ? mn[0] : "";
 }
@@ -78,7 +78,7 @@ static const char *default_metric(const so_sweep *s)
 static int bad_column(const so_sweep *s, const char *key, const char *name, so_error *err)
 {
     const char *const *mn;
-    int nm = so_task_metrics(s->task, &mn);
+    int nm = so_task_metrics_names(s->task, &mn);
     char list[2048] = "";
     for (int k = 0; k < s->nparam; k++) {
         strncat(list, s->param[k].name, sizeof list - strlen(list) - 3);

@@ -201,7 +201,7 @@ static void test_forward_matches_library(void)
     so_sim_error(m, so_problem_swing(p), &res, rms, mx);
     double e = sqrt(0.5 * (rms[hip] * rms[hip] + rms[knee] * rms[knee])) * 180 / M_PI;
     const char *const *mn;
-    so_task_metrics(SO_TASK_FORWARD, &mn);
+    so_task_metrics_names(SO_TASK_FORWARD, &mn);
     tap_ok(rc == SO_OK && !strcmp(mn[0], "error_rms_deg") && r.metric[0] == e,
            "forward task = so_simulate with the same options: error_rms_deg %.12g = %.12g", r.metric[0], e);
     tap_ok(r.metric[1] == rms[hip] * 180 / M_PI && r.metric[7] == (double)res.steps,
@@ -238,7 +238,7 @@ static void test_flags_exist(void)
         int no = so_task_options((so_task)t, &o), missing = 0, ncli = 0;
         char which[512] = "";
         for (int i = 0; i < no; i++) {
-            if (!o[i].cli) continue;
+            if (!(o[i].where & SO_OPT_CLI)) continue;
             ncli++;
             char flag[160];
             snprintf(flag, sizeof flag, "--%s", o[i].key);

@@ -1,0 +1,170 @@
+/* The command line of a task (swingopt inverse, forward, passive, track,
+ * collocate): the getopt table and --help come from the task's option table
+ * (src/task); the command is argument parsing, one so_task_run and the
+ * outputs.  Nothing here knows one task from another. */
+#include "cli.h"
+#include "swingopt/plot.h"
+#include "swingopt/task.h"
+
+#include <getopt.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { O_DATA = 1, O_MODEL, O_SIDE, O_MAP, O_QUIET, O_HELP, O_TABLE = 256 };
+
+static void *preload_plot(void *arg)
+{
+    (void)arg;
+    so_plot_preload();
+    return NULL;
+}
+
+static void progress_line(const char *line, void *user)
+{
+    fprintf(stderr, "swingopt %s: %s\n", (const char *)user, line);
+}
+
+/* The values given, in the order of the task's table (so an option that
+ * resets another, as --free resets --weights, is applied first). */
+typedef struct given {
+    const char *value[128];
+} given;
+
+static int parse(so_task task, int argc, char **argv, cli_inputs *in, given *g, int *help)
+{
+    const char *cmd = so_task_name(task);
+    const so_task_option *to;
+    int n = so_task_options(task, &to);
+    if (n > 128) return cli_usage(cmd, "internal: option table too long");
+    struct option opts[128 + 8];
+    int k = 0;
+    opts[k++] = (struct option){"data", required_argument, 0, O_DATA};
+    opts[k++] = (struct option){"model", required_argument, 0, O_MODEL};
+    opts[k++] = (struct option){"side", required_argument, 0, O_SIDE};
+    opts[k++] = (struct option){"map", required_argument, 0, O_MAP};
+    opts[k++] = (struct option){"quiet", no_argument, 0, O_QUIET};
+    opts[k++] = (struct option){"help", no_argument, 0, O_HELP};
+    for (int i = 0; i < n; i++)
+        if (to[i].where & SO_OPT_CLI)
+            opts[k++] = (struct option){to[i].key, to[i].arg ? required_argument : no_argument, 0, O_TABLE + i};
+    opts[k] = (struct option){0, 0, 0, 0};
+    optind = 1;
+    opterr = 0;
+    int c, rc;
+    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        if (c >= O_TABLE) {
+            g->value[c - O_TABLE] = to[c - O_TABLE].arg ? optarg : "yes";
+            continue;
+        }
+        static const char map_code[] = {0, 'd', 'm', 'S', 'M', 'q'};
+        if (c >= O_DATA && c <= O_QUIET) {
+            cli_input_option(cmd, map_code[c], optarg, in, &rc);
+            if (rc) return rc;
+            continue;
+        }
+        if (c == O_HELP || c == 'h') {
+            *help = 1;
+            return SO_OK;
+        }
+        return cli_usage(cmd, "unknown or incomplete option '%s'", argv[optind - 1]);
+    }
+    if (optind < argc) return cli_usage(cmd, "unexpected argument '%s'", argv[optind]);
+    return SO_OK;
+}
+
+/* The spec of the command line: the task's defaults, the options given,
+ * the default outputs, the cross-checks. */
+static int build(so_task task, const so_model *m, const so_swing *s, const given *g, so_task_spec **out)
+{
+    const char *cmd = so_task_name(task);
+    so_error err = {0};
+    so_task_spec *t = so_task_create(task, m, s, &err);
+    if (!t) return cli_fail(cmd, &err);
+    const so_task_option *to;
+    int n = so_task_options(task, &to);
+    int rc = SO_OK;
+    for (int i = 0; !rc && i < n; i++)
+        if (g->value[i] && so_task_set(t, to[i].key, g->value[i], NULL, 0, &err)) rc = cli_option_error(cmd, &err);
+    if (!rc) {
+        so_task_default_outputs(t);
+        if (so_task_check(t, NULL, &err)) rc = cli_usage(cmd, "%s", err.msg);
+    }
+    if (rc) {
+        so_task_free(t);
+        return rc;
+    }
+    *out = t;
+    return SO_OK;
+}
+
+static void print_written(const so_task_spec *t, so_run_state state)
+{
+    static const char *const keys[] = {"out", "plot", "summary"};
+    for (int k = 0; k < 3; k++) {
+        const char *p = so_task_output(t, keys[k]);
+        if (p && (state != SO_RUN_FAILED || k == 2)) printf("wrote %s\n", p);
+    }
+}
+
+int cli_task_main(so_task task, int argc, char **argv)
+{
+    const char *cmd = so_task_name(task);
+    cli_inputs in;
+    memset(&in, 0, sizeof in);
+    given g;
+    memset(&g, 0, sizeof g);
+    int help = 0;
+    int rc = parse(task, argc, argv, &in, &g, &help);
+    if (rc) return rc;
+    if (help) {
+        so_task_print_help(task, stdout);
+        return 0;
+    }
+    so_model *m = NULL;
+    so_swing *s = NULL;
+    so_task_spec *t = NULL;
+    if ((rc = cli_load_model(cmd, in.model, &m))) return rc;
+    if ((rc = cli_load_swing(cmd, m, in.data, &in.map, &s)) || (rc = build(task, m, s, &g, &t))) {
+        so_swing_free(s);
+        so_model_free(m);
+        return rc;
+    }
+    if (!cli_quiet) so_task_set_progress(t, progress_line, (void *)cmd);
+    so_task_set_cancel(t, cli_cancelled, NULL);
+    cli_interrupt_install();
+
+    /* The plotter's start-up (~20 ms: the cairo driver, fonts) runs on the
+     * side while the task runs. */
+    pthread_t preload;
+    int preloading = so_task_output(t, "plot") && pthread_create(&preload, NULL, preload_plot, NULL) == 0;
+    so_error err = {0};
+    so_task_result *r = NULL;
+    int run_rc = so_task_run(t, &r, &err);
+    if (preloading) pthread_join(preload, NULL);
+    so_error run_err = err;
+    if (!r || so_task_state(r) == SO_RUN_FAILED) {
+        rc = cli_fail(cmd, &run_err);
+    } else {
+        so_error_clear(&err);
+        rc = so_task_write(r, &err);
+        if (rc) {
+            cli_fail(cmd, &err);
+        } else {
+            if (!cli_quiet) {
+                so_task_report(r, stdout);
+                print_written(t, so_task_state(r));
+            }
+            if (run_rc) {
+                fprintf(stderr, "swingopt %s: %s\n", cmd, run_err.msg);
+                rc = run_rc;
+            }
+        }
+    }
+    so_task_result_free(r);
+    so_task_free(t);
+    so_swing_free(s);
+    so_model_free(m);
+    return rc;
+}

@@ -1,0 +1,384 @@
+/* The task layer's generic part: names, tables, the spec's life cycle,
+ * running, outputs and help.  Each task's own part is in task_<name>.c. */
+#include "task_internal.h"
+
+#include "swingopt/plot.h"
+
+#include <math.h>
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const task_names[SO_TASK_COUNT] = {"inverse", "forward", "passive", "track",
+                                                      "collocate"};
+
+const char *so_task_name(so_task t) { return t >= 0 && t < SO_TASK_COUNT ? task_names[t] : "?"; }
+
+int so_task_from_name(const char *name, so_task *t)
+{
+    for (int i = 0; i < SO_TASK_COUNT; i++)
+        if (!strcmp(name, task_names[i])) {
+            *t = (so_task)i;
+            return 0;
+        }
+    return -1;
+}
+
+const so_task_def *so_task_def_of(so_task t)
+{
+    static const so_task_def *const defs[SO_TASK_COUNT] = {
+        &so_task_inverse_def, &so_task_forward_def, &so_task_passive_def, &so_task_track_def,
+        &so_task_collocate_def};
+    return t >= 0 && t < SO_TASK_COUNT ? defs[t] : NULL;
+}
+
+int so_task_options(so_task t, const so_task_option **opts)
+{
+    const so_task_def *d = so_task_def_of(t);
+    *opts = d ? d->opts : NULL;
+    return d ? d->nopts : 0;
+}
+
+const so_task_option *so_task_option_find(so_task t, const char *key)
+{
+    const so_task_def *d = so_task_def_of(t);
+    for (int i = 0; d && i < d->nopts; i++)
+        if (!strcmp(d->opts[i].key, key)) return &d->opts[i];
+    return NULL;
+}
+
+int so_task_metrics_names(so_task t, const char *const **names)
+{
+    const so_task_def *d = so_task_def_of(t);
+    *names = d ? d->metrics : NULL;
+    return d ? d->nmetrics : 0;
+}
+
+const char *so_task_usage(so_task t) { return so_task_def_of(t) ? so_task_def_of(t)->usage : ""; }
+const char *so_task_description(so_task t)
+{
+    return so_task_def_of(t) ? so_task_def_of(t)->description : "";
+}
+const char *so_task_epilogue(so_task t) { return so_task_def_of(t) ? so_task_def_of(t)->epilogue : ""; }
+
+const char *so_run_state_name(so_run_state s)
+{
+    switch (s) {
+    case SO_RUN_OK: return "ok";
+    case SO_RUN_NOT_CONVERGED: return "not_converged";
+    case SO_RUN_INTERRUPTED: return "interrupted";
+    default: return "failed";
+    }
+}
+
+/* ---- helpers for the task files ------------------------------------------------ */
+
+double so_task_unit(const so_model *m, int i) { return m->dof_kind[i] == SO_AXIS_ROT ? 180.0 / M_PI : 1.0; }
+
+void so_task_hka(const so_model *m, int hka[3])
+{
+    hka[0] = so_model_role_dof(m, SO_ROLE_HIP);
+    hka[1] = so_model_role_dof(m, SO_ROLE_KNEE);
+    hka[2] = so_model_role_dof(m, SO_ROLE_ANKLE);
+}
+
+void so_task_sim_metrics(const so_model *m, const so_swing *s, const so_sim_result *res,
+                         const int *prescribed, double *err_rms_deg, double rms3[3], double max3[3])
+{
+    double rms[SO_MAX_DOF], mx[SO_MAX_DOF];
+    so_sim_error(m, s, res, rms, mx);
+    const double deg = 180.0 / M_PI;
+    int hka[3];
+    so_task_hka(m, hka);
+    for (int j = 0; j < 3; j++) {
+        rms3[j] = hka[j] >= 0 ? rms[hka[j]] * deg : NAN;
+        max3[j] = hka[j] >= 0 ? mx[hka[j]] * deg : NAN;
+    }
+    /* mean square over the free rotations: the passive objective with unit
+     * weights (passive.h), so forward landscapes and passive searches agree */
+    double ss = 0;
+    int nf = 0;
+    for (int i = 0; i < m->ndof; i++)
+        if (!prescribed[i] && m->dof_kind[i] == SO_AXIS_ROT) {
+            ss += rms[i] * rms[i];
+            nf++;
+        }
+    *err_rms_deg = nf ? sqrt(ss / nf) * deg : NAN;
+}
+
+int so_task_lig_finish(so_task_spec *t, const char *file, so_error *err)
+{
+    return so_ligament_build(t->m, &t->ligc, &t->lig, file, err);
+}
+
+/* Ipopt 3.11 with the sequential MUMPS of Debian is not thread-safe: MUMPS
+ * keeps its state in Fortran globals, so two solves at once in one process
+ * corrupt each other.  Only the so_collocate call is serialised (in
+ * task_collocate.c); everything else of a collocation task runs in
+ * parallel. */
+static pthread_mutex_t colloc_mutex = PTHREAD_MUTEX_INITIALIZER;
+void so_colloc_lock(void) { pthread_mutex_lock(&colloc_mutex); }
+void so_colloc_unlock(void) { pthread_mutex_unlock(&colloc_mutex); }
+
+/* ---- the spec ------------------------------------------------------------------- */
+
+so_task_spec *so_task_create(so_task task, const so_model *m, const so_swing *s, so_error *err)
+{
+    const so_task_def *d = so_task_def_of(task);
+    if (!d) {
+        so_error_set(err, SO_EINPUT, "unknown task %d", (int)task);
+        return NULL;
+    }
+    so_task_spec *t = calloc(1, sizeof *t);
+    if (!t) {
+        so_error_set(err, SO_ENUMERIC, "out of memory");
+        return NULL;
+    }
+    t->task = task;
+    t->def = d;
+    t->m = m;
+    t->s = s;
+    if (d->defaults(t, err)) {
+        free(t);
+        return NULL;
+    }
+    return t;
+}
+
+void so_task_free(so_task_spec *t)
+{
+    if (!t) return;
+    free(t->fwd_tau.t);
+    free(t->fwd_tau.tau);
+    free(t);
+}
+
+so_task so_task_kind(const so_task_spec *t) { return t->task; }
+const so_model *so_task_model(const so_task_spec *t) { return t->m; }
+const so_swing *so_task_swing(const so_task_spec *t) { return t->s; }
+
+static char *output_slot(so_task_spec *t, const char *key)
+{
+    return !strcmp(key, "out") ? t->out : !strcmp(key, "summary") ? t->summary
+         : !strcmp(key, "plot") ? t->plot : NULL;
+}
+
+int so_task_set(so_task_spec *t, const char *key, const char *value, const char *file, int line,
+                so_error *err)
+{
+    const so_task_option *o = so_task_option_find(t->task, key);
+    if (!o) return so_error_at(err, SO_EINPUT, file, line, "%s: unknown option '%s'", so_task_name(t->task), key);
+    char *slot = output_slot(t, key);
+    if (slot) {
+        if (!strcmp(key, "plot")) t->plot_none = !strcmp(value, "none");
+        snprintf(slot, SO_TASK_PATH_MAX, "%s", strcmp(value, "none") ? value : "");
+        if (!strcmp(key, "plot") && slot[0] && !so_plot_device_for(slot))
+            return so_error_at(err, SO_EINPUT, file, line,
+                               "plot: '%s' has no supported extension (.png, .svg, .pdf or 'none')", value);
+        return SO_OK;
+    }
+    if (so_ligament_is_key(key)) return so_ligament_option(&t->ligc, key, value, file, line, err);
+    if (!strcmp(key, "threads")) t->threads_set = 1;
+    return t->def->set(t, key, value, file, line, err);
+}
+
+int so_task_check(so_task_spec *t, const char *file, so_error *err) { return t->def->check(t, file, err); }
+
+void so_task_default_outputs(so_task_spec *t)
+{
+    if (!t->out[0] && t->def->default_out) snprintf(t->out, sizeof t->out, "%s", t->def->default_out);
+    if (!t->plot[0] && !t->plot_none && t->def->plot && t->out[0]) {
+        char stem[SO_TASK_PATH_MAX];
+        snprintf(stem, sizeof stem, "%s", t->out);
+        char *dot = strrchr(stem, '.'), *slash = strrchr(stem, '/');
+        if (dot && (!slash || dot > slash)) *dot = '\0';
+        snprintf(t->plot, sizeof t->plot, "%.1000s.png", stem);
+    }
+}
+
+const char *so_task_output(const so_task_spec *t, const char *key)
+{
+    const char *v = !strcmp(key, "out") ? t->out : !strcmp(key, "summary") ? t->summary
+                  : !strcmp(key, "plot") ? t->plot : "";
+    return v[0] ? v : NULL;
+}
+
+void so_task_set_cancel(so_task_spec *t, so_cancel_fn cancel, void *user)
+{
+    t->cancel = cancel;
+    t->cancel_user = user;
+}
+
+void so_task_set_progress(so_task_spec *t, void (*progress)(const char *line, void *user), void *user)
+{
+    t->progress = progress;
+    t->progress_user = user;
+}
+
+void so_task_set_default_threads(so_task_spec *t, int threads)
+{
+    if (!t->threads_set && threads > 0) t->pas.threads = threads;
+}
+
+/* ---- running ---------------------------------------------------------------------- */
+
+int so_task_run(const so_task_spec *t, so_task_result **out, so_error *err)
+{
+    *out = NULL;
+    so_task_result *r = calloc(1, sizeof *r);
+    if (!r) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    r->spec = t;
+    r->verify_max_dev = NAN;
+    double t0 = so_wall_seconds();
+    int rc = t->def->run(t, r, err);
+    r->wall_seconds = so_wall_seconds() - t0;
+    if (rc == SO_EINPUT) {
+        so_task_result_free(r);
+        return rc;
+    }
+    if (rc && r->state == SO_RUN_OK) r->state = SO_RUN_FAILED;
+    if (rc) r->run_err = err ? *err : (so_error){0};
+    if (rc && !r->note[0] && err) snprintf(r->note, sizeof r->note, "%.500s", err->msg);
+    *out = r;
+    return rc;
+}
+
+void so_task_result_free(so_task_result *r)
+{
+    if (!r) return;
+    if (r->spec->def->free_result) r->spec->def->free_result(r);
+    free(r);
+}
+
+so_run_state so_task_state(const so_task_result *r) { return r->state; }
+const char *so_task_note(const so_task_result *r) { return r->note; }
+double so_task_wall_seconds(const so_task_result *r) { return r->wall_seconds; }
+const so_task_spec *so_task_result_spec(const so_task_result *r) { return r->spec; }
+
+so_motion *so_task_motion(const so_task_result *r, so_error *err)
+{
+    if (r->state == SO_RUN_FAILED) {
+        so_error_set(err, SO_ENUMERIC, "%s failed: no trajectory", so_task_name(r->spec->task));
+        return NULL;
+    }
+    so_motion *mo = r->spec->def->motion(r);
+    if (!mo) so_error_set(err, SO_ENUMERIC, "out of memory");
+    return mo;
+}
+
+int so_task_summary(const so_task_result *r, so_summary *js, so_error *err)
+{
+    return r->spec->def->summary(r, js, err);
+}
+
+void so_task_report(const so_task_result *r, FILE *f) { r->spec->def->report(r, f); }
+
+int so_task_metrics(const so_task_result *r, double *x)
+{
+    const so_task_def *d = r->spec->def;
+    for (int i = 0; i < d->nmetrics; i++) x[i] = NAN;
+    if (r->state != SO_RUN_FAILED) d->metrics_of(r, x);
+    return d->nmetrics;
+}
+
+int so_task_plot(const so_task_result *r, const char *path, so_error *err)
+{
+    if (!r->spec->def->plot) return so_error_set(err, SO_EINPUT, "%s has no figure", so_task_name(r->spec->task));
+    return r->spec->def->plot(r, path, err);
+}
+
+int so_task_write(const so_task_result *r, so_error *err)
+{
+    const so_task_spec *t = r->spec;
+    int rc = SO_OK;
+    if (r->state != SO_RUN_FAILED && t->out[0]) {
+        so_motion *mo = so_task_motion(r, err);
+        rc = mo ? so_motion_write_simm(t->out, mo, err) : SO_ENUMERIC;
+        so_motion_free(mo);
+    }
+    if (!rc && r->state != SO_RUN_FAILED && t->plot[0] && t->def->plot) rc = t->def->plot(r, t->plot, err);
+    if (!rc && t->summary[0]) {
+        so_summary *js = so_summary_create();
+        if (!js) return so_error_set(err, SO_ENUMERIC, "out of memory");
+        rc = so_task_summary(r, js, err);
+        if (!rc) rc = so_summary_write(js, t->summary, err);
+        so_summary_free(js);
+    }
+    return rc;
+}
+
+/* ---- help --------------------------------------------------------------------------- */
+
+/* head, then the help's lines in a column of width col; tail after the
+ * last line */
+static void print_entry(FILE *f, const char *head, int col, const char *help, const char *def,
+                        const char *tail)
+{
+    const char *h = help;
+    int first = 1;
+    while (*h || first) {
+        const char *nl = strchr(h, '\n');
+        int len = nl ? (int)(nl - h) : (int)strlen(h);
+        if (first && (int)strlen(head) < col) fprintf(f, "%-*s%.*s", col, head, len, h);
+        else if (first) fprintf(f, "%s\n%-*s%.*s", head, col, "", len, h);
+        else fprintf(f, "%-*s%.*s", col, "", len, h);
+        first = 0;
+        h += len;
+        if (*h == '\n') h++;
+        if (!*h) fprintf(f, "%s%s%s%s", def ? " (" : "", def ? def : "", def ? ")" : "", tail);
+        fprintf(f, "\n");
+    }
+}
+
+static void print_option(FILE *f, const so_task_option *o)
+{
+    char head[96];
+    snprintf(head, sizeof head, "  --%s%s%s", o->key, o->arg ? " " : "", o->arg ? o->arg : "");
+    print_entry(f, head, 21, o->help, o->def, "");
+}
+
+void so_task_print_keys(so_task task, FILE *f)
+{
+    const so_task_def *d = so_task_def_of(task);
+    if (!d) return;
+    fprintf(f, "[%s]\n", so_task_name(task));
+    for (int i = 0; i < d->nopts; i++) {
+        const so_task_option *o = &d->opts[i];
+        if (!(o->where & SO_OPT_INI)) continue;
+        char head[96];
+        snprintf(head, sizeof head, "  %s = %s", o->key, o->arg ? o->arg : "yes|no");
+        print_entry(f, head, 43, o->help, o->def, (o->where & SO_OPT_CLI) ? "" : "  [problem files only]");
+    }
+    fprintf(f, "  metrics:");
+    for (int i = 0; i < d->nmetrics; i++) fprintf(f, "%s %s", i ? "," : "", d->metrics[i]);
+    fprintf(f, "\n\n");
+}
+
+void so_task_print_help(so_task task, FILE *f)
+{
+    const so_task_def *d = so_task_def_of(task);
+    if (!d) return;
+    fprintf(f, "%s\n%s\n", d->usage, d->description);
+    const char *groups[16];
+    int ng = 0;
+    for (int i = 0; i < d->nopts; i++) {
+        int seen = 0;
+        for (int g = 0; g < ng; g++) seen |= !strcmp(groups[g], d->opts[i].group);
+        if (!seen && ng < 16) groups[ng++] = d->opts[i].group;
+    }
+    for (int g = 0; g < ng; g++) {
+        fprintf(f, "\n%s:\n", groups[g]);
+        if (!strcmp(groups[g], "input and output")) {
+            fprintf(f, "  --data FILE        swing kinematics with q, u, udot (.mot/.sto/.dat; default\n"
+                       "                     the built-in synthetic swing data/gait_swing.mot), e.g.\n"
+                       "                     the output of swingopt prepare\n"
+                       "  --side r|l         OpenSim column side (r)\n"
+                       "  --map Q=COL,...    column overrides\n"
+                       "  --model FILE       model, .sd (built-in problems/leg_model.sd)\n"
+                       "  --quiet            no progress on stderr, no report on stdout\n");
+        }
+        for (int i = 0; i < d->nopts; i++)
+            if ((d->opts[i].where & SO_OPT_CLI) && !strcmp(d->opts[i].group, groups[g])) print_option(f, &d->opts[i]);
+    }
+    if (d->epilogue && d->epilogue[0]) fprintf(f, "\n%s", d->epilogue);
+}

@@ -1,0 +1,144 @@
+/* Inside the task layer (src/task): the task description every driver
+ * builds (so_task_spec), the result it returns, and the table of one task
+ * (so_task_def).  One file task_<name>.c per task defines its table. */
+#ifndef SO_TASK_INTERNAL_H
+#define SO_TASK_INTERNAL_H
+
+#include "swingopt/collocate.h"
+#include "swingopt/ligament.h"
+#include "swingopt/options.h"
+#include "swingopt/passive.h"
+#include "swingopt/simulate.h"
+#include "swingopt/summary.h"
+#include "swingopt/task.h"
+#include "swingopt/track.h"
+
+#define SO_TASK_PATH_MAX 1024
+
+typedef struct so_task_def so_task_def;
+
+/* Torque samples of a motion file's <q>_torque columns. */
+typedef struct so_tau_table {
+    int n, ndof;
+    double *t, *tau;       /* n, n * ndof */
+} so_tau_table;
+
+struct so_task_spec {
+    so_task task;
+    const so_task_def *def;
+    const so_model *m;
+    const so_swing *s;
+    /* forward */
+    so_sim_opts sim;
+    int fwd_drive;             /* 0 sampled, 1 consistent, 2 torque file */
+    so_tau_table fwd_tau;      /* drive 2: owned */
+    char fwd_tau_file[SO_TASK_PATH_MAX];
+    /* passive */
+    so_passive_opts pas;
+    int threads_set;           /* threads given (sweeps default to 1) */
+    /* track */
+    so_track_opts trk;
+    /* collocate */
+    so_colloc_opts col;
+    int verify;
+    /* passive moments (forward, passive, collocate) */
+    so_ligament_spec ligc;
+    so_ligaments lig;
+    /* outputs; "" = none */
+    char out[SO_TASK_PATH_MAX], summary[SO_TASK_PATH_MAX], plot[SO_TASK_PATH_MAX];
+    int plot_none;             /* plot = none given */
+    /* run control */
+    so_cancel_fn cancel;
+    void *cancel_user;
+    void (*progress)(const char *line, void *user);
+    void *progress_user;
+};
+
+struct so_task_result {
+    const so_task_spec *spec;
+    so_run_state state;
+    char note[512];
+    double wall_seconds;
+    /* what the solver returned: the one of the task */
+    double *tau;               /* inverse: n * ndof */
+    so_sim_result sim;         /* forward */
+    so_passive_result pas;     /* passive */
+    so_track_result trk;       /* track */
+    so_colloc_result col;      /* collocate */
+    double verify_max_dev;     /* collocate --verify (NaN: not run) */
+    so_error run_err;          /* why the solver stopped, if it did not finish */
+};
+
+struct so_task_def {
+    so_task task;
+    const so_task_option *opts;
+    int nopts;
+    const char *const *metrics;
+    int nmetrics;
+    const char *usage;         /* first line(s) of --help */
+    const char *description;   /* the paragraph(s) after it */
+    const char *epilogue;      /* after the options (exit status, ...) */
+    const char *default_out;   /* e.g. "results/for_pass_swing.mot" */
+    /* defaults of the spec (m, s set); SO_EINPUT if the model lacks what
+     * the task needs */
+    int (*defaults)(so_task_spec *t, so_error *err);
+    /* one key of the table (not out/plot/summary or the ligament keys) */
+    int (*set)(so_task_spec *t, const char *key, const char *value, const char *file, int line,
+               so_error *err);
+    int (*check)(so_task_spec *t, const char *file, so_error *err);
+    /* fill r (state, note, the solver's result); return as so_task_run */
+    int (*run)(const so_task_spec *t, so_task_result *r, so_error *err);
+    void (*free_result)(so_task_result *r);
+    int (*summary)(const so_task_result *r, so_summary *js, so_error *err);
+    void (*report)(const so_task_result *r, FILE *f);
+    void (*metrics_of)(const so_task_result *r, double *x);
+    so_motion *(*motion)(const so_task_result *r);
+    /* NULL: no figure */
+    int (*plot)(const so_task_result *r, const char *path, so_error *err);
+};
+
+extern const so_task_def so_task_inverse_def, so_task_forward_def, so_task_passive_def,
+    so_task_track_def, so_task_collocate_def;
+const so_task_def *so_task_def_of(so_task t);
+
+/* The degree factor of coordinate i (180/pi for rotations, 1 else). */
+double so_task_unit(const so_model *m, int i);
+/* hip, knee, ankle coordinate indices (by role; -1 where absent). */
+void so_task_hka(const so_model *m, int hka[3]);
+
+/* Angle errors of a simulation against the swing (deg): hip, knee, ankle
+ * RMS and max, and the RMS over the free (not prescribed) rotations. */
+void so_task_sim_metrics(const so_model *m, const so_swing *s, const so_sim_result *res,
+                         const int *prescribed, double *err_rms_deg, double rms3[3],
+                         double max3[3]);
+
+/* Build t->lig from t->ligc for t->m. */
+int so_task_lig_finish(so_task_spec *t, const char *file, so_error *err);
+
+/* Serialise the Ipopt calls (see so_task_collocate_def). */
+void so_colloc_lock(void);
+void so_colloc_unlock(void);
+
+/* Table rows shared by several tasks. */
+#define SO_TASK_LIG_ROWS(where, where_more)                                                   \
+    {"ligament", "knee|none", where, "none", "knee ligament",                                 \
+     "passive knee moment that stops hyperextension:\n"                                       \
+     "tau = -k exp(s (q - limit)) + (flexion stop) - c u, with the constants of\n"            \
+     "Anderson & Pandy as used by Falisse et al. 2019 (J R Soc Interface\n"                   \
+     "16:20190402): k 6.09 N m, s 33.94 /rad, limit 7.4 deg of hyperextension,\n"             \
+     "damping 0.1 N m s/rad (see include/swingopt/ligament.h)"},                              \
+    {"ligament-model", "M", where_more, "anderson", "knee ligament",                          \
+     "anderson, or riener: the hyperextension term of Riener & Edrich 1999\n"                 \
+     "(J Biomech 32:539), k 9.21 N m at limit 0 deg, s 8.59 /rad, no damping"},               \
+    {"ligament-k", "NM", where_more, NULL, "knee ligament", "moment at the limit (N m)"},     \
+    {"ligament-shape", "PER_RAD", where_more, NULL, "knee ligament", "exponential rate (1/rad)"},   \
+    {"ligament-limit", "DEG", where_more, NULL, "knee ligament",                                \
+     "hyperextension limit (deg of knee_angle, extension > 0)"},                              \
+    {"ligament-damping", "NMS_PER_RAD", where_more, NULL, "knee ligament", "knee damping (N m s/rad)"}
+
+#define SO_TASK_OUTPUT_ROWS(what, plot_what)                                                  \
+    {"out", "FILE.mot", SO_OPT_BOTH, NULL, "input and output", what},                         \
+    {"plot", "FILE", SO_OPT_BOTH, NULL, "input and output", plot_what},                       \
+    {"summary", "FILE.json", SO_OPT_BOTH, NULL, "input and output", "JSON summary"}
+
+#endif

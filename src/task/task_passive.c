@@ -1,0 +1,401 @@
+/* Task "passive": the initial hip and knee velocities that make a
+ * torque-free leg (pelvis and ankle prescribed) follow the measured swing
+ * (NLopt around CVODES with forward sensitivities).  The options, the run,
+ * the summary, the report, the metrics and the figure, for swingopt
+ * passive, problem files, sweeps and the lab alike. */
+#include "task_internal.h"
+
+#include "swingopt/plot.h"
+
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <nlopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define DEG (180.0 / M_PI)
+
+static const so_task_option opts[] = {
+    SO_TASK_OUTPUT_ROWS("best passive simulation, SIMM motion file with q, _vel,\n"
+                        "_acc and _torque (the prescribed coordinates' generalized\n"
+                        "forces; ligament moments at free joints)\n"
+                        "(default results/for_pass_swing.mot)",
+                        "overlay of passive and measured hip, knee and ankle angles\n"
+                        "(default: --out with .png; 'none' for no plot)"),
+    {"free", "LIST", SO_OPT_BOTH, NULL, "problem",
+     "passive joints whose initial velocity is searched\n"
+     "(hip,knee; --free hip,knee,ankle frees the ankle too)"},
+    {"weights", "Q=W,...", SO_OPT_BOTH, NULL, "problem", "objective weight per joint (1 for each free joint)"},
+    {"end-weight", "W", SO_OPT_BOTH, NULL, "problem",
+     "weight of the squared angle errors at the last sample,\n"
+     "relative to the mean over all samples (0)"},
+    SO_TASK_LIG_ROWS(SO_OPT_BOTH, SO_OPT_BOTH),
+    {"algorithm", "NAME", SO_OPT_BOTH, NULL, "search",
+     "NLopt local algorithm (LD_SLSQP); gradient-based LD_*\n"
+     "(LD_SLSQP, LD_LBFGS, LD_MMA, ...) or derivative-free LN_*\n"
+     "(LN_BOBYQA, LN_NELDERMEAD, LN_SBPLX, LN_COBYLA)"},
+    {"global", "grid|none", SO_OPT_BOTH, NULL, "search",
+     "grid: stages 1-3 (default); none: one local search\n"
+     "from --start (default: the data's initial velocities)"},
+    {"bounds", "LO,HI", SO_OPT_BOTH, NULL, "search", "bounds on every initial velocity, deg/s (-1000,1000)"},
+    {"start", "Q=V,...", SO_OPT_BOTH, NULL, "search", "start of --global none, deg/s"},
+    {"grid", "N", SO_OPT_BOTH, NULL, "search",
+     "grid points per free joint (7: 49 points for 2 joints,\n343 for 3)"},
+    {"starts", "N", SO_OPT_BOTH, NULL, "search",
+     "at least N local searches: the grid points lower than\n"
+     "their neighbours (at most --max-starts), then other low\n"
+     "grid points that are not neighbours of a start (default\n"
+     "2 for two free joints, run in parallel; 4 for three)"},
+    {"max-starts", "N", SO_OPT_BOTH, NULL, "search", "grid minima searched at most (3)"},
+    {"rtol-grid", "R", SO_OPT_BOTH, NULL, "search", "CVODES relative tolerance of the grid (1e-3)"},
+    {"rtol-coarse", "R", SO_OPT_BOTH, NULL, "search", "of the local searches (1e-6)"},
+    {"rtol", "R", SO_OPT_BOTH, NULL, "search",
+     "of the polish and the written result (1e-8)\n(absolute tolerance: rtol / 100 each)"},
+    {"step-tol", "X", SO_OPT_BOTH, NULL, "search",
+     "convergence: Gauss-Newton step below X rad/s (1e-5 with\n"
+     "gradient algorithms; 2e-3 for LN_*, whose comparisons of\n"
+     "f cannot resolve less at this integration noise)"},
+    {"maxeval", "N", SO_OPT_BOTH, NULL, "search", "simulations per local search at most (50; 200 for LN_*)"},
+    {"threads", "N", SO_OPT_BOTH, NULL, "search",
+     "threads for the grid and the local searches (2; in a\nsweep 1: the points run in parallel)"},
+};
+
+static const char *const metrics[] = {
+    "objective", "error_rms_deg", "objective_mean_square_rad2", "converged",
+    "initial_velocity_deg_s.hip_angle", "initial_velocity_deg_s.knee_angle",
+    "initial_velocity_deg_s.ankle_angle",
+    "data_initial_velocity_deg_s.hip_angle", "data_initial_velocity_deg_s.knee_angle",
+    "data_initial_velocity_deg_s.ankle_angle",
+    "rms_error_deg.hip_angle", "rms_error_deg.knee_angle", "rms_error_deg.ankle_angle",
+    "max_error_deg.hip_angle", "max_error_deg.knee_angle", "max_error_deg.ankle_angle",
+    "newton_step", "at_bound", "local_minima", "simulations",
+};
+
+static int defaults(so_task_spec *t, so_error *err) { return so_passive_defaults(t->m, &t->pas, err); }
+
+static int set(so_task_spec *t, const char *key, const char *v, const char *file, int line, so_error *err)
+{
+    return so_passive_option(&t->pas, t->m, key, v, file, line, err);
+}
+
+static int check(so_task_spec *t, const char *file, so_error *err)
+{
+    int rc = so_task_lig_finish(t, file, err);
+    if (rc) return rc;
+    if (t->lig.n) {
+        if (!t->pas.free[t->lig.lig[0].dof])
+            return file ? so_error_at(err, SO_EINPUT, file, 0,
+                                      "[passive] ligament = knee needs a free knee (free includes knee)")
+                        : so_error_set(err, SO_EINPUT, "--ligament knee needs a free knee (--free includes knee)");
+        t->pas.extra = so_ligament_extra;
+        t->pas.extra_user = &t->lig;
+    }
+    return SO_OK;
+}
+
+static int run(const so_task_spec *t, so_task_result *r, so_error *err)
+{
+    so_passive_opts o = t->pas;
+    o.progress = t->progress;
+    o.progress_user = t->progress_user;
+    int rc = so_passive(t->m, t->s, &o, &r->pas, err);
+    if (rc == SO_EINPUT) return rc;
+    if (rc && !r->pas.sim.t) {
+        r->state = SO_RUN_FAILED;
+        return rc;
+    }
+    r->state = rc == SO_OK ? SO_RUN_OK : r->pas.interrupted ? SO_RUN_INTERRUPTED : SO_RUN_NOT_CONVERGED;
+    if (rc) snprintf(r->note, sizeof r->note, "%.500s", r->pas.note[0] ? r->pas.note : (err ? err->msg : ""));
+    return rc;
+}
+
+static void free_result(so_task_result *r) { so_passive_result_free(&r->pas); }
+
+static void metrics_of(const so_task_result *r, double *x)
+{
+    const so_model *m = r->spec->m;
+    const so_passive_result *res = &r->pas;
+    x[0] = res->objective_rms * DEG;
+    double ss = 0;
+    int nf = 0;
+    for (int j = 0; j < res->nfree; j++) {
+        int i = res->free_dof[j];
+        ss += res->rms[i] * res->rms[i];
+        nf++;
+    }
+    x[1] = nf ? sqrt(ss / nf) * DEG : NAN;
+    x[2] = res->objective;
+    x[3] = res->converged;
+    int hka[3];
+    so_task_hka(m, hka);
+    for (int j = 0; j < 3; j++) {
+        int i = hka[j];
+        if (i < 0) continue;
+        if (r->spec->pas.free[i]) {
+            x[4 + j] = res->init_u[i] * DEG;
+            x[7 + j] = res->data_u[i] * DEG;
+        }
+        x[10 + j] = res->rms[i] * DEG;
+        x[13 + j] = res->max[i] * DEG;
+    }
+    x[16] = res->newton_step;
+    x[17] = res->at_bound;
+    x[18] = res->local_minima;
+    x[19] = res->simulations;
+}
+
+/* The motion table's name: the output's stem (or the default), marked when
+ * the point is not a converged one. */
+static void motion_name(const so_task_result *r, const char *fallback, char *name, size_t n)
+{
+    if (r->spec->out[0]) so_path_stem(r->spec->out, name, n);
+    else snprintf(name, n, "%s", fallback);
+    if (r->state == SO_RUN_INTERRUPTED) strncat(name, "_interrupted", n - strlen(name) - 1);
+    else if (r->state != SO_RUN_OK) strncat(name, "_not_converged", n - strlen(name) - 1);
+}
+
+static so_motion *motion(const so_task_result *r)
+{
+    char name[256];
+    motion_name(r, "for_pass_swing", name, sizeof name);
+    return so_sim_motion(r->spec->m, &r->pas.sim, name);
+}
+
+static int plot(const so_task_result *r, const char *path, so_error *err)
+{
+    const so_model *m = r->spec->m;
+    so_motion *mo = motion(r), *md = so_swing_to_motion(m, r->spec->s, 0, 0, NULL);
+    int rc = (mo && md) ? SO_OK : so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!rc) {
+        const so_motion *tabs[2] = {md, mo};
+        const char *labels[2] = {"measured", r->state == SO_RUN_OK            ? "passive"
+                                             : r->state == SO_RUN_INTERRUPTED ? "passive (interrupted, best so far)"
+                                                                              : "passive (not converged)"};
+        char title[256];
+        int ankle = so_model_role_dof(m, SO_ROLE_ANKLE);
+        snprintf(title, sizeof title, "Passive swing%s%s vs measured",
+                 ankle >= 0 && r->spec->pas.free[ankle] ? ", free ankle," : "", r->spec->lig.n ? ", knee ligament," : "");
+        so_plot_opts popt = {0};
+        popt.title = title;
+        rc = so_plot_angles(path, tabs, labels, 2, &popt, err);
+    }
+    so_motion_free(mo);
+    so_motion_free(md);
+    return rc;
+}
+
+static const char *status_of(const so_task_result *r)
+{
+    return r->state == SO_RUN_OK ? "converged" : r->state == SO_RUN_INTERRUPTED ? "interrupted" : "not_converged";
+}
+
+static void joint_errors(const so_task_result *r, int hka[3], double rms3[3], double max3[3])
+{
+    so_task_hka(r->spec->m, hka);
+    for (int k = 0; k < 3; k++) {
+        rms3[k] = hka[k] >= 0 ? r->pas.rms[hka[k]] * DEG : NAN;
+        max3[k] = hka[k] >= 0 ? r->pas.max[hka[k]] * DEG : NAN;
+    }
+}
+
+static const char *ligament_model_name(const so_task_spec *t) { return t->ligc.model ? "riener" : "anderson"; }
+
+static int summary(const so_task_result *r, so_summary *js, so_error *err)
+{
+    const so_task_spec *t = r->spec;
+    const so_model *m = t->m;
+    const so_passive_opts *po = &t->pas;
+    const so_passive_result *res = &r->pas;
+    int hka[3];
+    double rms3[3], max3[3];
+    joint_errors(r, hka, rms3, max3);
+    so_summary_set_string(js, "status", status_of(r), err);
+    so_summary_set_string(js, "command", "passive", err);
+    so_summary_set_string(js, "data", t->s->source, err);
+    so_summary_set_string(js, "model", m->source, err);
+    char freenames[256] = "";
+    for (int j = 0; j < res->nfree; j++) {
+        char path[128];
+        int i = res->free_dof[j];
+        snprintf(path, sizeof path, "initial_velocity_deg_s.%s", m->dof_name[i]);
+        so_summary_set_number(js, path, res->init_u[i] * DEG, err);
+        snprintf(path, sizeof path, "data_initial_velocity_deg_s.%s", m->dof_name[i]);
+        so_summary_set_number(js, path, res->data_u[i] * DEG, err);
+        snprintf(path, sizeof path, "gradient.%s", m->dof_name[i]);
+        so_summary_set_number(js, path, res->gradient[i], err);
+        if (j) strcat(freenames, ",");
+        strncat(freenames, m->dof_name[i], sizeof freenames - strlen(freenames) - 1);
+    }
+    so_summary_set_string(js, "free", freenames, err);
+    so_summary_set_joints(js, "rms_error_deg", rms3, err);
+    so_summary_set_joints(js, "max_error_deg", max3, err);
+    so_summary_set_number(js, "objective", res->objective_rms * DEG, err);
+    so_summary_set_string(js, "objective_is", "sqrt of the weighted mean square joint-angle error plus end term, deg",
+                          err);
+    so_summary_set_number(js, "objective_mean_square_rad2", res->objective, err);
+    so_summary_set_int(js, "simulations", res->simulations, err);
+    so_summary_set_int(js, "simulations_by_stage.grid", res->sim_grid, err);
+    so_summary_set_int(js, "simulations_by_stage.local", res->sim_local, err);
+    so_summary_set_int(js, "simulations_by_stage.polish", res->sim_polish, err);
+    so_summary_set_int(js, "simulations_by_stage.with_sensitivities", res->sim_sens, err);
+    so_summary_set_int(js, "local_minima", res->local_minima, err);
+    so_summary_set_int(js, "local_searches", res->local_searches, err);
+    cJSON *arr = cJSON_AddArrayToObject(so_summary_root(js), "minima");
+    for (int q = 0; arr && q < res->local_minima; q++) {
+        cJSON *o = cJSON_CreateObject(), *iv = cJSON_AddObjectToObject(o, "initial_velocity_deg_s");
+        for (int j = 0; j < res->nfree; j++) {
+            int i = res->free_dof[j];
+            cJSON_AddNumberToObject(iv, m->dof_name[i], res->minima[q].p[i] * DEG);
+        }
+        cJSON_AddNumberToObject(o, "objective", sqrt(res->minima[q].objective) * DEG);
+        cJSON_AddNumberToObject(o, "starts", res->minima[q].starts);
+        cJSON_AddItemToArray(arr, o);
+    }
+    so_summary_set_string(js, "search.global", po->global == SO_PASSIVE_GLOBAL_GRID ? "grid" : "none", err);
+    so_summary_set_int(js, "search.grid_points", res->grid_points, err);
+    so_summary_set_number(js, "search.bounds_deg_s.lower", po->lower[res->free_dof[0]] * DEG, err);
+    so_summary_set_number(js, "search.bounds_deg_s.upper", po->upper[res->free_dof[0]] * DEG, err);
+    so_summary_set_string(js, "search.algorithm", nlopt_algorithm_to_string((nlopt_algorithm)po->algorithm), err);
+    so_summary_set_string(js, "search.nlopt_result", res->nlopt_result_name, err);
+    so_summary_set_bool(js, "search.stopped_by_step_test", res->stopped_by_step, err);
+    so_summary_set_int(js, "search.quasi_newton_steps_after_nlopt", res->gn_steps, err);
+    so_summary_set_number(js, "search.gauss_newton_step_rad_s", res->newton_step, err);
+    so_summary_set_bool(js, "search.at_bound", res->at_bound, err);
+    so_summary_set_number(js, "search.rtol_grid", po->rtol_grid, err);
+    so_summary_set_number(js, "search.rtol_coarse", po->rtol_coarse, err);
+    so_summary_set_number(js, "search.rtol", po->rtol, err);
+    so_summary_set_number(js, "search.step_tol_rad_s", res->step_tol, err);
+    so_summary_set_number(js, "search.end_weight", po->end_weight, err);
+    if (res->note[0]) so_summary_set_string(js, "note", res->note, err);
+    if (t->lig.n) {
+        const so_ligament *l = &t->lig.lig[0];
+        so_summary_set_string(js, "ligament.joint", m->dof_name[l->dof], err);
+        so_summary_set_string(js, "ligament.model", ligament_model_name(t), err);
+        so_summary_set_number(js, "ligament.k_Nm", l->k_upper, err);
+        so_summary_set_number(js, "ligament.shape_per_rad", l->s_upper, err);
+        so_summary_set_number(js, "ligament.limit_deg", l->upper * DEG, err);
+        so_summary_set_number(js, "ligament.damping_Nms_per_rad", l->damping, err);
+        double peak = 0;
+        for (int k = 0; k < res->sim.n; k++) {
+            double x = res->sim.tau[(size_t)k * m->ndof + l->dof];
+            if (fabs(x) > fabs(peak)) peak = x;
+        }
+        so_summary_set_number(js, "ligament.peak_moment_Nm", peak, err);
+    } else {
+        so_summary_set_null(js, "ligament", err);
+    }
+    if (t->out[0]) so_summary_set_string(js, "out", t->out, err);
+    if (t->plot[0]) so_summary_set_string(js, "plot", t->plot, err);
+    return so_summary_set_number(js, "wall_seconds", r->wall_seconds, err);
+}
+
+static void report(const so_task_result *r, FILE *f)
+{
+    const so_task_spec *t = r->spec;
+    const so_model *m = t->m;
+    const so_passive_opts *po = &t->pas;
+    const so_passive_result *res = &r->pas;
+    const char *algname = nlopt_algorithm_to_string((nlopt_algorithm)po->algorithm);
+    int hka[3];
+    double rms3[3], max3[3];
+    joint_errors(r, hka, rms3, max3);
+    const char *state = r->state == SO_RUN_OK ? "converged" : r->state == SO_RUN_INTERRUPTED ? "INTERRUPTED" : "NOT CONVERGED";
+    fprintf(f, "passive swing of %s: pelvis", t->s->source);
+    for (int i = 0; i < m->ndof; i++)
+        if (!po->free[i] && m->dof_kind[i] == SO_AXIS_ROT && m->dof_role[i] != SO_ROLE_PELVIS_TILT)
+            fprintf(f, ", %s", m->dof_name[i]);
+    fprintf(f, " follow the data; ");
+    for (int j = 0; j < res->nfree; j++) fprintf(f, "%s%s", j ? ", " : "", m->dof_name[res->free_dof[j]]);
+    fprintf(f, " free with zero torque%s\n", t->lig.n ? " plus the knee ligament moment" : "");
+    if (t->lig.n) {
+        const so_ligament *l = &t->lig.lig[0];
+        fprintf(f, "  knee ligament (%s): %.3g N m x exp(%.4g/rad x (knee_angle - %.2f deg)), damping %.3g N m s/rad\n",
+                ligament_model_name(t), l->k_upper, l->s_upper, l->upper * DEG, l->damping);
+    }
+    fprintf(f, "  %s: best initial velocities", state);
+    for (int j = 0; j < res->nfree; j++) {
+        int i = res->free_dof[j];
+        fprintf(f, "%s %s %.3f deg/s", j ? "," : "", m->dof_name[i], res->init_u[i] * DEG);
+    }
+    fprintf(f, "\n    (the data's initial velocities:");
+    for (int j = 0; j < res->nfree; j++) fprintf(f, "%s %.3f deg/s", j ? "," : "", res->data_u[res->free_dof[j]] * DEG);
+    fprintf(f, ")\n");
+    fprintf(f, "  joint-angle error of the passive swing against the data (%d samples):\n", res->sim.n);
+    fprintf(f, "    %-12s %10s %10s\n", "", "RMS (deg)", "max (deg)");
+    for (int k = 0; k < 3; k++)
+        if (hka[k] >= 0)
+            fprintf(f, "    %-12s %10.3f %10.3f%s\n", m->dof_name[hka[k]], rms3[k], max3[k],
+                    po->free[hka[k]] ? "" : "  (prescribed)");
+    fprintf(f, "  objective (weighted RMS angle error): %.4f deg\n", res->objective_rms * DEG);
+    if (po->global == SO_PASSIVE_GLOBAL_GRID)
+        fprintf(f, "  search: %d-point grid over [%.0f, %.0f] deg/s, %d local search%s with %s -> %d distinct local minim%s\n",
+                res->grid_points, po->lower[res->free_dof[0]] * DEG, po->upper[res->free_dof[0]] * DEG,
+                res->local_searches, res->local_searches == 1 ? "" : "es", algname, res->local_minima,
+                res->local_minima == 1 ? "um" : "a");
+    else
+        fprintf(f, "  search: one local search with %s from the start point\n", algname);
+    for (int q = 0; q < res->local_minima && res->local_minima > 1; q++) {
+        fprintf(f, "    minimum %d:", q + 1);
+        for (int j = 0; j < res->nfree; j++)
+            fprintf(f, " %s %.2f", m->dof_name[res->free_dof[j]], res->minima[q].p[res->free_dof[j]] * DEG);
+        fprintf(f, " deg/s, objective %.4f deg (%d start%s)\n", sqrt(res->minima[q].objective) * DEG,
+                res->minima[q].starts, res->minima[q].starts == 1 ? "" : "s");
+    }
+    if (r->state == SO_RUN_OK) {
+        if (res->gn_steps)
+            fprintf(f, "  converged: Gauss-Newton step %.2g rad/s <= %.2g (NLopt %s, then %d quasi-Newton step%s)\n",
+                    res->newton_step, res->step_tol, res->nlopt_result_name, res->gn_steps, res->gn_steps == 1 ? "" : "s");
+        else
+            fprintf(f, "  converged: Gauss-Newton step %.2g rad/s <= %.2g (NLopt %s%s)\n", res->newton_step, res->step_tol,
+                    res->nlopt_result_name, res->stopped_by_step ? ", stopped by that step test" : "");
+    } else {
+        fprintf(f, "  %s: %s; the best point found is written\n", state, res->note);
+    }
+    fprintf(f, "  %d simulations (%d grid, %d local, %d polish; %d with sensitivities), %.3f s\n", res->simulations,
+            res->sim_grid, res->sim_local, res->sim_polish, res->sim_sens, r->wall_seconds);
+}
+
+const so_task_def so_task_passive_def = {
+    .task = SO_TASK_PASSIVE,
+    .opts = opts,
+    .nopts = (int)(sizeof opts / sizeof *opts),
+    .metrics = metrics,
+    .nmetrics = (int)(sizeof metrics / sizeof *metrics),
+    .usage = "usage: swingopt passive [--data FILE] [--model FILE.sd] [--out FILE.mot]\n"
+             "                        [--plot FILE.png|svg|none] [--summary FILE.json] [options]",
+    .description =
+        "The lab's passive swing: pelvis (tx, ty, rotation) and ankle follow the data\n"
+        "(positions, speeds and accelerations at every integrator step, as sdpres and\n"
+        "sdpresacc did); hip and knee are free with zero joint torque.  NLopt searches\n"
+        "the initial hip and knee angular velocities that minimise the joint-angle\n"
+        "error against the data over the swing; the initial angles are the data's.\n\n"
+        "Objective: the weighted mean square of the free joints' angle errors over\n"
+        "all samples, plus an optional end-of-swing term; reported as its square\n"
+        "root in degrees (by default the RMS of the hip and knee errors).\n"
+        "Gradients: CVODES forward sensitivities of the trajectory with respect to\n"
+        "the initial velocities (exact to integration tolerance).\n"
+        "Search: (1) a coarse grid over the bounds at loose tolerance; (2) a local\n"
+        "search (--algorithm) from each grid point lower than all its neighbours\n"
+        "(see --starts); results within 0.02 rad/s are one local minimum; (3) the\n"
+        "best minimum polished at --rtol (then, if NLopt stops short, up to 4\n"
+        "quasi-Newton steps on the exact gradient, and 4 more at rtol/10).\n"
+        "Converged means the Gauss-Newton step H^-1 g at the result (H from the\n"
+        "sensitivities) is below --step-tol.",
+    .epilogue = "exit status: 0 converged; 1 the search stopped early or a simulation failed\n"
+                "(the best point is still written, labelled not converged); 2 bad input;\n"
+                "3 interrupted by SIGINT/SIGTERM: the search stops at its next simulation and\n"
+                "the best point so far is written, labelled interrupted (a second signal stops\n"
+                "at once, writing nothing)\n",
+    .default_out = "results/for_pass_swing.mot",
+    .defaults = defaults,
+    .set = set,
+    .check = check,
+    .run = run,
+    .free_result = free_result,
+    .summary = summary,
+    .report = report,
+    .metrics_of = metrics_of,
+    .motion = motion,
+    .plot = plot,
+};
