@@ -54,7 +54,7 @@ int main(int argc, char **argv)
     if (reps > MAXREPS) reps = MAXREPS;
     so_error err = {0};
     so_model *m = so_model_default(&err);
-    so_swing *s = NULL;
+    so_traj *s = NULL;
     if (!m || so_swing_default(m, &s, &err)) {
         fprintf(stderr, "bench_collocate: %s\n", err.msg);
         return 1;
@@ -100,7 +100,7 @@ int main(int argc, char **argv)
             if (!met) status = 1;
         }
     }
-    so_swing_free(s);
+    so_traj_delete(s);
     so_model_free(m);
     return status;
 }

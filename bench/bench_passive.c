@@ -106,7 +106,7 @@ int main(int argc, char **argv)
 
     so_error err = {0};
     so_model *m = so_model_default(&err);
-    so_swing *s = NULL;
+    so_traj *s = NULL;
     if (!m || so_swing_default(m, &s, &err)) {
         fprintf(stderr, "bench_passive: %s\n", err.msg);
         return 1;
@@ -170,7 +170,7 @@ int main(int argc, char **argv)
     char cmd[256];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmp);
     if (system(cmd)) {}
-    so_swing_free(s);
+    so_traj_delete(s);
     so_model_free(m);
     return bad ? 1 : 0;
 }

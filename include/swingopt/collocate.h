@@ -132,18 +132,15 @@ typedef struct so_colloc_result {
      * even p are nodes and odd p midpoints). */
     so_colloc_scheme scheme;
     int nodes;                   /* N */
-    int npoint;                  /* N or 2N - 1 */
-    int ndof;
     int free[SO_MAX_DOF];
     so_ligaments ligaments;      /* copy of the passive moments used (n = 0: none) */
-    double *t;                   /* npoint */
-    double *q, *u, *udot;        /* npoint * ndof, SI: free from the solution,
-                                    prescribed from the swing */
-    double *tau;                 /* npoint * ndof: free from the solution,
-                                    prescribed = inverse dynamics of the
-                                    collocation motion */
-    double *q_data;              /* npoint * ndof: the swing at t_p */
-    double *tau_id;              /* npoint * ndof: inverse dynamics of the
+    /* traj.n = N or 2N - 1 points, traj.ndof coordinates, source
+     * "collocation".  q, u, udot: free from the solution, prescribed from
+     * the swing; tau: free from the solution, prescribed = inverse
+     * dynamics of the collocation motion. */
+    so_traj traj;
+    double *q_data;              /* traj.n * ndof: the swing at t_p */
+    double *tau_id;              /* traj.n * ndof: inverse dynamics of the
                                     swing at t_p (q, u, udot of the data),
                                     minus any ligament moment there: the
                                     actuator torque the data needs */
@@ -162,7 +159,7 @@ typedef struct so_colloc_result {
  * if Ipopt fails or stops early (the result still holds the best iterate,
  * labelled), SO_OK when converged.  res must be freed with
  * so_colloc_result_free whatever the return value. */
-int so_collocate(const so_model *m, const so_swing *swing,
+int so_collocate(const so_model *m, const so_traj *swing,
                  const so_colloc_opts *o, so_colloc_result *res, so_error *err);
 /* Threads: may be called from several threads; the Ipopt part (Ipopt 3.11
  * with sequential MUMPS is not reentrant) is serialised by a process-wide
@@ -200,16 +197,13 @@ typedef struct so_colloc_check {
 } so_colloc_check;
 
 /* rtol, atol <= 0: 1e-11, 1e-12. */
-int so_colloc_verify(const so_model *m, const so_swing *swing, const so_colloc_result *r,
+int so_colloc_verify(const so_model *m, const so_traj *swing, const so_colloc_result *r,
                      double rtol, double atol, so_colloc_check *chk, so_error *err);
 
 /* Scheme names: "trapezoidal", "hermite-simpson". */
 const char *so_colloc_scheme_name(so_colloc_scheme s);
 int so_colloc_scheme_parse(const char *name, so_colloc_scheme *s);
 
-/* A motion table of the result at the collocation points: time, q, q_vel,
- * q_acc and q_torque for every coordinate (angles in degrees). */
-so_motion *so_colloc_to_motion(const so_model *m, const so_colloc_result *r);
 
 #ifdef __cplusplus
 }

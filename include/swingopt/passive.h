@@ -177,7 +177,7 @@ typedef struct so_passive_result {
  * remaining grid points and NLopt iterations are skipped; res holds the
  * best point so far, simulated at rtol, with interrupted = 1), SO_EINPUT
  * for bad options. */
-int so_passive(const so_model *m, const so_swing *swing, const so_passive_opts *o,
+int so_passive(const so_model *m, const so_traj *swing, const so_passive_opts *o,
                so_passive_result *res, so_error *err);
 void so_passive_result_free(so_passive_result *res);
 
@@ -187,7 +187,7 @@ void so_passive_result_free(so_passive_result *res);
  * sensitivities) and H (nfree x nfree, may be NULL) get df/dp and the
  * Gauss-Newton matrix, the free coordinates in model order.  Uses o->rtol.
  * The simulation is returned in sim if not NULL (free it). */
-int so_passive_objective(const so_model *m, const so_swing *swing, const so_passive_opts *o,
+int so_passive_objective(const so_model *m, const so_traj *swing, const so_passive_opts *o,
                          const double *p, double *f, double *grad, double *H,
                          so_sim_result *sim, so_error *err);
 

@@ -119,7 +119,7 @@ typedef struct so_prepare_result {
     so_swing_events found;   /* all complete swings of that side */
     char grf_label[128];     /* column the events came from, or "" */
     double fs;               /* sample rate of the kinematics (Hz) */
-    so_swing *swing;         /* the prepared swing, SI units */
+    so_traj *swing;         /* the prepared swing, SI units */
 } so_prepare_result;
 
 /* Smooth the trial, find the events (grf may be NULL with explicit
@@ -131,7 +131,7 @@ void so_prepare_result_free(so_prepare_result *res);
 
 /* Write the swing as a SIMM motion file (time, q, q_vel, q_acc in degrees)
  * and, if dat_path is not NULL, as the headerless .dat. */
-int so_prepare_write(const so_model *m, const so_swing *s, const char *name,
+int so_prepare_write(const so_model *m, const so_traj *s, const char *name,
                      const char *mot_path, const char *dat_path,
                      so_error *err);
 

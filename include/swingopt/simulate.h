@@ -71,9 +71,9 @@ int so_sim_option(so_sim_opts *o, const so_model *m, const char *key, const char
 int so_sim_check_options(const so_sim_opts *o, const so_model *m, const char *file, so_error *err);
 
 typedef struct so_sim_result {
-    int n, ndof;
-    double *t;                   /* n */
-    double *q, *u, *udot, *tau;  /* n * ndof, SI; tau: all generalized forces */
+    /* the trajectory at the output times (SI; tau: all generalized forces,
+     * never NULL; source "simulation") */
+    so_traj traj;
     /* n * nsens * ndof: d q_i(t_k) / d p_j at sens[(k * nsens + j) * ndof + i]
      * (zero for prescribed i); likewise d u / d p */
     int nsens;
@@ -85,26 +85,20 @@ typedef struct so_sim_result {
 /* Integrate.  swing may be NULL if q0, u0, t0, t1, nout are given and
  * nothing is prescribed.  On integrator failure returns SO_ENUMERIC with
  * the time reached and what was tried; bad options give SO_EINPUT. */
-int so_simulate(const so_model *m, const so_swing *swing, const so_sim_opts *o,
+int so_simulate(const so_model *m, const so_traj *swing, const so_sim_opts *o,
                 so_sim_result *res, so_error *err);
+/* Frees the trajectory (so_traj_free) and the sensitivities, zeroes *res. */
 void so_sim_result_free(so_sim_result *res);
 
 /* Joint-angle error of a result against the swing at the result's times:
  * RMS and max of (q_sim - q_swing) per coordinate (SI units). */
-void so_sim_error(const so_model *m, const so_swing *swing, const so_sim_result *res,
+void so_sim_error(const so_model *m, const so_traj *swing, const so_sim_result *res,
                   double *rms, double *max);
 
 /* Generalized forces of the swing by inverse dynamics at its samples
  * (n * ndof). */
-int so_swing_inverse(const so_model *m, const so_swing *s, double *tau, so_error *err);
+int so_swing_inverse(const so_model *m, const so_traj *s, double *tau, so_error *err);
 
-/* The result's trajectory as a swing (for writing, plotting, feeding
- * back as data). */
-so_swing *so_sim_to_swing(const so_sim_result *res);
-/* The result as a motion table named name: time, q, _vel, _acc and the
- * generalized forces res->tau as _torque (angles in degrees); NULL when
- * out of memory. */
-so_motion *so_sim_motion(const so_model *m, const so_sim_result *res, const char *name);
 
 #ifdef __cplusplus
 }

@@ -96,7 +96,7 @@ typedef struct so_stick_info {
 /* Draw n (1 or 2) swings of model m into path (.png, .svg, .pdf; written
  * atomically).  labels[i] names swing i in the legend (NULL: "swing 1",
  * "swing 2").  info may be NULL. */
-int so_plot_stick(const char *path, const so_model *m, const so_swing *const *sw,
+int so_plot_stick(const char *path, const so_model *m, const so_traj *const *sw,
                   const char *const *labels, int n, const so_stick_opts *o,
                   so_stick_info *info, so_error *err);
 

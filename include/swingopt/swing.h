@@ -10,20 +10,14 @@
 
 #include "swingopt/model.h"
 #include "swingopt/motion.h"
+#include "swingopt/traj.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-typedef struct so_swing {
-    int n;           /* samples */
-    int ndof;
-    double *t;       /* n */
-    double *q;       /* n * ndof, row-major, SI */
-    double *u;
-    double *udot;
-    char source[4096];
-} so_swing;
+/* The reference swing is a trajectory (traj.h) without tau; heap
+ * swings are freed with so_traj_delete. */
 
 /* Column mapping options for so_swing_from_motion. */
 typedef struct so_map_opts {
@@ -55,22 +49,19 @@ int so_motion_map(const so_model *m, const so_motion *mo,
  * hip_angle, ...; OpenSim's pelvis_rotation is never used as the planar
  * rotation) and convert to SI.  Errors name the file and the column. */
 int so_swing_from_motion(const so_model *m, const so_motion *mo,
-                         const so_map_opts *opts, so_swing **out,
+                         const so_map_opts *opts, so_traj **out,
                          so_error *err);
 /* Read a file and map it (convenience). */
 int so_swing_read(const so_model *m, const char *path,
-                  const so_map_opts *opts, so_swing **out, so_error *err);
+                  const so_map_opts *opts, so_traj **out, so_error *err);
 /* The default swing compiled into the library (data/gait_swing.mot). */
-int so_swing_default(const so_model *m, so_swing **out, so_error *err);
+int so_swing_default(const so_model *m, so_traj **out, so_error *err);
 const char *so_swing_default_text(void);
 
-so_swing *so_swing_alloc(int n, int ndof);
-so_swing *so_swing_copy(const so_swing *s);
-void so_swing_free(so_swing *s);
 
 /* Evaluate at time t (clamped to the sample range).  Any output may be
  * NULL. */
-void so_swing_eval(const so_swing *s, double t, double *q, double *u,
+void so_swing_eval(const so_traj *s, double t, double *q, double *u,
                    double *udot);
 
 /* The generalized forces in a table's <q>_torque columns (as swingopt
@@ -81,11 +72,6 @@ void so_swing_eval(const so_swing *s, double t, double *q, double *u,
 int so_motion_torques(const so_model *m, const so_motion *mo, const char *name, double **t,
                       double **tau, int *n, so_error *err);
 
-/* Build a motion table: time, q names, and optionally _vel, _acc, and the
- * given generalized forces (_torque), angles in degrees. */
-so_motion *so_swing_to_motion(const so_model *m, const so_swing *s,
-                              int with_vel, int with_acc,
-                              const double *tau /* n*ndof or NULL */);
 
 #ifdef __cplusplus
 }

@@ -88,13 +88,13 @@ int so_synth_cycle(const so_synth_spec *spec, int k, double t, double *q,
  * columns follow the model's coordinate order and every model coordinate
  * must be in the spec; with m NULL they follow the spec. */
 int so_synth_swing(const so_synth_spec *spec, const so_model *m, int rows,
-                   so_swing **out, so_error *err);
+                   so_traj **out, so_error *err);
 
 /* Write the swing as a SIMM motion file (time, q, _vel, _acc; angles in
  * degrees) at mot_path and, if dat_path is not NULL, the same rows without
  * header at dat_path.  Each file is written atomically. */
 int so_synth_write(const so_synth_spec *spec, const so_model *m,
-                   const so_swing *s, const char *mot_path,
+                   const so_traj *s, const char *mot_path,
                    const char *dat_path, so_error *err);
 
 #ifdef __cplusplus

@@ -105,7 +105,7 @@ void so_track_gains(double bandwidth_hz, double zeta, double *kp, double *kd);
 
 /* Simulate.  Bad options give SO_EINPUT; integrator failure SO_ENUMERIC
  * (message from so_simulate).  On failure res is left empty. */
-int so_track(const so_model *m, const so_swing *swing, const so_track_opts *o,
+int so_track(const so_model *m, const so_traj *swing, const so_track_opts *o,
              so_track_result *res, so_error *err);
 void so_track_result_free(so_track_result *res);
 
@@ -117,7 +117,7 @@ void so_track_result_free(so_track_result *res);
  * columns of prescribed coordinates zero), by complex step - what so_track
  * hands to the integrator.  The feedback part M(q) w goes to tau_fb if not
  * NULL.  Options are checked as by so_track. */
-int so_track_control(const so_model *m, const so_swing *swing, const so_track_opts *o,
+int so_track_control(const so_model *m, const so_traj *swing, const so_track_opts *o,
                      double t, const double *q, const double *u, double *tau,
                      double *tau_fb, double *dtau_dq, double *dtau_du, so_error *err);
 

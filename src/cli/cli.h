@@ -36,7 +36,7 @@ int cli_usage(const char *cmd, const char *fmt, ...)
 int cli_load_model(const char *cmd, const char *path, so_model **m);
 /* Swing from --data FILE (with --map/--side) or the built-in default. */
 int cli_load_swing(const char *cmd, const so_model *m, const char *path,
-                   const so_map_opts *map, so_swing **s);
+                   const so_map_opts *map, so_traj **s);
 
 /* The value parsers of swingopt/options.h, named by opt (e.g. "--rtol")
  * and reported as usage errors. */

@@ -36,7 +36,7 @@ int cli_load_model(const char *cmd, const char *path, so_model **m)
 }
 
 int cli_load_swing(const char *cmd, const so_model *m, const char *path,
-                   const so_map_opts *map, so_swing **s)
+                   const so_map_opts *map, so_traj **s)
 {
     so_error err = {0};
     if (!path && map && map->map) {

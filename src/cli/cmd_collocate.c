@@ -96,7 +96,7 @@ static int write_summary(const char *path, const so_model *m, const so_colloc_op
 {
     so_summary *js = so_summary_create();
     if (!js) return so_error_set(err, SO_ENUMERIC, "out of memory");
-    const int n = r->ndof;
+    const int n = r->traj.ndof;
     const char *names[SO_MAX_DOF];
     double v[8][SO_MAX_DOF];
     int nf = 0;
@@ -132,7 +132,7 @@ static int write_summary(const char *path, const so_model *m, const so_colloc_op
     rc |= so_summary_set_named(js, "id_torque_rms_nm", nf, names, v[4], err);
     rc |= so_summary_set_named(js, "max_diff_from_id_nm", nf, names, v[5], err);
     rc |= so_summary_set_int(js, "nodes", r->nodes, err);
-    rc |= so_summary_set_int(js, "collocation_points", r->npoint, err);
+    rc |= so_summary_set_int(js, "collocation_points", r->traj.n, err);
     rc |= so_summary_set_string(js, "scheme", so_colloc_scheme_name(r->scheme), err);
     rc |= so_summary_set_number(js, "track_weight", o->track_weight, err);
     if (o->torque_bound > 0) rc |= so_summary_set_number(js, "torque_bound_nm", o->torque_bound, err);
@@ -215,7 +215,7 @@ int cmd_collocate(int argc, char **argv)
     if (optind < argc) return cli_usage(CMD, "unexpected argument '%s'", argv[optind]);
 
     so_model *m = NULL;
-    so_swing *s = NULL;
+    so_traj *s = NULL;
     so_colloc_result r;
     memset(&r, 0, sizeof r);
     so_motion *mo = NULL;
@@ -244,7 +244,7 @@ int cmd_collocate(int argc, char **argv)
 
     so_interrupt_install();
     int solve_rc = so_collocate(m, s, &o, &r, &err);
-    if (solve_rc == SO_EINPUT || !r.t) {
+    if (solve_rc == SO_EINPUT || !r.traj.t) {
         rc = solve_rc;
         goto fail;
     }
@@ -254,7 +254,7 @@ int cmd_collocate(int argc, char **argv)
         if ((rc = so_colloc_verify(m, s, &r, 0, 0, &chk, &err))) goto fail;
         have_chk = 1;
     }
-    mo = so_colloc_to_motion(m, &r);
+    mo = so_traj_motion(m, &r.traj, "collocate_swing", SO_TRAJ_ALL);
     if (!mo) { rc = so_error_set(&err, SO_ENUMERIC, "out of memory"); goto fail; }
     snprintf(mo->name, sizeof mo->name, "%s",
              r.converged     ? "collocate_swing"
@@ -266,7 +266,7 @@ int cmd_collocate(int argc, char **argv)
 
     if (!cli_quiet) {
         printf("direct collocation, %s, %d nodes (%d collocation points), W = %g%s%s\n",
-               so_colloc_scheme_name(r.scheme), r.nodes, r.npoint, o.track_weight,
+               so_colloc_scheme_name(r.scheme), r.nodes, r.traj.n, o.track_weight,
                o.fix_initial ? ", initial state fixed" : "", o.fix_final ? ", final state fixed" : "");
         printf("  Ipopt: %s after %d iterations, %.3f s (%s Hessian, %s derivatives)\n", r.ipopt_message,
                r.iterations, r.wall_seconds, o.hessian == SO_COLLOC_HESS_EXACT ? "exact" : "limited-memory",
@@ -306,7 +306,7 @@ fail:
 out:
     so_colloc_result_free(&r);
     so_motion_free(mo);
-    so_swing_free(s);
+    so_traj_delete(s);
     so_model_free(m);
     return rc;
 }

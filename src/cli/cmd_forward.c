@@ -104,7 +104,7 @@ int cmd_forward(int argc, char **argv)
         return cli_usage("forward", "--plot '%s': cannot tell the plot format from the extension "
                               "(use .png, .svg or .pdf)", plot);
     so_model *m = NULL;
-    so_swing *s = NULL;
+    so_traj *s = NULL;
     double *tt = NULL, *tau = NULL;
     so_sim_result r = {0};
     so_motion *mo = NULL, *dmo = NULL;
@@ -139,12 +139,12 @@ int cmd_forward(int argc, char **argv)
     o.tau_t = tt;
     o.tau = tau;
     if ((rc = so_simulate(m, s, &o, &r, &err))) goto fail;
-    if (!(mo = so_sim_motion(m, &r, "for_swing"))) { rc = so_error_set(&err, SO_ENUMERIC, "out of memory"); goto fail; }
+    if (!(mo = so_traj_motion(m, &r.traj, "for_swing", SO_TRAJ_ALL))) { rc = so_error_set(&err, SO_ENUMERIC, "out of memory"); goto fail; }
     if ((rc = so_motion_write_simm(out, mo, &err))) goto fail;
     double rms[SO_MAX_DOF], mx[SO_MAX_DOF];
     so_sim_error(m, s, &r, rms, mx);
     if (plot) {
-        dmo = so_swing_to_motion(m, s, 0, 0, NULL);
+        dmo = so_traj_motion(m, s, NULL, 0);
         const so_motion *list[2] = {dmo, mo};
         const char *labels[2] = {"data", out};
         if ((rc = so_plot_angles(plot, list, labels, 2, NULL, &err))) goto fail;
@@ -190,7 +190,7 @@ out:
     so_motion_free(dmo);
     free(tt);
     free(tau);
-    so_swing_free(s);
+    so_traj_delete(s);
     so_model_free(m);
     return rc;
 }

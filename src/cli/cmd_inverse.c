@@ -65,7 +65,7 @@ int cmd_inverse(int argc, char **argv)
                               "(use .png, .svg or .pdf)", plot);
     double wall0 = so_wall_seconds();
     so_model *m = NULL;
-    so_swing *s = NULL;
+    so_traj *s = NULL;
     if ((rc = cli_load_model("inverse", in.model, &m))) return rc;
     if ((rc = cli_load_swing("inverse", m, in.data, &in.map, &s))) {
         so_model_free(m);
@@ -77,11 +77,12 @@ int cmd_inverse(int argc, char **argv)
     so_motion *mo = NULL;
     rc = tau ? so_swing_inverse(m, s, tau, &err) : so_error_set(&err, SO_ENUMERIC, "out of memory");
     if (!rc) {
-        mo = so_swing_to_motion(m, s, 1, 1, tau);
+        so_traj with_tau = *s;  /* a view: the swing's arrays and these torques */
+        with_tau.tau = tau;
+        mo = so_traj_motion(m, &with_tau, "inv_swing", SO_TRAJ_ALL);
         if (!mo) rc = so_error_set(&err, SO_ENUMERIC, "out of memory");
     }
     if (!rc) {
-        snprintf(mo->name, sizeof mo->name, "inv_swing");
         rc = so_motion_write_simm(out, mo, &err);
     }
     if (!rc && plot) rc = so_plot_torques(plot, mo, NULL, &err);
@@ -130,7 +131,7 @@ int cmd_inverse(int argc, char **argv)
     if (rc) cli_fail("inverse", &err);
     so_motion_free(mo);
     free(tau);
-    so_swing_free(s);
+    so_traj_delete(s);
     so_model_free(m);
     return rc;
 }

@@ -190,7 +190,7 @@ int cmd_passive(int argc, char **argv)
 
     double wall0 = so_wall_seconds();
     so_model *m = NULL;
-    so_swing *s = NULL;
+    so_traj *s = NULL;
     if ((rc = cli_load_model(CMD, model, &m))) return rc;
     so_error err = {0};
     so_passive_opts po;
@@ -238,10 +238,10 @@ int cmd_passive(int argc, char **argv)
     int preloading = plot[0] && pthread_create(&preload, NULL, preload_plot, NULL) == 0;
     int prc = so_passive(m, s, &po, &res, &err);
     if (preloading) pthread_join(preload, NULL);
-    if (prc == SO_EINPUT || (prc && !res.sim.t)) {
+    if (prc == SO_EINPUT || (prc && !res.sim.traj.t)) {
         rc = cli_fail(CMD, &err);
         so_passive_result_free(&res);
-        so_swing_free(s);
+        so_traj_delete(s);
         so_model_free(m);
         return rc;
     }
@@ -254,8 +254,8 @@ int cmd_passive(int argc, char **argv)
     so_path_stem(out, name, sizeof name);
     if (!res.converged)
         strncat(name, res.interrupted ? "_interrupted" : "_not_converged", sizeof name - strlen(name) - 1);
-    so_motion *mo = so_sim_motion(m, &res.sim, name);
-    so_motion *md = so_swing_to_motion(m, s, 0, 0, NULL);
+    so_motion *mo = so_traj_motion(m, &res.sim.traj, name, SO_TRAJ_ALL);
+    so_motion *md = so_traj_motion(m, s, NULL, 0);
     rc = (mo && md) ? SO_OK : so_error_set(&err, SO_ENUMERIC, "out of memory");
     if (!rc) rc = so_motion_write_simm(out, mo, &err);
     if (!rc && plot[0]) {
@@ -350,8 +350,8 @@ int cmd_passive(int argc, char **argv)
                 so_summary_set_number(js, "ligament.limit_deg", l->upper * DEG, &err);
                 so_summary_set_number(js, "ligament.damping_Nms_per_rad", l->damping, &err);
                 double peak = 0;
-                for (int k = 0; k < res.sim.n; k++) {
-                    double t = res.sim.tau[(size_t)k * m->ndof + l->dof];
+                for (int k = 0; k < res.sim.traj.n; k++) {
+                    double t = res.sim.traj.tau[(size_t)k * m->ndof + l->dof];
                     if (fabs(t) > fabs(peak)) peak = t;
                 }
                 so_summary_set_number(js, "ligament.peak_moment_Nm", peak, &err);
@@ -390,7 +390,7 @@ int cmd_passive(int argc, char **argv)
             printf("%s %.3f deg/s", j ? "," : "", res.data_u[i] * DEG);
         }
         printf(")\n");
-        printf("  joint-angle error of the passive swing against the data (%d samples):\n", res.sim.n);
+        printf("  joint-angle error of the passive swing against the data (%d samples):\n", res.sim.traj.n);
         printf("    %-12s %10s %10s\n", "", "RMS (deg)", "max (deg)");
         for (int k = 0; k < 3; k++)
             if (hka[k] >= 0)
@@ -439,7 +439,7 @@ int cmd_passive(int argc, char **argv)
     so_motion_free(mo);
     so_motion_free(md);
     so_passive_result_free(&res);
-    so_swing_free(s);
+    so_traj_delete(s);
     so_model_free(m);
     return rc;
 }

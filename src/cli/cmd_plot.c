@@ -105,7 +105,7 @@ static int plot_stick(const char *const *files, int nfiles, const char *out, con
     if (rc) return rc;
     so_error err = {0};
     so_motion *mo[2] = {0};
-    so_swing *sw[2] = {0};
+    so_traj *sw[2] = {0};
     so_map_opts map = {0};
     map.differentiate = 1;  /* only the positions are drawn */
     for (int i = 0; i < nfiles && !rc; i++) {
@@ -120,14 +120,14 @@ static int plot_stick(const char *const *files, int nfiles, const char *out, con
         if (frames) so.frames = frames;
         so.belt_speed = belt;
         so.title = title;
-        rc = so_plot_stick(out, m, (const so_swing *const *)sw, label_ptr, nfiles, &so, &info, &err);
+        rc = so_plot_stick(out, m, (const so_traj *const *)sw, label_ptr, nfiles, &so, &info, &err);
     }
     if (!rc && !cli_quiet)
         fprintf(stderr, "swingopt plot: wrote %s (stick figure of %d file%s, %d poses every %.3f s, "
                         "%.0f px per m)\n", out, nfiles, nfiles == 1 ? "" : "s", info.frames, info.dt,
                 info.px_per_m_x);
     for (int i = 0; i < 2; i++) {
-        so_swing_free(sw[i]);
+        so_traj_delete(sw[i]);
         so_motion_free(mo[i]);
     }
     so_model_free(m);

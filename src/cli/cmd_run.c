@@ -152,7 +152,7 @@ int cmd_run(int argc, char **argv)
             if (t == SO_TASK_INVERSE) {
                 rc = so_plot_torques(plot, r.motion, NULL, &err);
             } else {
-                so_motion *dm = so_swing_to_motion(so_problem_model(p), so_problem_swing(p), 0, 0, NULL);
+                so_motion *dm = so_traj_motion(so_problem_model(p), so_problem_swing(p), NULL, 0);
                 if (!dm) rc = so_error_set(&err, SO_ENUMERIC, "out of memory");
                 else {
                     const so_motion *tabs[2] = {dm, r.motion};

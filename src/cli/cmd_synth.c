@@ -96,11 +96,11 @@ int cmd_synth(int argc, char **argv)
 
     const so_synth_spec *spec = so_synth_default_spec();
     so_error err = {0};
-    so_swing *s = NULL;
+    so_traj *s = NULL;
     rc = so_synth_swing(spec, m, rows, &s, &err);
     if (!rc) rc = so_synth_write(spec, m, s, out, dat, &err);
     if (rc) {
-        so_swing_free(s);
+        so_traj_delete(s);
         so_model_free(m);
         return cli_fail(cmd, &err);
     }
@@ -110,7 +110,7 @@ int cmd_synth(int argc, char **argv)
                 "%.3f s stride)\n",
                 out, dat ? " and " : "", dat ? dat : "", rows, s->t[s->n - 1], spec->toe_off,
                 spec->stride_time);
-    so_swing_free(s);
+    so_traj_delete(s);
     so_model_free(m);
     return SO_OK;
 }

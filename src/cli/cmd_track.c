@@ -62,7 +62,7 @@ static void help(void)
 /* The tracked motion with <q>_feedback_torque columns appended. */
 static so_motion *track_motion(const so_model *m, const so_track_result *r)
 {
-    so_motion *base = so_sim_motion(m, &r->sim, "track_swing");
+    so_motion *base = so_traj_motion(m, &r->sim.traj, "track_swing", SO_TRAJ_ALL);
     if (!base) return NULL;
     int n = m->ndof, nc = base->ncol + n;
     char **labels = calloc((size_t)nc, sizeof *labels);
@@ -106,11 +106,11 @@ static int plot_torques(const char *path, const so_model *m, const so_track_resu
         if (i < 0) continue;
         double *tot = buf + (size_t)(2 * np) * r->n, *fb = tot + r->n;
         for (int k = 0; k < r->n; k++) {
-            tot[k] = r->sim.tau[(size_t)k * n + i];
+            tot[k] = r->sim.traj.tau[(size_t)k * n + i];
             fb[k] = r->tau_fb[(size_t)k * n + i];
         }
-        lines[np][0] = (so_plot_line){r->sim.t, tot, r->n, "total", 0, 0};
-        lines[np][1] = (so_plot_line){r->sim.t, fb, r->n, "feedback", 2, 0};
+        lines[np][0] = (so_plot_line){r->sim.traj.t, tot, r->n, "total", 0, 0};
+        lines[np][1] = (so_plot_line){r->sim.traj.t, fb, r->n, "feedback", 2, 0};
         panels[np] = (so_plot_panel){NULL, "time (s)", yl[j], lines[np], 2, np == 0, 0, 0};
         np++;
     }
@@ -170,7 +170,7 @@ int cmd_track(int argc, char **argv)
                                       "(use .png, .svg or .pdf)", k ? "--plot-torques" : "--plot", plots[k]);
 
     so_model *m = NULL;
-    so_swing *s = NULL;
+    so_traj *s = NULL;
     so_track_result r = {0};
     so_motion *mo = NULL, *dmo = NULL;
     so_error err = {0};
@@ -189,7 +189,7 @@ int cmd_track(int argc, char **argv)
     if (!(mo = track_motion(m, &r))) { rc = so_error_set(&err, SO_ENUMERIC, "out of memory"); goto fail; }
     if ((rc = so_motion_write_simm(out, mo, &err))) goto fail;
     if (plot) {
-        dmo = so_swing_to_motion(m, s, 0, 0, NULL);
+        dmo = so_traj_motion(m, s, NULL, 0);
         if (!dmo) { rc = so_error_set(&err, SO_ENUMERIC, "out of memory"); goto fail; }
         const so_motion *list[2] = {dmo, mo};
         const char *labels[2] = {"data", "tracked"};
@@ -273,7 +273,7 @@ out:
     so_track_result_free(&r);
     so_motion_free(mo);
     so_motion_free(dmo);
-    so_swing_free(s);
+    so_traj_delete(s);
     so_model_free(m);
     return rc;
 }

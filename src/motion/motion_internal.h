@@ -4,8 +4,13 @@
 
 #include "swingopt/model.h"
 #include "swingopt/motion.h"
+#include "swingopt/traj.h"
 
 /* Label carries a derivative suffix (_vel, _acc, _u, _speed, ...). */
 int so__label_is_derivative(const char *label);
+
+/* A zeroed trajectory on the heap (no tau), labelled with m's coordinate
+ * names if m is not NULL; NULL when out of memory.  so_traj_delete frees. */
+so_traj *so__traj_new(int n, int ndof, const so_model *m);
 
 #endif

@@ -30,7 +30,7 @@ void so_prepare_opts_default(so_prepare_opts *o)
 void so_prepare_result_free(so_prepare_result *res)
 {
     if (!res) return;
-    so_swing_free(res->swing);
+    so_traj_delete(res->swing);
     res->swing = NULL;
 }
 
@@ -151,7 +151,7 @@ int so_prepare(const so_model *m, const so_motion *kin, const so_motion *grf,
             goto done;
         }
     }
-    res->swing = so_swing_alloc(rows, nd);
+    res->swing = so__traj_new(rows, nd, m);
     if (!res->swing) { rc = so_error_set(err, SO_ENUMERIC, "out of memory"); goto done; }
     snprintf(res->swing->source, sizeof res->swing->source, "%s", kin->path);
     for (int r = 0; r < rows; r++) {
@@ -174,12 +174,11 @@ done:
     return rc;
 }
 
-int so_prepare_write(const so_model *m, const so_swing *s, const char *name,
+int so_prepare_write(const so_model *m, const so_traj *s, const char *name,
                      const char *mot_path, const char *dat_path, so_error *err)
 {
-    so_motion *tab = so_swing_to_motion(m, s, 1, 1, NULL);
+    so_motion *tab = so_traj_motion(m, s, name, SO_TRAJ_VEL | SO_TRAJ_ACC);
     if (!tab) return so_error_set(err, SO_ENUMERIC, "out of memory");
-    if (name) snprintf(tab->name, sizeof tab->name, "%s", name);
     int rc = so_motion_write_simm(mot_path, tab, err);
     if (!rc && dat_path) rc = so_motion_write_dat(dat_path, tab, err);
     so_motion_free(tab);

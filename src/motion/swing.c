@@ -1,5 +1,5 @@
 /* The reference swing: mapping a motion table to model coordinates (SI),
- * smooth evaluation between samples, and conversion back to a table. */
+ * smooth evaluation between samples. */
 #include "motion_internal.h"
 #include "swingopt/prepare.h"
 #include "swingopt/swing.h"
@@ -8,46 +8,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-so_swing *so_swing_alloc(int n, int ndof)
-{
-    if (n < 1 || ndof < 1 || ndof > SO_MAX_DOF) return NULL;
-    so_swing *s = calloc(1, sizeof *s);
-    if (!s) return NULL;
-    s->n = n;
-    s->ndof = ndof;
-    size_t nn = (size_t)n * (size_t)ndof;
-    s->t = calloc((size_t)n, sizeof *s->t);
-    s->q = calloc(nn, sizeof *s->q);
-    s->u = calloc(nn, sizeof *s->u);
-    s->udot = calloc(nn, sizeof *s->udot);
-    if (!s->t || !s->q || !s->u || !s->udot) { so_swing_free(s); return NULL; }
-    return s;
-}
-
-void so_swing_free(so_swing *s)
-{
-    if (!s) return;
-    free(s->t);
-    free(s->q);
-    free(s->u);
-    free(s->udot);
-    free(s);
-}
-
-so_swing *so_swing_copy(const so_swing *s)
-{
-    if (!s) return NULL;
-    so_swing *c = so_swing_alloc(s->n, s->ndof);
-    if (!c) return NULL;
-    size_t nn = (size_t)s->n * (size_t)s->ndof;
-    memcpy(c->t, s->t, (size_t)s->n * sizeof *s->t);
-    memcpy(c->q, s->q, nn * sizeof *s->q);
-    memcpy(c->u, s->u, nn * sizeof *s->u);
-    memcpy(c->udot, s->udot, nn * sizeof *s->udot);
-    memcpy(c->source, s->source, sizeof c->source);
-    return c;
-}
 
 static int column_all_zero(const so_motion *mo, int c)
 {
@@ -64,7 +24,7 @@ static int column_varies(const so_motion *mo, int c)
 }
 
 int so_swing_from_motion(const so_model *m, const so_motion *mo, const so_map_opts *opts,
-                         so_swing **out, so_error *err)
+                         so_traj **out, so_error *err)
 {
     static const so_map_opts defaults = {0};
     if (!opts) opts = &defaults;
@@ -74,10 +34,10 @@ int so_swing_from_motion(const so_model *m, const so_motion *mo, const so_map_op
     if (rc) return rc;
     int n = mo->nrow, nd = m->ndof;
     if (n < 4) return so_error_set(err, SO_EINPUT, "%s: only %d rows, at least 4 needed", mo->path, n);
-    so_swing *s = so_swing_alloc(n, nd);
+    so_traj *s = so__traj_new(n, nd, m);
     double *col = malloc((size_t)n * sizeof *col);
     if (!s || !col) {
-        so_swing_free(s); free(col);
+        so_traj_delete(s); free(col);
         return so_error_set(err, SO_ENUMERIC, "out of memory");
     }
     for (int r = 0; r < n; r++) s->t[r] = so_motion_get(mo, r, 0);
@@ -99,7 +59,7 @@ int so_swing_from_motion(const so_model *m, const so_motion *mo, const so_map_op
         }
         if ((cu < 0 || ca < 0) && !opts->differentiate) {
             const char *c = mo->label[cq];
-            so_swing_free(s); free(col);
+            so_traj_delete(s); free(col);
             return so_error_set(err, SO_EINPUT,
                                 "%s: no %s for coordinate '%s' (column %s)%s; looked for %s_%s; "
                                 "differentiate the positions instead (swingopt prepare filters "
@@ -121,7 +81,7 @@ int so_swing_from_motion(const so_model *m, const so_motion *mo, const so_map_op
             for (int r = 0; r < n; r++)
                 col[r] = from_u ? s->u[(size_t)r * nd + i] : s->q[(size_t)r * nd + i];
             rc = so_spline_interp(&sp, n, s->t, col, err);
-            if (rc) { so_swing_free(s); free(col); return rc; }
+            if (rc) { so_traj_delete(s); free(col); return rc; }
             for (int r = 0; r < n; r++) {
                 double d1, d2;
                 so_spline_eval(&sp, s->t[r], NULL, &d1, &d2);
@@ -139,7 +99,7 @@ int so_swing_from_motion(const so_model *m, const so_motion *mo, const so_map_op
     return SO_OK;
 }
 
-int so_swing_read(const so_model *m, const char *path, const so_map_opts *opts, so_swing **out,
+int so_swing_read(const so_model *m, const char *path, const so_map_opts *opts, so_traj **out,
                   so_error *err)
 {
     so_motion *mo = NULL;
@@ -157,7 +117,7 @@ int so_swing_read(const so_model *m, const char *path, const so_map_opts *opts, 
  *   H0 = 1 - 10s^3 + 15s^4 - 6s^5,  H1 = s - 6s^3 + 8s^4 - 3s^5,
  *   H2 = (s^2 - 3s^3 + 3s^4 - s^5)/2, H3 = (s^3 - 2s^4 + s^5)/2,
  *   H4 = -4s^3 + 7s^4 - 3s^5,       H5 = 10s^3 - 15s^4 + 6s^5. */
-void so_swing_eval(const so_swing *s, double t, double *q, double *u, double *udot)
+void so_swing_eval(const so_traj *s, double t, double *q, double *u, double *udot)
 {
     int n = s->n, nd = s->ndof;
     if (n == 1 || t <= s->t[0] || t >= s->t[n - 1]) {
@@ -192,45 +152,4 @@ void so_swing_eval(const so_swing *s, double t, double *q, double *u, double *ud
         if (udot)
             udot[i] = (2.0 * c2 + x * (6.0 * c3 + x * (12.0 * c4 + x * 20.0 * c5))) / (h * h);
     }
-}
-
-so_motion *so_swing_to_motion(const so_model *m, const so_swing *s, int with_vel,
-                              int with_acc, const double *tau)
-{
-    int nd = s->ndof;
-    if (nd != m->ndof) return NULL;
-    int groups = 1 + (with_vel != 0) + (with_acc != 0) + (tau != NULL);
-    int ncol = 1 + groups * nd;
-    char (*names)[SO_NAME_LEN + 16] = calloc((size_t)ncol, sizeof *names);
-    const char **labels = calloc((size_t)ncol, sizeof *labels);
-    if (!names || !labels) { free(names); free(labels); return NULL; }
-    static const char *const sfx[4] = {"", "_vel", "_acc", "_torque"};
-    int use[4] = {1, with_vel != 0, with_acc != 0, tau != NULL};
-    int c = 0;
-    snprintf(names[c++], sizeof names[0], "time");
-    for (int g = 0; g < 4; g++)
-        if (use[g])
-            for (int i = 0; i < nd; i++)
-                snprintf(names[c++], sizeof names[0], "%s%s", m->dof_name[i], sfx[g]);
-    for (int k = 0; k < ncol; k++) labels[k] = names[k];
-    so_motion *mo = so_motion_create(s->n, ncol, labels);
-    free(labels);
-    free(names);
-    if (!mo) return NULL;
-    mo->in_degrees = 1;
-    mo->format = SO_FMT_SIMM;
-    snprintf(mo->path, sizeof mo->path, "%s", s->source);
-    for (int r = 0; r < s->n; r++) {
-        c = 0;
-        so_motion_set(mo, r, c++, s->t[r]);
-        for (int g = 0; g < 4; g++) {
-            if (!use[g]) continue;
-            const double *src = g == 0 ? s->q : g == 1 ? s->u : g == 2 ? s->udot : tau;
-            for (int i = 0; i < nd; i++) {
-                double scale = (g < 3 && m->dof_kind[i] == SO_AXIS_ROT) ? 180.0 / M_PI : 1.0;
-                so_motion_set(mo, r, c++, src[(size_t)r * nd + i] * scale);
-            }
-        }
-    }
-    return mo;
 }

@@ -14,7 +14,7 @@ const char *so_swing_default_text(void)
     return so_embedded_swing;
 }
 
-int so_swing_default(const so_model *m, so_swing **out, so_error *err)
+int so_swing_default(const so_model *m, so_traj **out, so_error *err)
 {
     static const char name[] = "<built-in data/gait_swing.mot>";
     so_motion *mo = NULL;

@@ -59,6 +59,7 @@
  * sharpest point of the ankle curve: the fit gives -13.0 deg there and its
  * minimum, -13.9 deg, at 63.9 %).  The three pelvis coordinates are given as pure two-per-stride
  * sinusoids, so 2 harmonics without smoothing reproduce them exactly. */
+#include "motion_internal.h"
 #include "swingopt/synth.h"
 
 #include <math.h>
@@ -396,7 +397,7 @@ int so_synth_cycle(const so_synth_spec *spec, int k, double t, double *q, double
 
 /* ---- the swing ---------------------------------------------------------- */
 
-int so_synth_swing(const so_synth_spec *spec, const so_model *m, int rows, so_swing **out,
+int so_synth_swing(const so_synth_spec *spec, const so_model *m, int rows, so_traj **out,
                    so_error *err)
 {
     *out = NULL;
@@ -428,17 +429,20 @@ int so_synth_swing(const so_synth_spec *spec, const so_model *m, int rows, so_sw
         for (int j = 0; j < ndof; j++) map[j] = j;
     }
 
-    so_swing *s = so_swing_alloc(rows, ndof);
+    so_traj *s = so__traj_new(rows, ndof, m);
     if (!s) return so_error_set(err, SO_ENUMERIC, "synth: out of memory");
+    if (!m)
+        for (int j = 0; j < ndof; j++)
+            snprintf(s->label[j], sizeof s->label[j], "%s", spec->coord[j].name);
     fseries *sp = malloc((size_t)ndof * sizeof *sp);
     if (!sp) {
-        so_swing_free(s);
+        so_traj_delete(s);
         return so_error_set(err, SO_ENUMERIC, "synth: out of memory");
     }
     for (int j = 0; j < ndof; j++) {
         if ((rc = fit_series(spec, map[j], &sp[j], err))) {
             free(sp);
-            so_swing_free(s);
+            so_traj_delete(s);
             return rc;
         }
     }
@@ -463,7 +467,7 @@ int so_synth_swing(const so_synth_spec *spec, const so_model *m, int rows, so_sw
     return SO_OK;
 }
 
-int so_synth_write(const so_synth_spec *spec, const so_model *m, const so_swing *s,
+int so_synth_write(const so_synth_spec *spec, const so_model *m, const so_traj *s,
                    const char *mot_path, const char *dat_path, so_error *err)
 {
     so_model *own = NULL;
@@ -477,11 +481,10 @@ int so_synth_write(const so_synth_spec *spec, const so_model *m, const so_swing 
         return so_error_set(err, SO_EINPUT, "synth: swing has %d coordinates, model %s has %d",
                             s->ndof, m->name, m->ndof);
     }
-    so_motion *mo = so_swing_to_motion(m, s, 1, 1, NULL);
+    so_motion *mo = so_traj_motion(m, s, spec && spec->name ? spec->name
+                                   : "gait_swing_synthetic", SO_TRAJ_VEL | SO_TRAJ_ACC);
     so_model_free(own);
     if (!mo) return so_error_set(err, SO_ENUMERIC, "synth: out of memory");
-    snprintf(mo->name, sizeof mo->name, "%s",
-             spec && spec->name ? spec->name : "gait_swing_synthetic");
     int rc = so_motion_write_simm(mot_path, mo, err);
     if (!rc && dat_path) rc = so_motion_write_dat(dat_path, mo, err);
     so_motion_free(mo);

@@ -633,14 +633,10 @@ int so_colloc_scheme_parse(const char *name, so_colloc_scheme *s)
 void so_colloc_result_free(so_colloc_result *r)
 {
     if (!r) return;
-    free(r->t);
-    free(r->q);
-    free(r->u);
-    free(r->udot);
-    free(r->tau);
+    so_traj_free(&r->traj);
     free(r->q_data);
     free(r->tau_id);
-    r->t = r->q = r->u = r->udot = r->tau = r->q_data = r->tau_id = NULL;
+    r->q_data = r->tau_id = NULL;
 }
 
 static const char *ipopt_status_name(int s)
@@ -696,7 +692,7 @@ static int parse_derivative_check(const char *path)
     return stars > reported ? stars : reported;
 }
 
-static int check_opts(const so_model *m, const so_swing *sw, const so_colloc_opts *o, so_error *err)
+static int check_opts(const so_model *m, const so_traj *sw, const so_colloc_opts *o, so_error *err)
 {
     if (!sw || sw->n < 2 || sw->ndof != m->ndof)
         return so_error_set(err, SO_EINPUT, "the swing does not fit the model (%d coordinates, model %d)",
@@ -724,7 +720,7 @@ static int check_opts(const so_model *m, const so_swing *sw, const so_colloc_opt
     return SO_OK;
 }
 
-int so_collocate(const so_model *m, const so_swing *sw, const so_colloc_opts *o,
+int so_collocate(const so_model *m, const so_traj *sw, const so_colloc_opts *o,
                  so_colloc_result *res, so_error *err)
 {
     double wall0 = so_wall_seconds();
@@ -785,8 +781,6 @@ int so_collocate(const so_model *m, const so_swing *sw, const so_colloc_opts *o,
 
     res->scheme = c.scheme;
     res->nodes = c.N;
-    res->npoint = c.P;
-    res->ndof = n;
     for (int i = 0; i < n; i++) res->free[i] = freemask[i];
     if (c.lig) res->ligaments = *c.lig;
     res->ligaments.ndof = n;
@@ -808,19 +802,16 @@ int so_collocate(const so_model *m, const so_swing *sw, const so_colloc_opts *o,
     double *g = calloc((size_t)c.ng, sizeof(double));
     c.d = so_data_create(m);
     c.dc = so_data_cs_create(m);
-    res->t = calloc((size_t)c.P, sizeof(double));
-    res->q = calloc(PN, sizeof(double));
-    res->u = calloc(PN, sizeof(double));
-    res->udot = calloc(PN, sizeof(double));
-    res->tau = calloc(PN, sizeof(double));
+    int traj_rc = so_traj_alloc(&res->traj, c.P, n, 1);
+    so_traj_label(&res->traj, m);
+    snprintf(res->traj.source, sizeof res->traj.source, "collocation");
     res->q_data = calloc(PN, sizeof(double));
     res->tau_id = calloc(PN, sizeof(double));
     IpoptProblem nlp = NULL;
     int locked = 0;
     char logpath[64] = "";
     if (!c.t || !c.w || !c.qd || !c.ud || !c.ad || !c.x_iter || !c.x_best || !c.gtmp || !x || !xl ||
-        !xu || !gl || !gu || !g || !c.d || !c.dc || !res->t || !res->q || !res->u || !res->udot ||
-        !res->tau || !res->q_data || !res->tau_id) {
+        !xu || !gl || !gu || !g || !c.d || !c.dc || traj_rc || !res->q_data || !res->tau_id) {
         rc = so_error_set(err, SO_ENUMERIC, "out of memory (%d collocation points)", c.P);
         goto done;
     }
@@ -996,26 +987,26 @@ int so_collocate(const so_model *m, const so_swing *sw, const so_colloc_opts *o,
     objective_terms(&c, x, &res->torque_term, &res->track_term);
     res->objective = res->torque_term + c.W * res->track_term;
     for (int p = 0; p < c.P; p++) {
-        double *q = res->q + (size_t)p * n, *u = res->u + (size_t)p * n, *a = res->udot + (size_t)p * n;
-        res->t[p] = c.t[p];
+        double *q = res->traj.q + (size_t)p * n, *u = res->traj.u + (size_t)p * n, *a = res->traj.udot + (size_t)p * n;
+        res->traj.t[p] = c.t[p];
         point_state(&c, x, p, q, u, a);
         memcpy(res->q_data + (size_t)p * n, c.qd + (size_t)p * n, sizeof(double) * n);
         double tau[SO_MAX_DOF];
         so_inverse(m, c.d, q, u, a, tau);
         for (int j = 0; j < c.nf; j++) tau[c.fi[j]] = x[vt(&c, p, j)];
-        memcpy(res->tau + (size_t)p * n, tau, sizeof(double) * n);
+        memcpy(res->traj.tau + (size_t)p * n, tau, sizeof(double) * n);
     }
     for (int i = 0; i < n; i++) {
         double se = 0, mx = 0, pk = 0, s2 = 0, id2 = 0, dmx = 0;
         for (int p = 0; p < c.P; p++) {
             size_t k = (size_t)p * n + i;
-            double e = res->q[k] - res->q_data[k];
+            double e = res->traj.q[k] - res->q_data[k];
             se += c.w[p] * e * e;
             if (fabs(e) > mx) mx = fabs(e);
-            if (fabs(res->tau[k]) > pk) pk = fabs(res->tau[k]);
-            s2 += c.w[p] * res->tau[k] * res->tau[k];
+            if (fabs(res->traj.tau[k]) > pk) pk = fabs(res->traj.tau[k]);
+            s2 += c.w[p] * res->traj.tau[k] * res->traj.tau[k];
             id2 += c.w[p] * res->tau_id[k] * res->tau_id[k];
-            double dd = fabs(res->tau[k] - res->tau_id[k]);
+            double dd = fabs(res->traj.tau[k] - res->tau_id[k]);
             if (dd > dmx) dmx = dd;
         }
         double deg = m->dof_kind[i] == SO_AXIS_ROT ? 180.0 / M_PI : 1.0;
@@ -1069,7 +1060,7 @@ done:
 /* Interval k and local time s in [0, h] of time t (clamped). */
 static int locate(const so_colloc_result *r, double t, double *s, double *h)
 {
-    double t0 = r->t[0], t1 = r->t[r->npoint - 1];
+    double t0 = r->traj.t[0], t1 = r->traj.t[r->traj.n - 1];
     *h = (t1 - t0) / (r->nodes - 1);
     if (t < t0) t = t0;
     if (t > t1) t = t1;
@@ -1082,7 +1073,7 @@ static int locate(const so_colloc_result *r, double t, double *s, double *h)
 
 void so_colloc_torque(const so_colloc_result *r, double t, double *tau)
 {
-    const int n = r->ndof;
+    const int n = r->traj.ndof;
     double s, h;
     int k = locate(r, t, &s, &h);
     double x = s / h;
@@ -1090,12 +1081,12 @@ void so_colloc_torque(const so_colloc_result *r, double t, double *tau)
         tau[i] = 0.0;
         if (!r->free[i]) continue;
         if (r->scheme == SO_COLLOC_TRAPEZOIDAL) {
-            double a = r->tau[(size_t)k * n + i], b = r->tau[(size_t)(k + 1) * n + i];
+            double a = r->traj.tau[(size_t)k * n + i], b = r->traj.tau[(size_t)(k + 1) * n + i];
             tau[i] = a + x * (b - a);
         } else {
             /* Lagrange quadratic through x = 0, 1/2, 1 */
-            double a = r->tau[(size_t)(2 * k) * n + i], mid = r->tau[(size_t)(2 * k + 1) * n + i],
-                   b = r->tau[(size_t)(2 * k + 2) * n + i];
+            double a = r->traj.tau[(size_t)(2 * k) * n + i], mid = r->traj.tau[(size_t)(2 * k + 1) * n + i],
+                   b = r->traj.tau[(size_t)(2 * k + 2) * n + i];
             tau[i] = a * (2 * x - 1) * (x - 1) + mid * 4 * x * (1 - x) + b * x * (2 * x - 1);
         }
     }
@@ -1103,16 +1094,16 @@ void so_colloc_torque(const so_colloc_result *r, double t, double *tau)
 
 void so_colloc_state(const so_colloc_result *r, double t, double *q, double *u)
 {
-    const int n = r->ndof;
+    const int n = r->traj.ndof;
     double s, h;
     int k = locate(r, t, &s, &h);
     for (int i = 0; i < n; i++) {
         if (r->scheme == SO_COLLOC_TRAPEZOIDAL) {
             /* x' is linear between the nodes, so x is quadratic */
             size_t i0 = (size_t)k * n + i, i1 = (size_t)(k + 1) * n + i;
-            double q0 = r->q[i0], u0 = r->u[i0], u1 = r->u[i1], a0 = r->udot[i0], a1 = r->udot[i1];
+            double q0 = r->traj.q[i0], u0 = r->traj.u[i0], u1 = r->traj.u[i1], a0 = r->traj.udot[i0], a1 = r->traj.udot[i1];
             if (q) q[i] = q0 + u0 * s + 0.5 * s * s / h * (u1 - u0);
-            if (u) u[i] = r->u[i0] + a0 * s + 0.5 * s * s / h * (a1 - a0);
+            if (u) u[i] = r->traj.u[i0] + a0 * s + 0.5 * s * s / h * (a1 - a0);
         } else {
             /* x' is the quadratic through the node, midpoint and node
              * values; x is its integral from the left node (Kelly 2017) */
@@ -1123,24 +1114,8 @@ void so_colloc_state(const so_colloc_result *r, double t, double *q, double *u)
             double I0 = x - 1.5 * x * x + (2.0 / 3.0) * x * x * x;
             double Im = 2.0 * x * x - (4.0 / 3.0) * x * x * x;
             double I1 = -0.5 * x * x + (2.0 / 3.0) * x * x * x;
-            if (q) q[i] = r->q[i0] + h * (I0 * r->u[i0] + Im * r->u[im] + I1 * r->u[i1]);
-            if (u) u[i] = r->u[i0] + h * (I0 * r->udot[i0] + Im * r->udot[im] + I1 * r->udot[i1]);
+            if (q) q[i] = r->traj.q[i0] + h * (I0 * r->traj.u[i0] + Im * r->traj.u[im] + I1 * r->traj.u[i1]);
+            if (u) u[i] = r->traj.u[i0] + h * (I0 * r->traj.udot[i0] + Im * r->traj.udot[im] + I1 * r->traj.udot[i1]);
         }
     }
-}
-
-so_motion *so_colloc_to_motion(const so_model *m, const so_colloc_result *r)
-{
-    so_swing *s = so_swing_alloc(r->npoint, r->ndof);
-    if (!s) return NULL;
-    size_t PN = (size_t)r->npoint * r->ndof;
-    memcpy(s->t, r->t, sizeof(double) * r->npoint);
-    memcpy(s->q, r->q, sizeof(double) * PN);
-    memcpy(s->u, r->u, sizeof(double) * PN);
-    memcpy(s->udot, r->udot, sizeof(double) * PN);
-    snprintf(s->source, sizeof s->source, "collocation");
-    so_motion *mo = so_swing_to_motion(m, s, 1, 1, r->tau);
-    so_swing_free(s);
-    if (mo) snprintf(mo->name, sizeof mo->name, "collocate_swing");
-    return mo;
 }

@@ -19,7 +19,7 @@
 
 typedef struct pctx {
     const so_model *m;
-    const so_swing *s;
+    const so_traj *s;
     const so_passive_opts *o;
     int nf;
     int fd[NF_MAX];              /* free coordinates */
@@ -91,16 +91,16 @@ static void progress(const so_passive_opts *o, const char *fmt, ...)
 static void objective_of(const pctx *c, const so_sim_result *r, double *f, double *g, double *H)
 {
     const so_model *m = c->m;
-    const int n = m->ndof, nf = c->nf, N = r->n;
+    const int n = m->ndof, nf = c->nf, N = r->traj.n;
     const double wend = c->o->end_weight;
     double qd[SO_MAX_DOF];
     double F = 0, G[NF_MAX] = {0}, HH[NF_MAX * NF_MAX] = {0};
     for (int k = 0; k < N; k++) {
-        so_swing_eval(c->s, r->t[k], qd, NULL, NULL);
+        so_swing_eval(c->s, r->traj.t[k], qd, NULL, NULL);
         double wk = 1.0 / N + (k == N - 1 ? wend : 0.0);
         for (int i = 0; i < n; i++) {
             if (c->w[i] == 0.0) continue;
-            double e = r->q[(size_t)k * n + i] - qd[i];
+            double e = r->traj.q[(size_t)k * n + i] - qd[i];
             double a = c->w[i] * wk;
             F += a * e * e;
             if (!g || !r->dq_dp) continue;
@@ -147,26 +147,26 @@ static int sim_copy(so_sim_result *dst, const so_sim_result *src)
 {
     memset(dst, 0, sizeof *dst);
     *dst = *src;
-    dst->t = dst->q = dst->u = dst->udot = dst->tau = dst->dq_dp = dst->du_dp = NULL;
-    size_t n = (size_t)src->n, nd = (size_t)src->ndof, ns = (size_t)src->nsens;
-    dst->t = malloc(n * sizeof(double));
-    dst->q = malloc(n * nd * sizeof(double));
-    dst->u = malloc(n * nd * sizeof(double));
-    dst->udot = malloc(n * nd * sizeof(double));
-    dst->tau = malloc(n * nd * sizeof(double));
+    dst->traj.t = dst->traj.q = dst->traj.u = dst->traj.udot = dst->traj.tau = dst->dq_dp = dst->du_dp = NULL;
+    size_t n = (size_t)src->traj.n, nd = (size_t)src->traj.ndof, ns = (size_t)src->nsens;
+    dst->traj.t = malloc(n * sizeof(double));
+    dst->traj.q = malloc(n * nd * sizeof(double));
+    dst->traj.u = malloc(n * nd * sizeof(double));
+    dst->traj.udot = malloc(n * nd * sizeof(double));
+    dst->traj.tau = malloc(n * nd * sizeof(double));
     if (ns) {
         dst->dq_dp = malloc(n * ns * nd * sizeof(double));
         dst->du_dp = malloc(n * ns * nd * sizeof(double));
     }
-    if (!dst->t || !dst->q || !dst->u || !dst->udot || !dst->tau || (ns && (!dst->dq_dp || !dst->du_dp))) {
+    if (!dst->traj.t || !dst->traj.q || !dst->traj.u || !dst->traj.udot || !dst->traj.tau || (ns && (!dst->dq_dp || !dst->du_dp))) {
         so_sim_result_free(dst);
         return -1;
     }
-    memcpy(dst->t, src->t, n * sizeof(double));
-    memcpy(dst->q, src->q, n * nd * sizeof(double));
-    memcpy(dst->u, src->u, n * nd * sizeof(double));
-    memcpy(dst->udot, src->udot, n * nd * sizeof(double));
-    memcpy(dst->tau, src->tau, n * nd * sizeof(double));
+    memcpy(dst->traj.t, src->traj.t, n * sizeof(double));
+    memcpy(dst->traj.q, src->traj.q, n * nd * sizeof(double));
+    memcpy(dst->traj.u, src->traj.u, n * nd * sizeof(double));
+    memcpy(dst->traj.udot, src->traj.udot, n * nd * sizeof(double));
+    memcpy(dst->traj.tau, src->traj.tau, n * nd * sizeof(double));
     if (ns) {
         memcpy(dst->dq_dp, src->dq_dp, n * ns * nd * sizeof(double));
         memcpy(dst->du_dp, src->du_dp, n * ns * nd * sizeof(double));
@@ -188,7 +188,7 @@ static void note_best(worker *w, const double *p, double f, const double *g, con
         memcpy(w->best_g, g, (size_t)nf * sizeof *g);
         memcpy(w->best_H, H, (size_t)nf * nf * sizeof *H);
     }
-    if (sim && sim->t) {
+    if (sim && sim->traj.t) {
         so_sim_result_free(&w->best_sim);
         if (sim_copy(&w->best_sim, sim)) w->failed = 1;
     }
@@ -205,7 +205,7 @@ static void set_cache(worker *w, const double *p, double f, const double *g, con
     memcpy(w->cache_g, g, (size_t)nf * sizeof *g);
     memcpy(w->cache_H, H, (size_t)nf * nf * sizeof *H);
     so_sim_result_free(&w->cache_sim);
-    if (sim && sim->t && sim_copy(&w->cache_sim, sim)) w->failed = 1;
+    if (sim && sim->traj.t && sim_copy(&w->cache_sim, sim)) w->failed = 1;
 }
 
 /* ---- small dense algebra ------------------------------------------------ */
@@ -404,7 +404,7 @@ static void local_search(worker *w, const double *p_start, double step_stop, dou
     w->step_stop = step_stop;
     w->step = HUGE_VAL;
     w->stopped_by_step = 0;
-    int cached = w->have_cache && (!w->keep_sim || w->cache_sim.t);
+    int cached = w->have_cache && (!w->keep_sim || w->cache_sim.traj.t);
     for (int i = 0; i < n && cached; i++)
         if (w->cache_p[i] != p[i]) cached = 0;
     if (cached) {
@@ -597,7 +597,7 @@ int so_passive_defaults(const so_model *m, so_passive_opts *o, so_error *err)
     return SO_OK;
 }
 
-static int setup(const so_model *m, const so_swing *s, const so_passive_opts *o, pctx *c, so_error *err)
+static int setup(const so_model *m, const so_traj *s, const so_passive_opts *o, pctx *c, so_error *err)
 {
     memset(c, 0, sizeof *c);
     c->m = m;
@@ -795,7 +795,7 @@ static double newton_step(const pctx *c, const double *p, const double *g, const
     return s;
 }
 
-int so_passive(const so_model *m, const so_swing *swing, const so_passive_opts *o, so_passive_result *res,
+int so_passive(const so_model *m, const so_traj *swing, const so_passive_opts *o, so_passive_result *res,
                so_error *err)
 {
     double wall0 = so_wall_seconds();
@@ -1121,7 +1121,7 @@ int so_passive(const so_model *m, const so_swing *swing, const so_passive_opts *
     return SO_OK;
 }
 
-int so_passive_objective(const so_model *m, const so_swing *swing, const so_passive_opts *o, const double *p,
+int so_passive_objective(const so_model *m, const so_traj *swing, const so_passive_opts *o, const double *p,
                          double *f, double *grad, double *H, so_sim_result *sim, so_error *err)
 {
     pctx c;

@@ -61,7 +61,7 @@ void so_track_gains(double f, double zeta, double *kp, double *kd)
 
 typedef struct track_ctx {
     const so_model *m;
-    const so_swing *s;
+    const so_traj *s;
     int pres[SO_MAX_DOF];
     int consistent;         /* 1: tau = ID(q, u, udot_ref + w); 0: M(q) w */
     double kp, kd;
@@ -169,7 +169,7 @@ void so_track_result_free(so_track_result *r)
 }
 
 /* Check the options and fill the context (gains, masks, scratch). */
-static int ctx_init(track_ctx *c, const so_model *m, const so_swing *swing,
+static int ctx_init(track_ctx *c, const so_model *m, const so_traj *swing,
                     const so_track_opts *o, so_error *err)
 {
     memset(c, 0, sizeof *c);
@@ -248,7 +248,7 @@ static void feedback_torque(track_ctx *c, double t, const double *q, const doubl
     }
 }
 
-int so_track_control(const so_model *m, const so_swing *swing, const so_track_opts *o,
+int so_track_control(const so_model *m, const so_traj *swing, const so_track_opts *o,
                      double t, const double *q, const double *u, double *tau,
                      double *tau_fb, double *dtau_dq, double *dtau_du, so_error *err)
 {
@@ -265,7 +265,7 @@ int so_track_control(const so_model *m, const so_swing *swing, const so_track_op
     return SO_OK;
 }
 
-int so_track(const so_model *m, const so_swing *swing, const so_track_opts *o,
+int so_track(const so_model *m, const so_traj *swing, const so_track_opts *o,
              so_track_result *res, so_error *err)
 {
     memset(res, 0, sizeof *res);
@@ -318,34 +318,34 @@ int so_track(const so_model *m, const so_swing *swing, const so_track_opts *o,
 
     /* feedback torque and error at the output samples */
     const so_sim_result *r = &res->sim;
-    res->n = r->n;
+    res->n = r->traj.n;
     res->ndof = n;
-    res->tau_fb = calloc((size_t)r->n * n, sizeof *res->tau_fb);
-    res->err = calloc((size_t)r->n * n, sizeof *res->err);
+    res->tau_fb = calloc((size_t)r->traj.n * n, sizeof *res->tau_fb);
+    res->err = calloc((size_t)r->traj.n * n, sizeof *res->err);
     if (!res->tau_fb || !res->err) {
         rc = so_error_set(err, SO_ENUMERIC, "out of memory");
         goto done;
     }
     double s_fb[SO_MAX_DOF] = {0}, s_tau[SO_MAX_DOF] = {0}, s_e[SO_MAX_DOF] = {0};
-    for (int k = 0; k < r->n; k++) {
-        const double *q = r->q + (size_t)k * n, *u = r->u + (size_t)k * n;
+    for (int k = 0; k < r->traj.n; k++) {
+        const double *q = r->traj.q + (size_t)k * n, *u = r->traj.u + (size_t)k * n;
         double qr[SO_MAX_DOF], fb[SO_MAX_DOF];
-        so_swing_eval(swing, r->t[k], qr, NULL, NULL);
-        feedback_torque(&c, r->t[k], q, u, fb);
+        so_swing_eval(swing, r->traj.t[k], qr, NULL, NULL);
+        feedback_torque(&c, r->traj.t[k], q, u, fb);
         for (int i = 0; i < n; i++) {
             double e = q[i] - qr[i];
             res->tau_fb[(size_t)k * n + i] = fb[i];
             res->err[(size_t)k * n + i] = e;
             s_fb[i] += fb[i] * fb[i];
-            s_tau[i] += r->tau[(size_t)k * n + i] * r->tau[(size_t)k * n + i];
+            s_tau[i] += r->traj.tau[(size_t)k * n + i] * r->traj.tau[(size_t)k * n + i];
             s_e[i] += e * e;
             if (fabs(e) > res->max_err[i]) res->max_err[i] = fabs(e);
         }
     }
     for (int i = 0; i < n; i++) {
-        res->rms_err[i] = sqrt(s_e[i] / r->n);
-        res->fb_rms[i] = sqrt(s_fb[i] / r->n);
-        res->tau_rms[i] = sqrt(s_tau[i] / r->n);
+        res->rms_err[i] = sqrt(s_e[i] / r->traj.n);
+        res->fb_rms[i] = sqrt(s_fb[i] / r->traj.n);
+        res->tau_rms[i] = sqrt(s_tau[i] / r->traj.n);
         res->fb_share[i] = c.pres[i] || !(res->tau_rms[i] > 0) ? NAN : res->fb_rms[i] / res->tau_rms[i];
     }
     res->kp = c.kp;

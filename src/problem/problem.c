@@ -286,7 +286,7 @@ void so_problem_free(so_problem *p)
 
 so_task so_problem_task(const so_problem *p) { return p->task; }
 const so_model *so_problem_model(const so_problem *p) { return p->m; }
-const so_swing *so_problem_swing(const so_problem *p) { return p->s; }
+const so_traj *so_problem_swing(const so_problem *p) { return p->s; }
 
 const char *so_problem_output(const so_problem *p, const char *key)
 {

@@ -89,7 +89,7 @@ typedef struct so_model_spec {
 const so_model *so_res_model(so_resources *r, const so_model_spec *spec, const char *file,
                              int line, so_error *err);
 /* The swing of data (NULL: built-in) for model m. */
-const so_swing *so_res_swing(so_resources *r, const so_model *m, const char *data, char side,
+const so_traj *so_res_swing(so_resources *r, const so_model *m, const char *data, char side,
                              const char *map, const char *file, int line, so_error *err);
 const so_tau_table *so_res_tau(so_resources *r, const so_model *m, const char *path,
                                const char *file, int line, so_error *err);
@@ -106,7 +106,7 @@ struct so_problem {
     const so_task_def *def;
     char file[SO_PATH_MAX];
     const so_model *m;
-    const so_swing *s;
+    const so_traj *s;
     so_resources *own;         /* resources owned by this problem, or NULL */
     /* forward */
     so_sim_opts sim;
@@ -191,7 +191,7 @@ int so_metric_index(so_task t, const char *name);
 
 /* Angle errors of a simulation against the swing (deg): hip, knee, ankle
  * RMS and max, and the RMS over the free (not prescribed) rotations. */
-void so_sim_metrics(const so_model *m, const so_swing *s, const so_sim_result *res,
+void so_sim_metrics(const so_model *m, const so_traj *s, const so_sim_result *res,
                     const int *prescribed, double *err_rms_deg, double rms3[3], double max3[3]);
 
 /* Serialise collocations (MUMPS is not thread-safe). */

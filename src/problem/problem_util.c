@@ -107,7 +107,7 @@ static pthread_mutex_t colloc_mutex = PTHREAD_MUTEX_INITIALIZER;
 void so_colloc_lock(void) { pthread_mutex_lock(&colloc_mutex); }
 void so_colloc_unlock(void) { pthread_mutex_unlock(&colloc_mutex); }
 
-void so_sim_metrics(const so_model *m, const so_swing *s, const so_sim_result *res,
+void so_sim_metrics(const so_model *m, const so_traj *s, const so_sim_result *res,
                     const int *prescribed, double *err_rms_deg, double rms3[3], double max3[3])
 {
     double rms[SO_MAX_DOF], mx[SO_MAX_DOF];

@@ -42,7 +42,7 @@ void so_resources_free(so_resources *r)
     if (!r) return;
     for (int i = 0; i < r->n; i++) {
         if (r->it[i].kind == RES_MODEL) so_model_free(r->it[i].ptr);
-        else if (r->it[i].kind == RES_SWING) so_swing_free(r->it[i].ptr);
+        else if (r->it[i].kind == RES_SWING) so_traj_delete(r->it[i].ptr);
         else {
             so_tau_table *t = r->it[i].ptr;
             if (t) { free(t->t); free(t->tau); free(t); }
@@ -185,7 +185,7 @@ static void dof_key(const so_model *m, char *key, size_t n)
     }
 }
 
-const so_swing *so_res_swing(so_resources *r, const so_model *m, const char *data, char side,
+const so_traj *so_res_swing(so_resources *r, const so_model *m, const char *data, char side,
                              const char *map, const char *file, int line, so_error *err)
 {
     char key[SO_PATH_MAX * 3];
@@ -194,7 +194,7 @@ const so_swing *so_res_swing(so_resources *r, const so_model *m, const char *dat
     snprintf(key, sizeof key, "%s|%c|%s|%s", data ? data : "<builtin>", side ? side : 'r',
              map ? map : "", dk);
     pthread_mutex_lock(&r->mu);
-    so_swing *s = lookup(r, RES_SWING, key);
+    so_traj *s = lookup(r, RES_SWING, key);
     if (!s) {
         so_error e = {0};
         so_map_opts mo = {0};
@@ -205,7 +205,7 @@ const so_swing *so_res_swing(so_resources *r, const so_model *m, const char *dat
             s = NULL;
             so_error_at(err, e.code ? e.code : SO_EINPUT, file, line, "data: %s", e.msg);
         } else if (insert(r, RES_SWING, key, s)) {
-            so_swing_free(s);
+            so_traj_delete(s);
             s = NULL;
             so_error_set(err, SO_ENUMERIC, "out of memory");
         }

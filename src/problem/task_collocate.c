@@ -65,7 +65,7 @@ static int run(const so_problem *p, int want_motion, so_run_result *r, so_error 
     so_colloc_lock();
     int rc = so_collocate(m, p->s, &p->col, &res, err);
     so_colloc_unlock();
-    if (rc == SO_EINPUT || !res.t) {
+    if (rc == SO_EINPUT || !res.traj.t) {
         r->state = SO_RUN_FAILED;
         so_colloc_result_free(&res);
         return rc ? rc : so_error_set(err, SO_ENUMERIC, "collocation gave no result");
@@ -78,7 +78,7 @@ static int run(const so_problem *p, int want_motion, so_run_result *r, so_error 
     x[3] = res.torque_term;
     x[4] = res.track_term;
     x[5] = res.constraint_violation;
-    double T = res.t[res.npoint - 1] - res.t[0];
+    double T = res.traj.t[res.traj.n - 1] - res.traj.t[0];
     int nf = 0;
     for (int i = 0; i < m->ndof; i++) nf += res.free[i] != 0;
     x[6] = T > 0 ? sqrt(res.torque_term / T) : NAN;
@@ -99,7 +99,7 @@ static int run(const so_problem *p, int want_motion, so_run_result *r, so_error 
         else if (!r->note[0]) snprintf(r->note, sizeof r->note, "verify: %.480s", e2.msg);
     }
     if (want_motion) {
-        r->motion = so_colloc_to_motion(m, &res);
+        r->motion = so_traj_motion(m, &res.traj, "collocate_swing", SO_TRAJ_ALL);
         if (!r->motion) {
             so_colloc_result_free(&res);
             r->state = SO_RUN_FAILED;

@@ -71,7 +71,7 @@ static int finish(so_problem *p, so_error *err)
 static int run(const so_problem *p, int want_motion, so_run_result *r, so_error *err)
 {
     const so_model *m = p->m;
-    const so_swing *s = p->s;
+    const so_traj *s = p->s;
     so_sim_opts o = p->sim;
     double *tau = NULL;
     int rc;
@@ -104,7 +104,7 @@ static int run(const so_problem *p, int want_motion, so_run_result *r, so_error 
     r->metric[7] = (double)res.steps;
     r->metric[8] = (double)res.rhs_evals;
     if (want_motion) {
-        r->motion = so_sim_motion(m, &res, "for_swing");
+        r->motion = so_traj_motion(m, &res.traj, "for_swing", SO_TRAJ_ALL);
         if (!r->motion) rc = so_error_set(err, SO_ENUMERIC, "out of memory");
     }
     so_sim_result_free(&res);

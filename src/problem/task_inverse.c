@@ -33,7 +33,7 @@ static int finish(so_problem *p, so_error *err)
 static int run(const so_problem *p, int want_motion, so_run_result *r, so_error *err)
 {
     const so_model *m = p->m;
-    const so_swing *s = p->s;
+    const so_traj *s = p->s;
     const int n = m->ndof;
     double *tau = calloc((size_t)s->n * (size_t)n, sizeof *tau);
     if (!tau) return so_error_set(err, SO_ENUMERIC, "out of memory");
@@ -52,9 +52,10 @@ static int run(const so_problem *p, int want_motion, so_run_result *r, so_error 
         r->metric[3 + j] = sqrt(ss / s->n);
     }
     if (want_motion) {
-        r->motion = so_swing_to_motion(m, s, 1, 1, tau);
+        so_traj with_tau = *s;  /* a view: the swing's arrays and these torques */
+        with_tau.tau = tau;
+        r->motion = so_traj_motion(m, &with_tau, "inv_swing", SO_TRAJ_ALL);
         if (!r->motion) rc = so_error_set(err, SO_ENUMERIC, "out of memory");
-        else snprintf(r->motion->name, sizeof r->motion->name, "inv_swing");
     }
     free(tau);
     r->state = rc ? SO_RUN_FAILED : SO_RUN_OK;

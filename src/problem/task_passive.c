@@ -79,7 +79,7 @@ static int run(const so_problem *p, int want_motion, so_run_result *r, so_error 
     so_passive_result res;
     memset(&res, 0, sizeof res);
     int rc = so_passive(m, p->s, &p->pas, &res, err);
-    if (rc == SO_EINPUT || (rc && !res.sim.t)) {
+    if (rc == SO_EINPUT || (rc && !res.sim.traj.t)) {
         r->state = SO_RUN_FAILED;
         so_passive_result_free(&res);
         return rc;
@@ -113,8 +113,8 @@ static int run(const so_problem *p, int want_motion, so_run_result *r, so_error 
     x[18] = res.local_minima;
     x[19] = res.simulations;
     if (want_motion) {
-        r->motion = so_sim_motion(m, &res.sim, res.converged ? "for_pass_swing"
-                                                             : "for_pass_swing_not_converged");
+        r->motion = so_traj_motion(m, &res.sim.traj, res.converged ? "for_pass_swing"
+                                                             : "for_pass_swing_not_converged", SO_TRAJ_ALL);
         if (!r->motion) {
             r->state = SO_RUN_FAILED;
             rc = so_error_set(err, SO_ENUMERIC, "out of memory");

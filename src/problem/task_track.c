@@ -72,7 +72,7 @@ static int run(const so_problem *p, int want_motion, so_run_result *r, so_error 
     r->metric[15] = (double)res.sim.steps;
     r->metric[16] = (double)res.sim.rhs_evals;
     if (want_motion) {
-        r->motion = so_sim_motion(m, &res.sim, "track_swing");
+        r->motion = so_traj_motion(m, &res.sim.traj, "track_swing", SO_TRAJ_ALL);
         if (!r->motion) rc = so_error_set(err, SO_ENUMERIC, "out of memory");
     }
     so_track_result_free(&res);

@@ -76,7 +76,7 @@ typedef struct lab {
     char dir[4096];
     char path[4300];              /* scratch for P() */
     so_model *m;
-    so_swing *s;
+    so_traj *s;
     so_motion *data_mo;           /* q only, for plots */
     const char *data_from;        /* "kinematics", "file", "builtin" */
     so_prepare_result prep;       /* when prepared from a trial */
@@ -124,12 +124,12 @@ static void error_detail(const lab *L, const so_sim_result *r, double *tmax, dou
     const int n = L->m->ndof;
     double q[SO_MAX_DOF], best[SO_MAX_DOF];
     for (int i = 0; i < n; i++) best[i] = -1, tmax[i] = NAN, final[i] = NAN;
-    for (int k = 0; k < r->n; k++) {
-        so_swing_eval(L->s, r->t[k], q, NULL, NULL);
+    for (int k = 0; k < r->traj.n; k++) {
+        so_swing_eval(L->s, r->traj.t[k], q, NULL, NULL);
         for (int i = 0; i < n; i++) {
-            double e = fabs(r->q[(size_t)k * n + i] - q[i]);
-            if (e > best[i]) best[i] = e, tmax[i] = r->t[k];
-            if (k == r->n - 1) final[i] = e;
+            double e = fabs(r->traj.q[(size_t)k * n + i] - q[i]);
+            if (e > best[i]) best[i] = e, tmax[i] = r->traj.t[k];
+            if (k == r->traj.n - 1) final[i] = e;
         }
     }
 }
@@ -180,8 +180,8 @@ static int step_data(lab *L, so_summary *js, so_error *err)
         so_motion_free(kin);
         so_motion_free(grf);
         if (rc) return rc;
-        L->s = so_swing_copy(L->prep.swing);
-        if (!L->s) return oom(err);
+        L->s = calloc(1, sizeof *L->s);
+        if (!L->s || so_traj_copy(L->s, L->prep.swing)) return oom(err);
         L->data_from = "kinematics";
         so_summary_set_string(js, "kinematics", o->kinematics, err);
         so_summary_set_string(js, "grf", o->grf, err);
@@ -201,7 +201,7 @@ static int step_data(lab *L, so_summary *js, so_error *err)
         if ((rc = so_swing_default(L->m, &L->s, err))) return rc;
         L->data_from = "builtin";
     }
-    const so_swing *s = L->s;
+    const so_traj *s = L->s;
     char side[2] = {o->map.side ? o->map.side : 'r', 0};
     so_summary_set_string(js, "status", "ok", err);
     so_summary_set_string(js, "command", "data", err);
@@ -237,7 +237,7 @@ static int step_data(lab *L, so_summary *js, so_error *err)
     if ((rc = so_prepare_write(L->m, s, "gait_swing", P(L, "gait_swing.mot"), dat, err))) return rc;
     so_summary_set_string(js, "mot", "gait_swing.mot", err);
     so_summary_set_string(js, "dat", "gait_swing.dat", err);
-    L->data_mo = so_swing_to_motion(L->m, s, 0, 0, NULL);
+    L->data_mo = so_traj_motion(L->m, s, NULL, 0);
     if (!L->data_mo) return oom(err);
     snprintf(L->data_mo->name, sizeof L->data_mo->name, "data");
     return SO_OK;
@@ -409,7 +409,7 @@ static int induced(const so_model *m, so_data *d, const double *q, const int *F,
 static int plot_pelvis(lab *L, const double *ne, so_error *err)
 {
     const so_model *m = L->m;
-    const so_swing *s = L->s;
+    const so_traj *s = L->s;
     ne_check c;
     int rc = ne_setup(m, &c, err);
     if (rc) return rc;
@@ -446,7 +446,7 @@ static int plot_pelvis(lab *L, const double *ne, so_error *err)
 static int step_inverse(lab *L, so_summary *js, so_error *err)
 {
     const so_model *m = L->m;
-    const so_swing *s = L->s;
+    const so_traj *s = L->s;
     const int n = m->ndof;
     double t0 = so_wall_seconds();
     L->tau = calloc((size_t)s->n * n, sizeof *L->tau);
@@ -458,11 +458,12 @@ static int step_inverse(lab *L, so_summary *js, so_error *err)
     int rc = (L->tau && ne && d) ? SO_OK : oom(err);
     if (!rc) rc = so_swing_inverse(m, s, L->tau, err);
     if (!rc) {
-        mo = so_swing_to_motion(m, s, 1, 1, L->tau);
+        so_traj with_tau = *s;  /* a view: the swing's arrays and these torques */
+        with_tau.tau = L->tau;
+        mo = so_traj_motion(m, &with_tau, "inv_swing", SO_TRAJ_ALL);
         if (!mo) rc = oom(err);
     }
     if (!rc) {
-        snprintf(mo->name, sizeof mo->name, "inv_swing");
         rc = so_motion_write_simm(P(L, "inv_swing.mot"), mo, err);
     }
     if (!rc) {
@@ -606,7 +607,7 @@ static int run_forward(lab *L, int which, so_summary *js, so_error *err)
     int rc = so_simulate(m, L->s, &o, r, err);
     if (rc) return rc;
     L->have_fwd[which] = 1;
-    so_motion *mo = so_sim_motion(L->m, r, name[which]);
+    so_motion *mo = so_traj_motion(L->m, &r->traj, name[which], SO_TRAJ_ALL);
     if (!mo) return oom(err);
     rc = so_motion_write_simm(P(L, file[which]), mo, err);
     so_motion_free(mo);
@@ -632,7 +633,7 @@ static int plot_forward(lab *L, so_error *err)
     int nt = 1, rc = SO_OK;
     for (int w = 0; w < 3; w++)
         if (L->have_fwd[w]) {
-            mos[w] = so_sim_motion(L->m, &L->fwd[w], lab_[w]);
+            mos[w] = so_traj_motion(L->m, &L->fwd[w].traj, lab_[w], SO_TRAJ_ALL);
             if (!mos[w]) { rc = oom(err); break; }
             tabs[nt] = mos[w];
             labels[nt++] = lab_[w];
@@ -655,7 +656,7 @@ static int plot_forward(lab *L, so_error *err)
     int np = 0;
     size_t tot = 0;
     for (int w = 0; w < 3; w++)
-        if (L->have_fwd[w]) tot += (size_t)L->fwd[w].n * 3;
+        if (L->have_fwd[w]) tot += (size_t)L->fwd[w].traj.n * 3;
     double *buf = malloc(tot * sizeof *buf), *at = buf;
     if (!buf) return oom(err);
     double q[SO_MAX_DOF];
@@ -666,12 +667,12 @@ static int plot_forward(lab *L, so_error *err)
             if (!L->have_fwd[w]) continue;
             const so_sim_result *r = &L->fwd[w];
             double *e = at;
-            at += r->n;
-            for (int k = 0; k < r->n; k++) {
-                so_swing_eval(L->s, r->t[k], q, NULL, NULL);
-                e[k] = (r->q[(size_t)k * m->ndof + L->hka[j]] - q[L->hka[j]]) * DEG;
+            at += r->traj.n;
+            for (int k = 0; k < r->traj.n; k++) {
+                so_swing_eval(L->s, r->traj.t[k], q, NULL, NULL);
+                e[k] = (r->traj.q[(size_t)k * m->ndof + L->hka[j]] - q[L->hka[j]]) * DEG;
             }
-            lines[np][ns++] = (so_plot_line){r->t, e, r->n, lab_[w], w + 1, 2.2};
+            lines[np][ns++] = (so_plot_line){r->traj.t, e, r->traj.n, lab_[w], w + 1, 2.2};
         }
         pan[np] = (so_plot_panel){NULL, "time (s)", yl[j], lines[np], ns, np == 0, 0, 0};
         np++;
@@ -725,7 +726,7 @@ static void passive_summary(lab *L, so_summary *js, const so_passive_opts *po, c
     so_summary_set_joints(js, "rms_error_deg", j3, err);
     hka_of(L, res->max, DEG, j3);
     so_summary_set_joints(js, "max_error_deg", j3, err);
-    if (res->sim.t) {
+    if (res->sim.traj.t) {
         error_detail(L, &res->sim, tmax, fin);
         hka_of(L, tmax, 1.0, j3);
         so_summary_set_joints(js, "max_error_time_s", j3, err);
@@ -758,24 +759,24 @@ static void passive_summary(lab *L, so_summary *js, const so_passive_opts *po, c
         so_summary_set_number(js, "ligament.limit_deg", l->upper * DEG, err);
         so_summary_set_number(js, "ligament.damping_Nms_per_rad", l->damping, err);
         double peak = 0, tpk = NAN;
-        for (int k = 0; k < res->sim.n; k++) {
-            double t = res->sim.tau[(size_t)k * m->ndof + l->dof];
-            if (fabs(t) > fabs(peak)) peak = t, tpk = res->sim.t[k];
+        for (int k = 0; k < res->sim.traj.n; k++) {
+            double t = res->sim.traj.tau[(size_t)k * m->ndof + l->dof];
+            if (fabs(t) > fabs(peak)) peak = t, tpk = res->sim.traj.t[k];
         }
         so_summary_set_number(js, "ligament.peak_moment_Nm", peak, err);
         so_summary_set_number(js, "ligament.peak_time_s", tpk, err);
         double qmax = -INFINITY;
-        for (int k = 0; k < res->sim.n; k++) qmax = fmax(qmax, res->sim.q[(size_t)k * m->ndof + l->dof]);
+        for (int k = 0; k < res->sim.traj.n; k++) qmax = fmax(qmax, res->sim.traj.q[(size_t)k * m->ndof + l->dof]);
         so_summary_set_number(js, "ligament.max_knee_angle_deg", qmax * DEG, err);
     } else {
         so_summary_set_null(js, "ligament", err);
     }
     /* the largest knee extension reached, for the hyperextension question */
-    if (L->hka[1] >= 0 && res->sim.t) {
+    if (L->hka[1] >= 0 && res->sim.traj.t) {
         double qmax = -INFINITY, dmax = -INFINITY, q[SO_MAX_DOF];
-        for (int k = 0; k < res->sim.n; k++) {
-            qmax = fmax(qmax, res->sim.q[(size_t)k * m->ndof + L->hka[1]]);
-            so_swing_eval(L->s, res->sim.t[k], q, NULL, NULL);
+        for (int k = 0; k < res->sim.traj.n; k++) {
+            qmax = fmax(qmax, res->sim.traj.q[(size_t)k * m->ndof + L->hka[1]]);
+            so_swing_eval(L->s, res->sim.traj.t[k], q, NULL, NULL);
             dmax = fmax(dmax, q[L->hka[1]]);
         }
         so_summary_set_number(js, "max_knee_angle_deg", qmax * DEG, err);
@@ -788,16 +789,13 @@ static void passive_summary(lab *L, so_summary *js, const so_passive_opts *po, c
 static int stick_pair(lab *L, const char *file, const so_sim_result *r, const char *label, const char *title,
                       so_summary *js, so_error *err)
 {
-    so_swing *sw = so_sim_to_swing(r);
-    if (!sw) return oom(err);
-    const so_swing *pair[2] = {L->s, sw};
+    const so_traj *pair[2] = {L->s, &r->traj};
     const char *labels[2] = {"data", label};
     so_stick_opts so;
     so_stick_defaults(&so);
     so.title = title;
     so_stick_info info;
     int rc = so_plot_stick(P(L, file), L->m, pair, labels, 2, &so, &info, err);
-    so_swing_free(sw);
     if (rc) return rc;
     so_summary_set_string(js, "stick.plot", file, err);
     so_summary_set_int(js, "stick.frames", info.frames, err);
@@ -833,7 +831,7 @@ static int step_passive(lab *L, int which, so_summary *js, so_error *err)
     }
     so_passive_result *res = &L->pas[which];
     int prc = so_passive(m, L->s, &po, res, err);
-    if (prc == SO_EINPUT || (prc && !res->sim.t)) return prc ? prc : SO_ENUMERIC;
+    if (prc == SO_EINPUT || (prc && !res->sim.traj.t)) return prc ? prc : SO_ENUMERIC;
     L->have_pas[which] = 1;
     if (prc || !res->converged) {
         L->not_converged = 1;
@@ -843,7 +841,7 @@ static int step_passive(lab *L, int which, so_summary *js, so_error *err)
     char name[128];
     snprintf(name, sizeof name, "%.*s%s", (int)(strlen(file[which]) - 4), file[which],
              res->converged ? "" : "_not_converged");
-    so_motion *mo = so_sim_motion(L->m, &res->sim, name);
+    so_motion *mo = so_traj_motion(L->m, &res->sim.traj, name, SO_TRAJ_ALL);
     if (!mo) return oom(err);
     rc = so_motion_write_simm(P(L, file[which]), mo, err);
     passive_summary(L, js, &po, res, which == 2 ? &ligs : NULL, file[which], err);
@@ -874,7 +872,7 @@ static int step_passive(lab *L, int which, so_summary *js, so_error *err)
         int nt = 1;
         for (int w = 0; w < 3 && !rc; w++)
             if (L->have_pas[w]) {
-                mos[w] = so_sim_motion(L->m, &L->pas[w].sim, lab_[w]);
+                mos[w] = so_traj_motion(L->m, &L->pas[w].sim.traj, lab_[w], SO_TRAJ_ALL);
                 if (!mos[w]) rc = oom(err);
                 else tabs[nt] = mos[w], labels[nt++] = lab_[w];
             }
@@ -898,7 +896,7 @@ static int step_track(lab *L, so_summary *js, so_error *err)
     memset(&r, 0, sizeof r);
     int rc = so_track(m, L->s, &o, &r, err);
     if (rc) return rc;
-    so_motion *mo = so_sim_motion(L->m, &r.sim, "track_swing");
+    so_motion *mo = so_traj_motion(L->m, &r.sim.traj, "track_swing", SO_TRAJ_ALL);
     if (!mo) rc = oom(err);
     if (!rc) rc = so_motion_write_simm(P(L, "track_swing.mot"), mo, err);
     so_motion_free(mo);
@@ -915,11 +913,11 @@ static int step_track(lab *L, so_summary *js, so_error *err)
             if (i < 0) continue;
             double *tt = buf + (size_t)(2 * np) * r.n, *fb = tt + r.n;
             for (int k = 0; k < r.n; k++) {
-                tt[k] = r.sim.tau[(size_t)k * m->ndof + i];
+                tt[k] = r.sim.traj.tau[(size_t)k * m->ndof + i];
                 fb[k] = r.tau_fb[(size_t)k * m->ndof + i];
             }
-            lines[np][0] = (so_plot_line){r.sim.t, tt, r.n, "total torque", 0, 3.0};
-            lines[np][1] = (so_plot_line){r.sim.t, fb, r.n, "feedback part", 2, 2.2};
+            lines[np][0] = (so_plot_line){r.sim.traj.t, tt, r.n, "total torque", 0, 3.0};
+            lines[np][1] = (so_plot_line){r.sim.traj.t, fb, r.n, "feedback part", 2, 2.2};
             pan[np] = (so_plot_panel){NULL, "time (s)", yl[j], lines[np], 2, np == 0, 0, 0};
             np++;
         }
@@ -978,7 +976,7 @@ static int step_collocate(lab *L, so_summary *js, so_error *err)
     memset(&r, 0, sizeof r);
     int src = so_collocate(m, L->s, &o, &r, err);
     int rc = SO_OK;
-    if (src == SO_EINPUT || !r.t) {
+    if (src == SO_EINPUT || !r.traj.t) {
         rc = src ? src : SO_ENUMERIC;
         goto out;
     }
@@ -990,7 +988,7 @@ static int step_collocate(lab *L, so_summary *js, so_error *err)
     so_colloc_check chk;
     int have_chk = so_colloc_verify(m, L->s, &r, 0, 0, &chk, err) == SO_OK;
     if (!have_chk) so_error_clear(err);
-    so_motion *mo = so_colloc_to_motion(m, &r);
+    so_motion *mo = so_traj_motion(m, &r.traj, "collocate_swing", SO_TRAJ_ALL);
     if (!mo) { rc = oom(err); goto out; }
     snprintf(mo->name, sizeof mo->name, "%s", r.converged ? "collocate_swing" : "collocate_swing_NOT_CONVERGED_best_iterate");
     rc = so_motion_write_simm(P(L, "collocate_swing.mot"), mo, err);
@@ -1029,7 +1027,7 @@ static int step_collocate(lab *L, so_summary *js, so_error *err)
     so_summary_set_named(js, "id_torque_rms_nm", nf, names, v[4], err);
     so_summary_set_named(js, "max_diff_from_id_nm", nf, names, v[5], err);
     so_summary_set_int(js, "nodes", r.nodes, err);
-    so_summary_set_int(js, "collocation_points", r.npoint, err);
+    so_summary_set_int(js, "collocation_points", r.traj.n, err);
     so_summary_set_string(js, "scheme", so_colloc_scheme_name(r.scheme), err);
     so_summary_set_number(js, "track_weight", o.track_weight, err);
     so_summary_set_null(js, "torque_bound_nm", err);
@@ -1234,7 +1232,7 @@ int so_lab_run(const so_lab_opts *o, so_lab_result *res, so_error *err)
     }
     free(L.tau);
     so_motion_free(L.data_mo);
-    so_swing_free(L.s);
+    so_traj_delete(L.s);
     if (L.prepared) so_prepare_result_free(&L.prep);
     so_model_free(L.m);
     return rc;

@@ -8,7 +8,7 @@
 int so_plot_collocation(const char *path, const so_model *m, const so_colloc_result *r,
                         const char *title, so_error *err)
 {
-    const int n = r->ndof, P = r->npoint;
+    const int n = r->traj.ndof, P = r->traj.n;
     int nfree = 0;
     for (int i = 0; i < n; i++) nfree += r->free[i] != 0;
     if (!nfree) return so_error_set(err, SO_EINPUT, "%s: no free coordinate to plot", path);
@@ -28,16 +28,16 @@ int so_plot_collocation(const char *path, const so_model *m, const so_colloc_res
         const int rot = m->dof_kind[i] == SO_AXIS_ROT;
         const double s = rot ? 180.0 / M_PI : 1.0;
         for (int p = 0; p < P; p++) {
-            tc[p] = r->tau[(size_t)p * n + i];
+            tc[p] = r->traj.tau[(size_t)p * n + i];
             ti[p] = r->tau_id[(size_t)p * n + i];
-            qc[p] = r->q[(size_t)p * n + i] * s;
+            qc[p] = r->traj.q[(size_t)p * n + i] * s;
             qd[p] = r->q_data[(size_t)p * n + i] * s;
         }
         /* the legend is shared by the panels: label the first pair only */
-        ser[4 * k + 0] = (so_plot_line){r->t, ti, P, k ? NULL : "data / its inverse dynamics", 0, 3.0};
-        ser[4 * k + 1] = (so_plot_line){r->t, tc, P, k ? NULL : "collocation (minimal torque)", 2, 2.2};
-        ser[4 * k + 2] = (so_plot_line){r->t, qd, P, NULL, 0, 3.0};
-        ser[4 * k + 3] = (so_plot_line){r->t, qc, P, NULL, 2, 2.2};
+        ser[4 * k + 0] = (so_plot_line){r->traj.t, ti, P, k ? NULL : "data / its inverse dynamics", 0, 3.0};
+        ser[4 * k + 1] = (so_plot_line){r->traj.t, tc, P, k ? NULL : "collocation (minimal torque)", 2, 2.2};
+        ser[4 * k + 2] = (so_plot_line){r->traj.t, qd, P, NULL, 0, 3.0};
+        ser[4 * k + 3] = (so_plot_line){r->traj.t, qc, P, NULL, 2, 2.2};
         snprintf(titles[k][0], sizeof titles[k][0], "%s torque (%s)", m->dof_name[i], rot ? "N m" : "N");
         snprintf(titles[k][1], sizeof titles[k][1], "%s (%s)", m->dof_name[i], rot ? "deg" : "m");
         panels[2 * k] = (so_plot_panel){titles[k][0], "time (s)", rot ? "N m" : "N", ser + 4 * k, 2, 1, 0, 0};

@@ -82,7 +82,7 @@ static void track_free(stick_track *t)
     memset(t, 0, sizeof *t);
 }
 
-static int track_build(const so_model *m, so_data *d, const so_stick_geom *g, const so_swing *s,
+static int track_build(const so_model *m, so_data *d, const so_stick_geom *g, const so_traj *s,
                        const double *tf, int nf, double t0, double belt, stick_track *t, double *lowest)
 {
     memset(t, 0, sizeof *t);
@@ -134,7 +134,7 @@ static void draw_pose(double p[SO_STICK_NPOINTS][2])
     so_plot_polyline(x, y, n);
 }
 
-int so_plot_stick(const char *path, const so_model *m, const so_swing *const *sw,
+int so_plot_stick(const char *path, const so_model *m, const so_traj *const *sw,
                   const char *const *labels, int n, const so_stick_opts *o,
                   so_stick_info *info, so_error *err)
 {

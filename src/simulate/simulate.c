@@ -28,7 +28,7 @@ void so_sim_defaults(so_sim_opts *o)
 
 typedef struct sim_ctx {
     const so_model *m;
-    const so_swing *swing;
+    const so_traj *swing;
     const so_sim_opts *o;
     so_data *d;
     so_data_cs *dc;
@@ -186,11 +186,7 @@ static void err_handler(int code, const char *module, const char *function, char
 void so_sim_result_free(so_sim_result *r)
 {
     if (!r) return;
-    free(r->t);
-    free(r->q);
-    free(r->u);
-    free(r->udot);
-    free(r->tau);
+    so_traj_free(&r->traj);
     free(r->dq_dp);
     free(r->du_dp);
     memset(r, 0, sizeof *r);
@@ -206,11 +202,12 @@ static void record(sim_ctx *c, so_sim_result *r, int k, double t, const double *
     drive_torque(c, t, tau);
     if (c->o->extra) c->o->extra(t, q, u, tau, NULL, NULL, c->o->extra_user);
     so_mixed(m, c->d, q, u, c->pres, a, tau);
-    r->t[k] = t;
-    memcpy(r->q + (size_t)k * n, q, (size_t)n * sizeof *q);
-    memcpy(r->u + (size_t)k * n, u, (size_t)n * sizeof *u);
-    memcpy(r->udot + (size_t)k * n, a, (size_t)n * sizeof *a);
-    memcpy(r->tau + (size_t)k * n, tau, (size_t)n * sizeof *tau);
+    so_traj *tr = &r->traj;
+    tr->t[k] = t;
+    memcpy(tr->q + (size_t)k * n, q, (size_t)n * sizeof *q);
+    memcpy(tr->u + (size_t)k * n, u, (size_t)n * sizeof *u);
+    memcpy(tr->udot + (size_t)k * n, a, (size_t)n * sizeof *a);
+    memcpy(tr->tau + (size_t)k * n, tau, (size_t)n * sizeof *tau);
     for (int j = 0; j < r->nsens; j++) {
         double *dq = r->dq_dp + ((size_t)k * r->nsens + j) * n;
         double *du = r->du_dp + ((size_t)k * r->nsens + j) * n;
@@ -223,7 +220,7 @@ static void record(sim_ctx *c, so_sim_result *r, int k, double t, const double *
     }
 }
 
-int so_simulate(const so_model *m, const so_swing *swing, const so_sim_opts *o,
+int so_simulate(const so_model *m, const so_traj *swing, const so_sim_opts *o,
                 so_sim_result *res, so_error *err)
 {
     double wall0 = so_wall_seconds();
@@ -285,14 +282,10 @@ int so_simulate(const so_model *m, const so_swing *swing, const so_sim_opts *o,
     }
     if (nout < 2) return so_error_set(err, SO_EINPUT, "fewer than 2 output times in [%g, %g]", t0, t1);
 
-    res->n = nout;
-    res->ndof = n;
+    int traj_rc = so_traj_alloc(&res->traj, nout, n, 1);
+    so_traj_label(&res->traj, m);
+    snprintf(res->traj.source, sizeof res->traj.source, "simulation");
     res->nsens = o->nsens;
-    res->t = calloc((size_t)nout, sizeof *res->t);
-    res->q = calloc((size_t)nout * n, sizeof(double));
-    res->u = calloc((size_t)nout * n, sizeof(double));
-    res->udot = calloc((size_t)nout * n, sizeof(double));
-    res->tau = calloc((size_t)nout * n, sizeof(double));
     if (o->nsens) {
         res->dq_dp = calloc((size_t)nout * o->nsens * n, sizeof(double));
         res->du_dp = calloc((size_t)nout * o->nsens * n, sizeof(double));
@@ -305,7 +298,7 @@ int so_simulate(const so_model *m, const so_swing *swing, const so_sim_opts *o,
     SUNMatrix A = NULL;
     SUNLinearSolver LS = NULL;
     int rc = SO_OK;
-    if (!res->t || !res->q || !res->u || !res->udot || !res->tau || !c.d || !c.dc ||
+    if (traj_rc || !c.d || !c.dc ||
         (o->nsens && (!res->dq_dp || !res->du_dp))) {
         rc = so_error_set(err, SO_ENUMERIC, "out of memory");
         goto done;
@@ -383,7 +376,7 @@ int so_simulate(const so_model *m, const so_swing *swing, const so_sim_opts *o,
         }
         record(&c, res, k++, ts, yv, yS);
     }
-    res->n = k;
+    res->traj.n = k;
     long nst = 0, nfe = 0, nfse = 0;
     CVodeGetNumSteps(cv, &nst);
     CVodeGetNumRhsEvals(cv, &nfe);
@@ -405,24 +398,25 @@ done:
     return rc;
 }
 
-void so_sim_error(const so_model *m, const so_swing *swing, const so_sim_result *r,
+void so_sim_error(const so_model *m, const so_traj *swing, const so_sim_result *r,
                   double *rms, double *max)
 {
     int n = m->ndof;
     for (int i = 0; i < n; i++) rms[i] = max[i] = 0.0;
     double q[SO_MAX_DOF];
-    for (int k = 0; k < r->n; k++) {
-        so_swing_eval(swing, r->t[k], q, NULL, NULL);
+    const so_traj *tr = &r->traj;
+    for (int k = 0; k < tr->n; k++) {
+        so_swing_eval(swing, tr->t[k], q, NULL, NULL);
         for (int i = 0; i < n; i++) {
-            double e = fabs(r->q[(size_t)k * n + i] - q[i]);
+            double e = fabs(tr->q[(size_t)k * n + i] - q[i]);
             rms[i] += e * e;
             if (e > max[i]) max[i] = e;
         }
     }
-    for (int i = 0; i < n; i++) rms[i] = r->n ? sqrt(rms[i] / r->n) : 0.0;
+    for (int i = 0; i < n; i++) rms[i] = tr->n ? sqrt(rms[i] / tr->n) : 0.0;
 }
 
-int so_swing_inverse(const so_model *m, const so_swing *s, double *tau, so_error *err)
+int so_swing_inverse(const so_model *m, const so_traj *s, double *tau, so_error *err)
 {
     so_data *d = so_data_create(m);
     if (!d) return so_error_set(err, SO_ENUMERIC, "out of memory");
@@ -432,26 +426,4 @@ int so_swing_inverse(const so_model *m, const so_swing *s, double *tau, so_error
                    tau + (size_t)k * n);
     so_data_free(d);
     return SO_OK;
-}
-
-so_swing *so_sim_to_swing(const so_sim_result *r)
-{
-    so_swing *s = so_swing_alloc(r->n, r->ndof);
-    if (!s) return NULL;
-    size_t nn = (size_t)r->n * (size_t)r->ndof;
-    memcpy(s->t, r->t, (size_t)r->n * sizeof *r->t);
-    memcpy(s->q, r->q, nn * sizeof *r->q);
-    memcpy(s->u, r->u, nn * sizeof *r->u);
-    memcpy(s->udot, r->udot, nn * sizeof *r->udot);
-    snprintf(s->source, sizeof s->source, "simulation");
-    return s;
-}
-
-so_motion *so_sim_motion(const so_model *m, const so_sim_result *res, const char *name)
-{
-    so_swing *sw = so_sim_to_swing(res);
-    so_motion *mo = sw ? so_swing_to_motion(m, sw, 1, 1, res->tau) : NULL;
-    so_swing_free(sw);
-    if (mo) snprintf(mo->name, sizeof mo->name, "%s", name);
-    return mo;
 }

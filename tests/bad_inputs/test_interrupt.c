@@ -16,7 +16,7 @@ int main(void)
 {
     so_error err = {0};
     so_model *m = so_model_default(&err);
-    so_swing *s = NULL;
+    so_traj *s = NULL;
     if (!m || so_swing_default(m, &s, &err)) {
         tap_ok(0, "built-in model and swing: %s", err.msg);
         return tap_done();
@@ -38,8 +38,8 @@ int main(void)
     int hip = so_model_dof(m, "hip_angle"), knee = so_model_dof(m, "knee_angle");
     TAP_NEAR(r.init_u[hip], r.data_u[hip], 0.0, "best point = the data's initial hip speed (rad/s)");
     TAP_NEAR(r.init_u[knee], r.data_u[knee], 0.0, "best point = the data's initial knee speed (rad/s)");
-    tap_ok(r.sim.t != NULL && r.sim.n == s->n && isfinite(r.objective) && r.objective > 0,
-           "the best point is simulated (%d samples, objective %g rad^2)", r.sim.n, r.objective);
+    tap_ok(r.sim.traj.t != NULL && r.sim.traj.n == s->n && isfinite(r.objective) && r.objective > 0,
+           "the best point is simulated (%d samples, objective %g rad^2)", r.sim.traj.n, r.objective);
     tap_ok(strstr(r.note, "interrupted") != NULL, "note: %s", r.note);
     so_passive_result_free(&r);
 
@@ -61,8 +61,8 @@ int main(void)
                !strcmp(cr.point, "best iterate (interrupted)"),
            "result labelled interrupted after %d iterations, point '%s'", cr.iterations,
            cr.point ? cr.point : "(null)");
-    tap_ok(cr.t != NULL && cr.npoint > 0 && isfinite(cr.objective),
-           "the kept iterate is there (%d points, objective %g)", cr.npoint, cr.objective);
+    tap_ok(cr.traj.t != NULL && cr.traj.n > 0 && isfinite(cr.objective),
+           "the kept iterate is there (%d points, objective %g)", cr.traj.n, cr.objective);
     so_colloc_result_free(&cr);
     so_interrupt_clear();
     so_error_clear(&err);
@@ -70,7 +70,7 @@ int main(void)
     tap_ok(rc == SO_OK && cr.converged && !cr.interrupted,
            "after clearing, the collocation converges (rc %d, %d iterations)", rc, cr.iterations);
     so_colloc_result_free(&cr);
-    so_swing_free(s);
+    so_traj_delete(s);
     so_model_free(m);
     return tap_done();
 }

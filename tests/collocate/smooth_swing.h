@@ -12,10 +12,11 @@
 #include <stdio.h>
 
 #include "swingopt/swing.h"
+#include "../traj_util.h"
 
-static so_swing *smooth_swing(int n)
+static so_traj *smooth_swing(int n)
 {
-    so_swing *s = so_swing_alloc(n, 6);
+    so_traj *s = traj_new(n, 6);
     if (!s) return NULL;
     const double T = 0.4;
     /* pelvis_tx, pelvis_ty, pelvis_rotation, hip, knee, ankle (m, rad):

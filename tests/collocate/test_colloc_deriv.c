@@ -8,7 +8,7 @@
 #include "swingopt/ligament.h"
 
 static so_model *m;
-static so_swing *sw;
+static so_traj *sw;
 
 static int check(const char *name, so_colloc_opts *o, int order, int want_flagged)
 {
@@ -33,7 +33,7 @@ static int check(const char *name, so_colloc_opts *o, int order, int want_flagge
 static double max_tau_diff(const so_colloc_result *a, const so_colloc_result *b)
 {
     double d = 0;
-    for (int k = 0; k < a->npoint * a->ndof; k++) d = fmax(d, fabs(a->tau[k] - b->tau[k]));
+    for (int k = 0; k < a->traj.n * a->traj.ndof; k++) d = fmax(d, fabs(a->traj.tau[k] - b->traj.tau[k]));
     return d;
 }
 
@@ -120,7 +120,7 @@ int main(void)
     so_colloc_result_free(&fd);
     so_colloc_result_free(&lb);
 
-    so_swing_free(sw);
+    so_traj_delete(sw);
     so_model_free(m);
     return tap_done();
 }

@@ -14,7 +14,7 @@
 #include "swingopt/collocate.h"
 #include "swingopt/ligament.h"
 
-static double run(const so_model *m, const so_swing *s, so_colloc_scheme sch, int N,
+static double run(const so_model *m, const so_traj *s, so_colloc_scheme sch, int N,
                   const so_ligaments *lig, so_colloc_result *keep)
 {
     so_error err = {0};
@@ -42,7 +42,7 @@ int main(void)
 {
     so_error err = {0};
     so_model *m = so_model_default(&err);
-    so_swing *smooth = smooth_swing(2001), *data = NULL;
+    so_traj *smooth = smooth_swing(2001), *data = NULL;
     if (!m || !smooth || so_swing_default(m, &data, &err)) {
         tap_ok(0, "model / swings: %s", err.msg);
         return tap_done();
@@ -76,25 +76,25 @@ int main(void)
     tap_ok(dl < 1e-5, "with the knee ligament: forward deviation %.3e deg", dl);
 
     /* the interpolants pass through the solution's points */
-    if (r.t) {
+    if (r.traj.t) {
         double et = 0, eq = 0, tau[SO_MAX_DOF], q[SO_MAX_DOF], u[SO_MAX_DOF];
-        for (int p = 0; p < r.npoint; p++) {
-            so_colloc_torque(&r, r.t[p], tau);
-            so_colloc_state(&r, r.t[p], q, u);
-            for (int i = 0; i < r.ndof; i++) {
+        for (int p = 0; p < r.traj.n; p++) {
+            so_colloc_torque(&r, r.traj.t[p], tau);
+            so_colloc_state(&r, r.traj.t[p], q, u);
+            for (int i = 0; i < r.traj.ndof; i++) {
                 if (!r.free[i]) continue;
-                et = fmax(et, fabs(tau[i] - r.tau[(size_t)p * r.ndof + i]));
+                et = fmax(et, fabs(tau[i] - r.traj.tau[(size_t)p * r.traj.ndof + i]));
                 if (p % 2 == 0) /* nodes: the state interpolant is exact there */
-                    eq = fmax(eq, fabs(q[i] - r.q[(size_t)p * r.ndof + i]) +
-                                      fabs(u[i] - r.u[(size_t)p * r.ndof + i]));
+                    eq = fmax(eq, fabs(q[i] - r.traj.q[(size_t)p * r.traj.ndof + i]) +
+                                      fabs(u[i] - r.traj.u[(size_t)p * r.traj.ndof + i]));
             }
         }
         tap_ok(et < 1e-9, "torque interpolant = tau at every point (max diff %.1e N m)", et);
         tap_ok(eq < 1e-9, "state interpolant = (q, u) at every node (max diff %.1e)", eq);
         so_colloc_result_free(&r);
     }
-    so_swing_free(data);
-    so_swing_free(smooth);
+    so_traj_delete(data);
+    so_traj_delete(smooth);
     so_model_free(m);
     return tap_done();
 }

@@ -31,12 +31,12 @@
 static void id_diff(const so_colloc_result *r, int dof, double *all, double *interior, double *peak)
 {
     *all = *interior = *peak = 0;
-    double T = r->t[r->npoint - 1] - r->t[0];
-    for (int p = 0; p < r->npoint; p++) {
-        size_t k = (size_t)p * r->ndof + dof;
-        double d = fabs(r->tau[k] - r->tau_id[k]);
+    double T = r->traj.t[r->traj.n - 1] - r->traj.t[0];
+    for (int p = 0; p < r->traj.n; p++) {
+        size_t k = (size_t)p * r->traj.ndof + dof;
+        double d = fabs(r->traj.tau[k] - r->tau_id[k]);
         *all = fmax(*all, d);
-        double x = (r->t[p] - r->t[0]) / T;
+        double x = (r->traj.t[p] - r->traj.t[0]) / T;
         if (x >= 0.1 && x <= 0.9) *interior = fmax(*interior, d);
         *peak = fmax(*peak, fabs(r->tau_id[k]));
     }
@@ -46,7 +46,7 @@ int main(void)
 {
     so_error err = {0};
     so_model *m = so_model_default(&err);
-    so_swing *smooth = smooth_swing(2001);
+    so_traj *smooth = smooth_swing(2001);
     if (!m || !smooth) {
         tap_ok(0, "model / analytic swing: %s", err.msg);
         return tap_done();
@@ -105,7 +105,7 @@ int main(void)
     }
 
     /* 2. W sweep on the default data, default (free) ends */
-    so_swing *data = NULL;
+    so_traj *data = NULL;
     if (so_swing_default(m, &data, &err)) {
         tap_ok(0, "default swing: %s", err.msg);
         return tap_done();
@@ -173,8 +173,8 @@ int main(void)
     }
     so_motion_free(mk);
     so_motion_free(mg);
-    so_swing_free(data);
-    so_swing_free(smooth);
+    so_traj_delete(data);
+    so_traj_delete(smooth);
     so_model_free(m);
     return tap_done();
 }

@@ -28,8 +28,8 @@ static void test_energy(void)
     so_energy(m, d, q0, u0, &ke, &pe);
     e0 = ke + pe;
     emag = fabs(ke) + fabs(pe);
-    for (int k = 0; k < r.n; k++) {
-        so_energy(m, d, r.q + 6 * k, r.u + 6 * k, &ke, &pe);
+    for (int k = 0; k < r.traj.n; k++) {
+        so_energy(m, d, r.traj.q + 6 * k, r.traj.u + 6 * k, &ke, &pe);
         drift = fmax(drift, fabs(ke + pe - e0) / emag);
     }
     tap_ok(drift < 1e-8, "energy drift of a free passive swing over 1 s at rtol 1e-12: %.3g (< 1e-8)", drift);
@@ -37,9 +37,9 @@ static void test_energy(void)
     double c0[3], v0[3], a0[3], c1[3];
     double zero[6] = {0};
     so_com_motion(m, d, q0, u0, zero, c0, v0, a0);
-    so_body_com(m, d, r.q, 0, c1); /* exercise the API */
+    so_body_com(m, d, r.traj.q, 0, c1); /* exercise the API */
     double cN[3];
-    so_com_motion(m, d, r.q + 6 * (r.n - 1), r.u + 6 * (r.n - 1), zero, cN, v0, a0);
+    so_com_motion(m, d, r.traj.q + 6 * (r.traj.n - 1), r.traj.u + 6 * (r.traj.n - 1), zero, cN, v0, a0);
     double vx0, vy0, tmp[3];
     so_com_motion(m, d, q0, u0, zero, tmp, v0, a0);
     vx0 = v0[0];
@@ -88,9 +88,9 @@ static void test_sensitivity(void)
         so_simulate(m, NULL, &o2, &rp, &err);
         o2.u0 = um;
         so_simulate(m, NULL, &o2, &rm, &err);
-        for (int k = 0; k < r.n; k++)
+        for (int k = 0; k < r.traj.n; k++)
             for (int i = 0; i < 6; i++) {
-                double fd = (rp.q[6 * k + i] - rm.q[6 * k + i]) / (2 * h);
+                double fd = (rp.traj.q[6 * k + i] - rm.traj.q[6 * k + i]) / (2 * h);
                 double s = r.dq_dp[(k * 2 + j) * 6 + i];
                 emax = fmax(emax, fabs(fd - s));
                 smax = fmax(smax, fabs(s));
@@ -101,7 +101,7 @@ static void test_sensitivity(void)
     tap_ok(emax < 1e-6 * fmax(1, smax), "CVODES sensitivities dq/du0 vs central differences: max diff %.3g (scale %.3g)",
            emax, smax);
     /* dq/du0 = t + O(t^2): at the first output (t = 0.02 s) within 10 % */
-    TAP_NEAR(r.dq_dp[(1 * 2 + 0) * 6 + 3], r.t[1], 0.1 * r.t[1],
+    TAP_NEAR(r.dq_dp[(1 * 2 + 0) * 6 + 3], r.traj.t[1], 0.1 * r.traj.t[1],
              "dq_hip/du_hip(0) ~ t at the first output");
     so_sim_result_free(&r);
     so_model_free(m);

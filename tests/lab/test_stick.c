@@ -6,6 +6,7 @@
 
 #include "swingopt/prepare.h"
 #include "swingopt/stick.h"
+#include "../traj_util.h"
 
 #include <stdint.h>
 #ifdef HAVE_LIBPNG
@@ -112,9 +113,9 @@ int main(void)
     /* the picture */
     char dir[256];
     if (!scratch(dir, sizeof dir, "stick")) return tap_ok(0, "scratch"), tap_done();
-    so_swing *s = NULL, *s2 = NULL;
+    so_traj *s = NULL, *s2 = NULL;
     if (so_swing_default(m, &s, &err)) return tap_ok(0, "default swing: %s", err.msg), tap_done();
-    s2 = so_swing_copy(s);
+    s2 = traj_dup(s);
     for (int k = 0; k < s2->n; k++) s2->q[(size_t)k * s2->ndof + hip] += 10 * M_PI / 180;
     char one[400], two[400];
     snprintf(one, sizeof one, "%s/one.png", dir);
@@ -122,7 +123,7 @@ int main(void)
     so_stick_opts so;
     so_stick_defaults(&so);
     so_stick_info info;
-    const so_swing *pair[2] = {s, s2};
+    const so_traj *pair[2] = {s, s2};
     const char *labels[2] = {"data", "hip + 10 deg"};
     int rc = so_plot_stick(one, m, pair, labels, 1, &so, &info, &err);
     tap_ok(rc == SO_OK, "one swing drawn (%s)", err.msg);
@@ -146,7 +147,7 @@ int main(void)
     {
         /* pelvis held in place (treadmill-like): shifted by 1.3 m/s, so the
          * window widens by about 1.3 m/s x the swing's duration */
-        so_swing *still = so_swing_copy(s);
+        so_traj *still = traj_dup(s);
         for (int k = 0; k < still->n; k++) {
             still->q[(size_t)k * still->ndof + tx] = s->q[tx];
             still->u[(size_t)k * still->ndof + tx] = 0;
@@ -154,7 +155,7 @@ int main(void)
         char p3[400];
         snprintf(p3, sizeof p3, "%s/still.png", dir);
         so_stick_info i0, i1;
-        const so_swing *one_s[1] = {still};
+        const so_traj *one_s[1] = {still};
         int r0 = so_plot_stick(p3, m, one_s, NULL, 1, &so, &i1, &err);
         so_stick_opts off = so;
         off.belt_speed = 0;
@@ -165,7 +166,7 @@ int main(void)
                    (i1.xmax - i1.xmin) - (i0.xmax - i0.xmin) > 0.5 * 1.3 * T,
                "pelvis held: automatic shift %.2f m/s widens the window from %.3f to %.3f m (swing %.3f s)",
                i1.belt_speed, i0.xmax - i0.xmin, i1.xmax - i1.xmin, T);
-        so_swing_free(still);
+        so_traj_delete(still);
     }
     long v1 = count_colour(one, 213, 94, 0, 40), v2 = count_colour(two, 213, 94, 0, 40);
     long k1 = count_colour(one, 0, 0, 0, 60), k2 = count_colour(two, 0, 0, 0, 60);
@@ -179,7 +180,7 @@ int main(void)
     /* errors: no file left behind */
     char bad[400];
     snprintf(bad, sizeof bad, "%s/three.png", dir);
-    const so_swing *three[3] = {s, s, s};
+    const so_traj *three[3] = {s, s, s};
     rc = so_plot_stick(bad, m, three, NULL, 3, &so, NULL, &err);
     tap_ok(rc == SO_EINPUT && !exists(dir, "three.png"), "three swings refused: %s", err.msg);
     so.frames = 1;
@@ -232,8 +233,8 @@ int main(void)
     tap_ok(rc == 2 && !exists(dir, "c6.png"), "missing file: exit %d (want 2)", rc);
 
     rm_tree(dir);
-    so_swing_free(s);
-    so_swing_free(s2);
+    so_traj_delete(s);
+    so_traj_delete(s2);
     so_data_free(d);
     so_model_free(m);
     return tap_done();

@@ -176,7 +176,7 @@ static void test_real(const so_model *m, const char *exe)
                "duration %.4f s in [0.35, 0.55] (rc %d: %s)", K, res.found.n, res.t0, res.t1, d,
                rc, err.msg);
         if (rc == SO_OK) {
-            so_swing *s = res.swing;
+            so_traj *s = res.swing;
             int H = dof(m, "hip_angle"), N = dof(m, "knee_angle"), P = dof(m, "pelvis_rotation");
             /* the filtered swing follows the raw IK columns (6 Hz removes
              * noise only): compare at the IK samples inside the swing */

@@ -2,6 +2,7 @@
  * units, differentiation, quintic Hermite evaluation, round trips. */
 #include "../tap.h"
 #include "swingopt/swing.h"
+#include "../traj_util.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -67,13 +68,13 @@ static void test_mapping(const so_model *m)
            !strcmp(mo->label[map.q[dof(m, "ankle_angle")]], "ankle_angle_r") &&
            map.u[P] == 11,
            "OpenSim right side: hip_flexion_r, knee_angle_r, ankle_angle_r; speed pelvis_tilt_u");
-    so_swing *s = NULL;
+    so_traj *s = NULL;
     o.differentiate = 1;
     rc = so_swing_from_motion(m, mo, &o, &s, &err);
     tap_ok(rc == SO_OK && s && fabs(s->q[2 * 6 + P] - (20.0 + 0.2) * M_PI / 180.0) < 1e-15,
            "trap: swing's pelvis_rotation holds pelvis_tilt's values in radians (%.15g)",
            s ? s->q[2 * 6 + P] : NAN);
-    so_swing_free(s);
+    so_traj_delete(s);
     s = NULL;
     o.differentiate = 0;
     o.side = 'l';
@@ -142,7 +143,7 @@ static void test_differentiate(const so_model *m)
             so_motion_set(mo, r, c, c - 3.0 * c * t + 2.0 * t * t - (5.0 + c) * t * t * t);
     }
     so_error err = {0};
-    so_swing *s = NULL;
+    so_traj *s = NULL;
     so_map_opts o = {0};
     int rc = so_swing_from_motion(m, mo, &o, &s, &err);
     tap_ok(rc == SO_EINPUT && strstr(err.msg, "cubic.mot") && strstr(err.msg, "speed"),
@@ -161,7 +162,7 @@ static void test_differentiate(const so_model *m)
         }
     tap_ok(rc == SO_OK && eu < 1e-10 && ea < 1e-8,
            "differentiate: cubic q(t) gives exact u (err %.2g) and udot (err %.2g)", eu, ea);
-    so_swing_free(s);
+    so_traj_delete(s);
     so_motion_free(mo);
 
     /* an all-zero speed column (IK output) is not taken for a speed */
@@ -197,7 +198,7 @@ static double quintic(double t, int d)
 static void test_hermite(void)
 {
     int n = 9, nd = 2;
-    so_swing *s = so_swing_alloc(n, nd);
+    so_traj *s = traj_new(n, nd);
     double t = -0.3;
     for (int r = 0; r < n; r++) {
         s->t[r] = t;
@@ -229,7 +230,7 @@ static void test_hermite(void)
     so_swing_eval(s, 99.0, q, u, a);
     tap_ok(q[1] == s->q[(n - 1) * nd + 1] && u[1] == s->u[(n - 1) * nd + 1],
            "after the last sample: clamped to the last sample");
-    so_swing_free(s);
+    so_traj_delete(s);
 
     /* sin(t) sampled at h = 0.05 on [0, 2].  Hermite interpolation error
      * (q, u, udot matched at both ends): e = f^(6)(xi)/6! w(t) with
@@ -240,7 +241,7 @@ static void test_hermite(void)
      * term. */
     double h = 0.05;
     n = 41;
-    s = so_swing_alloc(n, 1);
+    s = traj_new(n, 1);
     for (int r = 0; r < n; r++) {
         s->t[r] = r * h;
         s->q[r] = sin(s->t[r]);
@@ -264,13 +265,13 @@ static void test_hermite(void)
     so_swing_eval(s, s->t[20] - 1e-9, NULL, NULL, &al);
     so_swing_eval(s, s->t[20] + 1e-9, NULL, NULL, &ar);
     tap_ok(fabs(al - ar) < 1e-6, "C2 at a knot: udot jump %.2g", fabs(al - ar));
-    so_swing_free(s);
+    so_traj_delete(s);
 }
 
 static void test_round_trip(const so_model *m)
 {
     int n = 11;
-    so_swing *s = so_swing_alloc(n, 6);
+    so_traj *s = traj_new(n, 6);
     snprintf(s->source, sizeof s->source, "made up");
     for (int r = 0; r < n; r++) {
         s->t[r] = 0.5 + 0.04 * r;
@@ -280,7 +281,7 @@ static void test_round_trip(const so_model *m)
             s->udot[r * 6 + i] = 20.0 * (i + 1) * sin(r * 0.2 - i);
         }
     }
-    so_motion *mo = so_swing_to_motion(m, s, 1, 1, NULL);
+    so_motion *mo = so_traj_motion(m, s, NULL, SO_TRAJ_VEL | SO_TRAJ_ACC);
     tap_ok(mo && mo->ncol == 19 && mo->in_degrees &&
            !strcmp(mo->label[dof(m, "hip_angle") + 1], "hip_angle") &&
            !strcmp(mo->label[7 + dof(m, "knee_angle")], "knee_angle_vel") &&
@@ -294,7 +295,7 @@ static void test_round_trip(const so_model *m)
     snprintf(path, sizeof path, "/tmp/so_swing_rt_%ld.mot", (long)getpid());
     so_error err = {0};
     int rc = so_motion_write_simm(path, mo, &err);
-    so_swing *b = NULL;
+    so_traj *b = NULL;
     if (!rc) rc = so_swing_read(m, path, NULL, &b, &err);
     double w = 0;
     for (int k = 0; rc == SO_OK && k < n * 6; k++) {
@@ -305,12 +306,14 @@ static void test_round_trip(const so_model *m)
     tap_ok(rc == SO_OK && w < 1e-9, "swing -> SIMM file -> swing: relative error %.2g < 1e-9 "
            "(rc %d: %s)", w, rc, err.msg);
     unlink(path);
-    so_swing_free(b);
+    so_traj_delete(b);
 
     /* with torques */
     double *tau = calloc((size_t)n * 6, sizeof *tau);
     for (int k = 0; k < n * 6; k++) tau[k] = 1.5 * k;
-    so_motion *mt = so_swing_to_motion(m, s, 0, 0, tau);
+    so_traj with_tau = *s;
+    with_tau.tau = tau;
+    so_motion *mt = so_traj_motion(m, &with_tau, NULL, SO_TRAJ_TAU);
     tap_ok(mt && mt->ncol == 13 && !strcmp(mt->label[7 + H], "hip_angle_torque") &&
            so_motion_get(mt, 2, 7 + H) == tau[2 * 6 + H],
            "to_motion with torques: <q>_torque columns, unscaled");
@@ -334,14 +337,14 @@ static void test_round_trip(const so_model *m)
     so_motion_free(mt);
     free(tau);
     so_motion_free(mo);
-    so_swing_free(s);
+    so_traj_delete(s);
 }
 
 static void test_default(const so_model *m)
 {
     const char *text = so_swing_default_text();
     tap_ok(text && !strncmp(text, "name ", 5), "embedded default swing text starts with 'name'");
-    so_swing *s = NULL;
+    so_traj *s = NULL;
     so_error err = {0};
     int rc = so_swing_default(m, &s, &err);
     tap_ok(rc == SO_OK && s && s->n >= 4 && s->ndof == m->ndof,
@@ -358,7 +361,7 @@ static void test_default(const so_model *m)
         tap_ok(fabs(integral - dq) < 1e-3 * fmax(1.0, fabs(dq)),
                "default swing: integral of hip u %.6f = change of hip q %.6f", integral, dq);
     }
-    so_swing_free(s);
+    so_traj_delete(s);
 }
 
 int main(void)

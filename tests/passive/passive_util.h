@@ -4,6 +4,7 @@
 #define SWINGOPT_TEST_PASSIVE_UTIL_H
 
 #include "swingopt/passive.h"
+#include "../traj_util.h"
 
 #include <string.h>
 
@@ -11,7 +12,7 @@
  * simulation (zero torque plus `extra`) from the base's initial angles and
  * the initial speeds p_true[dof] (rad/s), the other coordinates prescribed;
  * integrated at rtol 1e-12, far tighter than any search tolerance. */
-static so_swing *recovery_swing(const so_model *m, const so_swing *base, const int *free,
+static so_traj *recovery_swing(const so_model *m, const so_traj *base, const int *free,
                                 const double *p_true, so_extra_fn extra, void *extra_user,
                                 so_error *err)
 {
@@ -33,19 +34,19 @@ static so_swing *recovery_swing(const so_model *m, const so_swing *base, const i
     o.max_steps = 1000000;
     so_sim_result r;
     if (so_simulate(m, base, &o, &r, err)) return NULL;
-    so_swing *s = so_swing_copy(base);
-    if (!s || r.n != base->n) {
+    so_traj *s = traj_dup(base);
+    if (!s || r.traj.n != base->n) {
         so_sim_result_free(&r);
-        so_swing_free(s);
+        so_traj_delete(s);
         return NULL;
     }
     const int n = m->ndof;
-    for (int k = 0; k < r.n; k++)
+    for (int k = 0; k < r.traj.n; k++)
         for (int i = 0; i < n; i++)
             if (free[i]) {
-                s->q[(size_t)k * n + i] = r.q[(size_t)k * n + i];
-                s->u[(size_t)k * n + i] = r.u[(size_t)k * n + i];
-                s->udot[(size_t)k * n + i] = r.udot[(size_t)k * n + i];
+                s->q[(size_t)k * n + i] = r.traj.q[(size_t)k * n + i];
+                s->u[(size_t)k * n + i] = r.traj.u[(size_t)k * n + i];
+                s->udot[(size_t)k * n + i] = r.traj.udot[(size_t)k * n + i];
             }
     strcpy(s->source, "<recovery swing>");
     so_sim_result_free(&r);

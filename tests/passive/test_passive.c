@@ -12,7 +12,7 @@
 #define DEG (180.0 / M_PI)
 
 static so_model *model;
-static so_swing *base;
+static so_traj *base;
 
 /* d tau/dq, d tau/du of the closed form against central differences, and
  * the moment at the limit against its definition. */
@@ -148,7 +148,7 @@ static void recovery_case(const char *what, const int *free, const double *p_tru
                           void *user)
 {
     so_error err = {0};
-    so_swing *s = recovery_swing(model, base, free, p_true, extra, user, &err);
+    so_traj *s = recovery_swing(model, base, free, p_true, extra, user, &err);
     if (!tap_ok(s != NULL, "%s: recovery data simulated (%s)", what, s ? "ok" : err.msg)) return;
     so_passive_opts o;
     so_passive_defaults(model, &o, &err);
@@ -178,7 +178,7 @@ static void recovery_case(const char *what, const int *free, const double *p_tru
     tap_ok(r.local_minima >= 1 && r.local_searches >= 1 && r.minima[0].starts >= 1,
            "%s: %d local searches, %d distinct local minima reported", what, r.local_searches, r.local_minima);
     so_passive_result_free(&r);
-    so_swing_free(s);
+    so_traj_delete(s);
 }
 
 static void test_recovery(void)
@@ -244,7 +244,7 @@ int main(void)
     test_gradient();
     test_recovery();
     test_bad_options();
-    so_swing_free(base);
+    so_traj_delete(base);
     so_model_free(model);
     return tap_done();
 }

@@ -65,7 +65,7 @@ static void test_bad_options(void)
 }
 
 /* RMS and max of (file - data) for hip and knee, deg */
-static void errors_of(const so_motion *mo, const so_swing *s, const so_model *m, double *rms, double *mx)
+static void errors_of(const so_motion *mo, const so_traj *s, const so_model *m, double *rms, double *mx)
 {
     const char *nm[3] = {"hip_angle", "knee_angle", "ankle_angle"};
     for (int j = 0; j < 3; j++) {
@@ -115,7 +115,7 @@ static void test_default_run(void)
     /* the file's row 0 speeds are the reported initial velocities */
     so_motion *mo = NULL;
     so_model *m = so_model_default(&err);
-    so_swing *data = NULL;
+    so_traj *data = NULL;
     so_swing_default(m, &data, &err);
     if (!tap_ok(so_motion_read(mot, NULL, &mo, &err) == 0, "motion file reads back (%s)", err.msg)) return;
     double hv = so_motion_get(mo, 0, so_motion_column(mo, "hip_angle_vel"));
@@ -188,7 +188,7 @@ static void test_default_run(void)
                "summary status %s with NLopt result %s", st2 ? st2 : "?", nr ? nr : "?");
         so_summary_free(s);
     }
-    so_swing_free(data);
+    so_traj_delete(data);
     so_model_free(m);
 }
 

@@ -314,13 +314,13 @@ static void test_no_ringing(void)
 static void test_torques(const so_model *m)
 {
     so_error err = {0};
-    so_swing *s = NULL;
+    so_traj *s = NULL;
     int rc = so_synth_swing(spec, m, 101, &s, &err);
     double *tau = s ? calloc((size_t)s->n * (size_t)m->ndof, sizeof *tau) : NULL;
     if (!rc && tau) rc = so_swing_inverse(m, s, tau, &err);
     if (!tap_ok(rc == SO_OK && tau, "inverse dynamics of the synthetic swing (%s)", err.msg)) {
         free(tau);
-        so_swing_free(s);
+        so_traj_delete(s);
         return;
     }
     const char *jn[3] = {"hip_angle", "knee_angle", "ankle_angle"};
@@ -332,7 +332,7 @@ static void test_torques(const so_model *m)
         if (col < 0) {
             tap_ok(0, "model has %s", jn[j]);
             free(tau);
-            so_swing_free(s);
+            so_traj_delete(s);
             return;
         }
 #define TAU(i) tau[(size_t)(i) * (size_t)nd + (size_t)col]
@@ -367,13 +367,13 @@ static void test_torques(const so_model *m)
     for (int p = 0; p < 3; p++) amax = fmax(amax, fmax(fabs(lo[2][p]), fabs(hi[2][p])));
     tap_ok(amax <= 5.0 && amax >= 0.1, "ankle torque a few N m at most (max |.| %.2f N m)", amax);
     free(tau);
-    so_swing_free(s);
+    so_traj_delete(s);
 }
 
 static void test_swing(const so_model *m)
 {
     so_error err = {0};
-    so_swing *s = NULL;
+    so_traj *s = NULL;
     int rc = so_synth_swing(spec, m, 101, &s, &err);
     if (!tap_ok(rc == SO_OK && s, "so_synth_swing builds 101 rows (%s)", err.msg)) return;
     double dur = T - t_to;
@@ -408,7 +408,7 @@ static void test_swing(const so_model *m)
     int kk = so_model_dof(m, "knee_angle"), ka = so_model_dof(m, "ankle_angle");
     if (!tap_ok(kx >= 0 && ky >= 0 && kr >= 0 && kh >= 0 && kk >= 0 && ka >= 0,
                 "model has the six SIMM coordinates")) {
-        so_swing_free(s);
+        so_traj_delete(s);
         return;
     }
     int kcx = find_coord("pelvis_tx"), kcy = find_coord("pelvis_ty"), kcr = find_coord("pelvis_rotation");
@@ -473,7 +473,7 @@ static void test_swing(const so_model *m)
         tap_ok(0, "model has a calcn body and so_data");
     }
     so_data_free(d);
-    so_swing_free(s);
+    so_traj_delete(s);
 }
 
 static void test_data_file(const so_model *m)
@@ -488,10 +488,10 @@ static void test_data_file(const so_model *m)
            mo->name);
     tap_ok(mo->nrow == 101 && mo->ncol == 1 + 3 * m->ndof, "%d rows x %d columns (101 x %d)",
            mo->nrow, mo->ncol, 1 + 3 * m->ndof);
-    so_swing *s = NULL;
+    so_traj *s = NULL;
     rc = so_synth_swing(spec, m, 101, &s, &err);
     if (rc || mo->nrow != 101 || mo->ncol != 1 + 3 * m->ndof) {
-        so_swing_free(s);
+        so_traj_delete(s);
         so_motion_free(mo);
         return;
     }
@@ -519,7 +519,7 @@ static void test_data_file(const so_model *m)
     tap_ok(!bad_label, "labels time, q, q_vel, q_acc in model order");
     tap_ok(worst <= 6e-10, "data/gait_swing.mot equals the library's swing to the file's 10 "
            "digits (max relative difference %.3g)", worst);
-    so_swing_free(s);
+    so_traj_delete(s);
     so_motion_free(mo);
 }
 
@@ -544,7 +544,7 @@ static void test_embedded(const so_model *m)
     tap_ok(same, "so_swing_default_text() is data/gait_swing.mot byte for byte (%zu bytes "
            "matched)", at);
     so_error err = {0};
-    so_swing *d = NULL, *s = NULL;
+    so_traj *d = NULL, *s = NULL;
     int rc = so_swing_default(m, &d, &err);
     if (!rc) rc = so_synth_swing(spec, m, 101, &s, &err);
     double worst = INFINITY;
@@ -560,15 +560,15 @@ static void test_embedded(const so_model *m)
     }
     tap_ok(worst <= 1e-9, "so_swing_default equals the synthesised swing (max relative "
            "difference %.3g; %s)", worst, err.msg);
-    so_swing_free(d);
-    so_swing_free(s);
+    so_traj_delete(d);
+    so_traj_delete(s);
 }
 
 static void test_bad_input(const so_model *m)
 {
     double q0;
     so_error err = {0};
-    so_swing *s = NULL;
+    so_traj *s = NULL;
     int rc = so_synth_swing(spec, m, 1, &s, &err);
     tap_ok(rc == SO_EINPUT && !s && strstr(err.msg, "rows"), "1 row rejected: %s", err.msg);
 

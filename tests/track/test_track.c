@@ -42,7 +42,7 @@ static void test_gains(void)
 }
 
 /* The law at an off-reference state, and its Jacobian. */
-static void test_control(const so_model *m, const so_swing *s)
+static void test_control(const so_model *m, const so_traj *s)
 {
     const int n = m->ndof;
     so_data *d = so_data_create(m);
@@ -129,7 +129,7 @@ static double worst_joint_error(const so_model *m, const so_track_result *r, dou
 
 /* Default gains: error < 0.01 deg with both feedforwards; sampled torques
  * without feedback drift visibly more than with it. */
-static void test_accuracy(const so_model *m, const so_swing *s, const char *name)
+static void test_accuracy(const so_model *m, const so_traj *s, const char *name)
 {
     for (int pp = 0; pp < 2; pp++) {
         for (int mode = 0; mode < 2; mode++) {
@@ -188,7 +188,7 @@ static double closed_form(double e0, double v0, double wn, double zeta, double t
 
 /* Start off the data; consistent feedforward must give the linear error
  * dynamics exactly, coordinate by coordinate. */
-static void test_decay(const so_model *m, const so_swing *s)
+static void test_decay(const so_model *m, const so_traj *s)
 {
     const int n = m->ndof;
     const double f = 2.0;
@@ -218,7 +218,7 @@ static void test_decay(const so_model *m, const so_swing *s)
         double wn = 2 * M_PI * f, dmax = 0, peak = 0, dmid = 0, emid = 0;
         int kmid = r.n / 4;
         for (int k = 0; k < r.n; k++) {
-            double t = r.sim.t[k] - r.sim.t[0];
+            double t = r.sim.traj.t[k] - r.sim.traj.t[0];
             for (int i = 0; i < n; i++) {
                 double want = closed_form(o.init_q_offset[i], o.init_u_offset[i], wn, zeta, t);
                 double got = r.err[(size_t)k * n + i];
@@ -235,12 +235,12 @@ static void test_decay(const so_model *m, const so_swing *s)
         tap_ok(dmax < 1e-6 && peak > 1e-3,
                "%s: e(t) of every coordinate follows the closed form: max deviation %.3g rad "
                "(< 1e-6) on errors up to %.3g rad; hip at t = %.3f s: %.9f vs %.9f rad",
-               what, dmax, peak, r.sim.t[kmid] - r.sim.t[0], dmid, emid);
+               what, dmax, peak, r.sim.traj.t[kmid] - r.sim.traj.t[0], dmid, emid);
         so_track_result_free(&r);
     }
 }
 
-static void test_bad_options(const so_model *m, const so_swing *s)
+static void test_bad_options(const so_model *m, const so_traj *s)
 {
     so_track_opts o;
     so_track_result r;
@@ -265,7 +265,7 @@ static void test_bad_options(const so_model *m, const so_swing *s)
     tap_ok(so_track(m, s, &o, &r, &err) == SO_EINPUT, "feedforward 'zero' rejected: %s", err.msg);
 }
 
-static so_swing *real_swing(const so_model *m)
+static so_traj *real_swing(const so_model *m)
 {
     const char *dir = tap_env("SWINGOPT_SHARED_DATA", NULL);
     if (!dir) return NULL;
@@ -281,7 +281,7 @@ static so_swing *real_swing(const so_model *m)
     so_prepare_opts po;
     so_prepare_opts_default(&po);
     so_prepare_result pr;
-    so_swing *s = NULL;
+    so_traj *s = NULL;
     if (so_prepare(m, mk, mg, &po, &pr, &err) == 0) {
         s = pr.swing;
         pr.swing = NULL;
@@ -298,7 +298,7 @@ int main(void)
 {
     so_error err = {0};
     so_model *m = so_model_default(&err);
-    so_swing *s = NULL;
+    so_traj *s = NULL;
     if (!tap_ok(m && so_swing_default(m, &s, &err) == 0, "default model and swing (%s)",
                 err.msg[0] ? err.msg : "ok"))
         return tap_done();
@@ -307,14 +307,14 @@ int main(void)
     test_accuracy(m, s, "built-in swing");
     test_decay(m, s);
     test_bad_options(m, s);
-    so_swing *rs = real_swing(m);
+    so_traj *rs = real_swing(m);
     if (rs) {
         test_accuracy(m, rs, "subject01 right swing");
-        so_swing_free(rs);
+        so_traj_delete(rs);
     } else {
         tap_skip("real trial not found under SWINGOPT_SHARED_DATA (or not preparable)");
     }
-    so_swing_free(s);
+    so_traj_delete(s);
     so_model_free(m);
     return tap_done();
 }
