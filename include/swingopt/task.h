@@ -106,7 +106,7 @@ typedef struct so_task_spec so_task_spec;
 /* A task on model m and swing s with its defaults (m and s must outlive the
  * spec; they are not copied).  NULL with SO_EINPUT if the model lacks what
  * the task needs (names the coordinate). */
-so_task_spec *so_task_create(so_task t, const so_model *m, const so_swing *s, so_error *err);
+so_task_spec *so_task_create(so_task t, const so_model *m, const so_traj *s, so_error *err);
 void so_task_free(so_task_spec *t);
 
 /* Set one option from text (file and line name the source in messages; NULL
@@ -118,7 +118,7 @@ int so_task_check(so_task_spec *t, const char *file, so_error *err);
 
 so_task so_task_kind(const so_task_spec *t);
 const so_model *so_task_model(const so_task_spec *t);
-const so_swing *so_task_swing(const so_task_spec *t);
+const so_traj *so_task_swing(const so_task_spec *t);
 /* Output paths: key "out", "plot" (the resolved default: out with .png),
  * "summary"; NULL when none. */
 const char *so_task_output(const so_task_spec *t, const char *key);

@@ -76,7 +76,7 @@ static int parse(so_task task, int argc, char **argv, cli_inputs *in, given *g, 
 
 /* The spec of the command line: the task's defaults, the options given,
  * the default outputs, the cross-checks. */
-static int build(so_task task, const so_model *m, const so_swing *s, const given *g, so_task_spec **out)
+static int build(so_task task, const so_model *m, const so_traj *s, const given *g, so_task_spec **out)
 {
     const char *cmd = so_task_name(task);
     so_error err = {0};
@@ -123,11 +123,11 @@ int cli_task_main(so_task task, int argc, char **argv)
         return 0;
     }
     so_model *m = NULL;
-    so_swing *s = NULL;
+    so_traj *s = NULL;
     so_task_spec *t = NULL;
     if ((rc = cli_load_model(cmd, in.model, &m))) return rc;
     if ((rc = cli_load_swing(cmd, m, in.data, &in.map, &s)) || (rc = build(task, m, s, &g, &t))) {
-        so_swing_free(s);
+        so_traj_delete(s);
         so_model_free(m);
         return rc;
     }
@@ -164,7 +164,7 @@ int cli_task_main(so_task task, int argc, char **argv)
     }
     so_task_result_free(r);
     so_task_free(t);
-    so_swing_free(s);
+    so_traj_delete(s);
     so_model_free(m);
     return rc;
 }

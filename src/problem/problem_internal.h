@@ -84,7 +84,7 @@ typedef struct so_model_spec {
 const so_model *so_res_model(so_resources *r, const so_model_spec *spec, const char *file,
                              int line, so_error *err);
 /* The swing of data (NULL: built-in) for model m. */
-const so_swing *so_res_swing(so_resources *r, const so_model *m, const char *data, char side,
+const so_traj *so_res_swing(so_resources *r, const so_model *m, const char *data, char side,
                              const char *map, const char *file, int line, so_error *err);
 
 /* ---- the problem ---------------------------------------------------------- */
@@ -95,7 +95,7 @@ struct so_problem {
     so_task task;
     char file[SO_PATH_MAX];
     const so_model *m;
-    const so_swing *s;
+    const so_traj *s;
     so_task_spec *spec;
     so_resources *own;         /* resources owned by this problem, or NULL */
 };

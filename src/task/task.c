@@ -82,7 +82,7 @@ void so_task_hka(const so_model *m, int hka[3])
     hka[2] = so_model_role_dof(m, SO_ROLE_ANKLE);
 }
 
-void so_task_sim_metrics(const so_model *m, const so_swing *s, const so_sim_result *res,
+void so_task_sim_metrics(const so_model *m, const so_traj *s, const so_sim_result *res,
                          const int *prescribed, double *err_rms_deg, double rms3[3], double max3[3])
 {
     double rms[SO_MAX_DOF], mx[SO_MAX_DOF];
@@ -122,7 +122,7 @@ void so_colloc_unlock(void) { pthread_mutex_unlock(&colloc_mutex); }
 
 /* ---- the spec ------------------------------------------------------------------- */
 
-so_task_spec *so_task_create(so_task task, const so_model *m, const so_swing *s, so_error *err)
+so_task_spec *so_task_create(so_task task, const so_model *m, const so_traj *s, so_error *err)
 {
     const so_task_def *d = so_task_def_of(task);
     if (!d) {
@@ -155,7 +155,7 @@ void so_task_free(so_task_spec *t)
 
 so_task so_task_kind(const so_task_spec *t) { return t->task; }
 const so_model *so_task_model(const so_task_spec *t) { return t->m; }
-const so_swing *so_task_swing(const so_task_spec *t) { return t->s; }
+const so_traj *so_task_swing(const so_task_spec *t) { return t->s; }
 
 static char *output_slot(so_task_spec *t, const char *key)
 {

@@ -78,7 +78,7 @@ static int run(const so_task_spec *t, so_task_result *r, so_error *err)
     int rc = so_collocate(t->m, t->s, &t->col, res, err);
     so_colloc_unlock();
     if (rc == SO_EINPUT) return rc;
-    if (!res->t) {
+    if (!res->traj.t) {
         r->state = SO_RUN_FAILED;
         return rc ? rc : so_error_set(err, SO_ENUMERIC, "collocation gave no result");
     }
@@ -106,7 +106,7 @@ static void metrics_of(const so_task_result *r, double *x)
     x[3] = res->torque_term;
     x[4] = res->track_term;
     x[5] = res->constraint_violation;
-    double T = res->t[res->npoint - 1] - res->t[0];
+    double T = res->traj.t[res->traj.n - 1] - res->traj.t[0];
     int nf = 0;
     for (int i = 0; i < m->ndof; i++) nf += res->free[i] != 0;
     x[6] = T > 0 ? sqrt(res->torque_term / T) : NAN;
@@ -126,11 +126,9 @@ static void metrics_of(const so_task_result *r, double *x)
 
 static so_motion *motion(const so_task_result *r)
 {
-    so_motion *mo = so_colloc_to_motion(r->spec->m, &r->col);
-    if (mo)
-        snprintf(mo->name, sizeof mo->name, "%s",
-                 r->col.converged ? "collocate_swing" : "collocate_swing_NOT_CONVERGED_best_iterate");
-    return mo;
+    return so_traj_motion(r->spec->m, &r->col.traj,
+                          r->col.converged ? "collocate_swing" : "collocate_swing_NOT_CONVERGED_best_iterate",
+                          SO_TRAJ_ALL);
 }
 
 const so_task_def so_task_collocate_def = {

@@ -83,7 +83,7 @@ static int check(so_task_spec *t, const char *file, so_error *err)
 static int run(const so_task_spec *t, so_task_result *r, so_error *err)
 {
     const so_model *m = t->m;
-    const so_swing *s = t->s;
+    const so_traj *s = t->s;
     so_sim_opts o = t->sim;
     double *tau = NULL;
     int rc;
@@ -122,7 +122,7 @@ static so_motion *motion(const so_task_result *r)
 {
     char name[256] = "for_swing";
     if (r->spec->out[0]) so_path_stem(r->spec->out, name, sizeof name);
-    return so_sim_motion(r->spec->m, &r->sim, name);
+    return so_traj_motion(r->spec->m, &r->sim.traj, name, SO_TRAJ_ALL);
 }
 
 const so_task_def so_task_forward_def = {

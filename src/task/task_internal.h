@@ -27,7 +27,7 @@ struct so_task_spec {
     so_task task;
     const so_task_def *def;
     const so_model *m;
-    const so_swing *s;
+    const so_traj *s;
     /* forward */
     so_sim_opts sim;
     int fwd_drive;             /* 0 sampled, 1 consistent, 2 torque file */
@@ -108,7 +108,7 @@ void so_task_hka(const so_model *m, int hka[3]);
 
 /* Angle errors of a simulation against the swing (deg): hip, knee, ankle
  * RMS and max, and the RMS over the free (not prescribed) rotations. */
-void so_task_sim_metrics(const so_model *m, const so_swing *s, const so_sim_result *res,
+void so_task_sim_metrics(const so_model *m, const so_traj *s, const so_sim_result *res,
                          const int *prescribed, double *err_rms_deg, double rms3[3],
                          double max3[3]);
 

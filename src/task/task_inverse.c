@@ -36,7 +36,7 @@ static int check(so_task_spec *t, const char *file, so_error *err)
 
 static int run(const so_task_spec *t, so_task_result *r, so_error *err)
 {
-    const so_swing *s = t->s;
+    const so_traj *s = t->s;
     r->tau = calloc((size_t)s->n * (size_t)t->m->ndof, sizeof *r->tau);
     if (!r->tau) return so_error_set(err, SO_ENUMERIC, "out of memory");
     int rc = so_swing_inverse(t->m, s, r->tau, err);
@@ -49,7 +49,7 @@ static void free_result(so_task_result *r) { free(r->tau); }
 static void metrics_of(const so_task_result *r, double *x)
 {
     const so_model *m = r->spec->m;
-    const so_swing *s = r->spec->s;
+    const so_traj *s = r->spec->s;
     const int n = m->ndof;
     int hka[3];
     so_task_hka(m, hka);
@@ -69,9 +69,9 @@ static void metrics_of(const so_task_result *r, double *x)
 
 static so_motion *motion(const so_task_result *r)
 {
-    so_motion *mo = so_swing_to_motion(r->spec->m, r->spec->s, 1, 1, r->tau);
-    if (mo) snprintf(mo->name, sizeof mo->name, "inv_swing");
-    return mo;
+    so_traj with_tau = *r->spec->s; /* a view: the swing's arrays and these torques */
+    with_tau.tau = r->tau;
+    return so_traj_motion(r->spec->m, &with_tau, "inv_swing", SO_TRAJ_ALL);
 }
 
 const so_task_def so_task_inverse_def = {

@@ -101,7 +101,7 @@ static int run(const so_task_spec *t, so_task_result *r, so_error *err)
     o.progress_user = t->progress_user;
     int rc = so_passive(t->m, t->s, &o, &r->pas, err);
     if (rc == SO_EINPUT) return rc;
-    if (rc && !r->pas.sim.t) {
+    if (rc && !r->pas.sim.traj.t) {
         r->state = SO_RUN_FAILED;
         return rc;
     }
@@ -159,13 +159,13 @@ static so_motion *motion(const so_task_result *r)
 {
     char name[256];
     motion_name(r, "for_pass_swing", name, sizeof name);
-    return so_sim_motion(r->spec->m, &r->pas.sim, name);
+    return so_traj_motion(r->spec->m, &r->pas.sim.traj, name, SO_TRAJ_ALL);
 }
 
 static int plot(const so_task_result *r, const char *path, so_error *err)
 {
     const so_model *m = r->spec->m;
-    so_motion *mo = motion(r), *md = so_swing_to_motion(m, r->spec->s, 0, 0, NULL);
+    so_motion *mo = motion(r), *md = so_traj_motion(m, r->spec->s, NULL, 0);
     int rc = (mo && md) ? SO_OK : so_error_set(err, SO_ENUMERIC, "out of memory");
     if (!rc) {
         const so_motion *tabs[2] = {md, mo};
@@ -277,8 +277,8 @@ static int summary(const so_task_result *r, so_summary *js, so_error *err)
         so_summary_set_number(js, "ligament.limit_deg", l->upper * DEG, err);
         so_summary_set_number(js, "ligament.damping_Nms_per_rad", l->damping, err);
         double peak = 0;
-        for (int k = 0; k < res->sim.n; k++) {
-            double x = res->sim.tau[(size_t)k * m->ndof + l->dof];
+        for (int k = 0; k < res->sim.traj.n; k++) {
+            double x = res->sim.traj.tau[(size_t)k * m->ndof + l->dof];
             if (fabs(x) > fabs(peak)) peak = x;
         }
         so_summary_set_number(js, "ligament.peak_moment_Nm", peak, err);
@@ -321,7 +321,7 @@ static void report(const so_task_result *r, FILE *f)
     fprintf(f, "\n    (the data's initial velocities:");
     for (int j = 0; j < res->nfree; j++) fprintf(f, "%s %.3f deg/s", j ? "," : "", res->data_u[res->free_dof[j]] * DEG);
     fprintf(f, ")\n");
-    fprintf(f, "  joint-angle error of the passive swing against the data (%d samples):\n", res->sim.n);
+    fprintf(f, "  joint-angle error of the passive swing against the data (%d samples):\n", res->sim.traj.n);
     fprintf(f, "    %-12s %10s %10s\n", "", "RMS (deg)", "max (deg)");
     for (int k = 0; k < 3; k++)
         if (hka[k] >= 0)

@@ -90,7 +90,7 @@ static so_motion *motion(const so_task_result *r)
 {
     char name[256] = "track_swing";
     if (r->spec->out[0]) so_path_stem(r->spec->out, name, sizeof name);
-    return so_sim_motion(r->spec->m, &r->trk.sim, name);
+    return so_traj_motion(r->spec->m, &r->trk.sim.traj, name, SO_TRAJ_ALL);
 }
 
 const so_task_def so_task_track_def = {
