@@ -13,6 +13,7 @@ test_env.set('ASAN_OPTIONS', 'detect_leaks=1:abort_on_error=1')
 test_env.set('SWINGOPT_SHARED_DATA', meson.project_source_root() / 'data')
 
 subdir('core')
+subdir('layering')
 subdir('synth')
 subdir('report')
 subdir('cli')

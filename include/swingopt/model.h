@@ -130,6 +130,19 @@ const char *so_role_name(so_role r);
 so_role so_role_from_name(const char *name);
 int so_model_body(const so_model *m, const char *name);
 
+/* Coordinate lists given as text, for the command line and the problem
+ * files (messages as in swingopt/options.h: "FILE:LINE: KEY: ..." or
+ * "KEY: ...", SO_EINPUT):
+ * so_opt_dofs: comma list of coordinate names (hip, knee, ankle for the
+ * *_angle coordinates too) into mask[ndof]; "none" or "" clears. */
+int so_opt_dofs(const so_model *m, const char *v, const char *key, const char *file, int line,
+                int *mask, so_error *err);
+/* so_opt_dof_values: NAME=VALUE,... ; with to_si the VALUEs are deg
+ * (deg/s) for rotations and SI for translations, converted to SI; set[i]
+ * marks the coordinates given. */
+int so_opt_dof_values(const so_model *m, const char *v, const char *key, const char *file,
+                      int line, int to_si, int *set, double *val, so_error *err);
+
 /* Anthropometric scaling (Winter 1990 fractions for femur and tibia; pelvis
  * and foot scaled from the lab's 75 kg / 1.77 m values).  Writes .sd text
  * into a malloc'd string. */

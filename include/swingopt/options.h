@@ -5,12 +5,12 @@
  * Every message starts with the option's key: with file given it reads
  * "FILE:LINE: KEY: ..." (problem files; line 0 leaves the line out), with
  * file NULL just "KEY: ..." (the command line puts "--" in front).  Each
- * returns SO_OK or SO_EINPUT. */
+ * returns SO_OK or SO_EINPUT.  The coordinate lists (so_opt_dofs,
+ * so_opt_dof_values) need a model and are declared in swingopt/model.h. */
 #ifndef SWINGOPT_OPTIONS_H
 #define SWINGOPT_OPTIONS_H
 
 #include "swingopt/common.h"
-#include "swingopt/model.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -25,15 +25,6 @@ int so_opt_bool(const char *v, const char *key, const char *file, int line, int 
 /* One of names[0..n-1]: *x its index. */
 int so_opt_choice(const char *v, const char *key, const char *file, int line,
                   const char *const *names, int n, int *x, so_error *err);
-/* Comma list of coordinate names (hip, knee, ankle for the *_angle
- * coordinates too); "none" or "" clears. */
-int so_opt_dofs(const so_model *m, const char *v, const char *key, const char *file, int line,
-                int *mask, so_error *err);
-/* NAME=VALUE,... ; with to_si the VALUEs are deg (deg/s) for rotations and
- * SI for translations, converted to SI; set[i] marks the coordinates
- * given. */
-int so_opt_dof_values(const so_model *m, const char *v, const char *key, const char *file,
-                      int line, int to_si, int *set, double *val, so_error *err);
 /* The integrator keys rtol, atol, max-steps of the simulation commands:
  * returns 1 and sets *rc if key is one of them, else 0. */
 int so_opt_integrator(const char *key, const char *v, const char *file, int line, double *rtol,

@@ -13,16 +13,16 @@
  * inertias */
 #undef I
 
-#define T double complex
-#define RE(x) creal(x)
-#define SIN csin
-#define COS ccos
-#define SQRT csqrt
-#define SINCOS(x, s, c) (*(s) = csin(x), *(c) = ccos(x))
-#define DATA so_data_cs
-#define TLINK static
+#define SO_T double complex
+#define SO_RE(x) creal(x)
+#define SO_SIN csin
+#define SO_COS ccos
+#define SO_SQRT csqrt
+#define SO_SINCOS(x, s, c) (*(s) = csin(x), *(c) = ccos(x))
+#define SO_DATA so_data_cs
+#define SO_TLINK static
 
-#include "dynamics/spatial_t.h"
+#include "util/spatial_t.h"
 
 struct so_data_cs {
     SO_DATA_FIELDS(double complex, so_rbi, so_prbi)

@@ -1,6 +1,6 @@
 /* Composite rigid body algorithm (Featherstone 2008, Table 6.2) for the
  * joint-space mass matrix; transforms already in d (template). */
-TLINK void so_crba(const so_model *m, DATA *d, T *M)
+SO_TLINK void so_crba(const so_model *m, SO_DATA *d, SO_T *M)
 {
     const int n = m->ndof;
     /* entries between links on different branches stay zero */
@@ -8,25 +8,25 @@ TLINK void so_crba(const so_model *m, DATA *d, T *M)
     for (int i = 0; i < n; i++) link_inertia(m, i, &d->Ic[i]);
     for (int i = n - 1; i >= 0; i--) {
         int par = m->dof_parent[i];
-        if (par >= 0 && RE(d->Ic[i].m) > 0.0) {
+        if (par >= 0 && SO_RE(d->Ic[i].m) > 0.0) {
             so_rbi t;
             rbi_to_parent(d->E[i], d->r[i], &d->Ic[i], &t);
             rbi_add(&d->Ic[par], &t);
         }
     }
     for (int i = n - 1; i >= 0; i--) {
-        T S[6], F[6];
+        SO_T S[6], F[6];
         subspace(m, i, S);
         rbi_mul(&d->Ic[i], S, F);
         M[i * n + i] = v3_dot(S, F) + v3_dot(S + 3, F + 3);
         int j = i;
         while (m->dof_parent[j] >= 0) {
-            T Fp[6];
+            SO_T Fp[6];
             sx_force_t(d->E[j], d->r[j], F, Fp);
             for (int k = 0; k < 6; k++) F[k] = Fp[k];
             j = m->dof_parent[j];
             subspace(m, j, S);
-            T s = v3_dot(S, F) + v3_dot(S + 3, F + 3);
+            SO_T s = v3_dot(S, F) + v3_dot(S + 3, F + 3);
             M[i * n + j] = M[j * n + i] = s;
         }
     }

@@ -3,7 +3,7 @@
 #define SWINGOPT_DATA_INTERNAL_H
 
 #include "swingopt/dynamics.h"
-#include "dynamics/spatial.h"
+#include "util/spatial.h"
 #include "dynamics/data_fields.h"
 #include "dynamics/sincos.h"
 
@@ -40,14 +40,14 @@ int so_pl_aba(const so_model *m, so_data *d, const double *u, const int *prescri
               double *udot, double *tau);
 
 /* Instantiation macros for the *_t.h algorithm templates (double). */
-#define T double
-#define RE(x) (x)
-#define SIN sin
-#define COS cos
-#define SQRT sqrt
-#define SINCOS(x, s, c) so_sincos((x), (s), (c))
-#define DATA so_data
-#define TLINK
+#define SO_T double
+#define SO_RE(x) (x)
+#define SO_SIN sin
+#define SO_COS cos
+#define SO_SQRT sqrt
+#define SO_SINCOS(x, s, c) so_sincos((x), (s), (c))
+#define SO_DATA so_data
+#define SO_TLINK
 
 #include "dynamics/dispatch_t.h"
 

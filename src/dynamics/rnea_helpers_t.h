@@ -1,6 +1,6 @@
 /* Helpers shared by the RNEA and CRBA templates. */
 /* motion subspace of link i as a spatial vector (angular, linear) */
-static inline void subspace(const so_model *m, int i, T S[6])
+static inline void subspace(const so_model *m, int i, SO_T S[6])
 {
     const double *ax = m->dof_axis[i];
     int rot = m->dof_kind[i] == SO_AXIS_ROT;

@@ -3,31 +3,31 @@
 
 #include "dynamics/rnea_helpers_t.h"
 
-TLINK void so_rnea(const so_model *m, DATA *d, const T *u, const T *udot,
-                   int gravity_on, T *tau)
+SO_TLINK void so_rnea(const so_model *m, SO_DATA *d, const SO_T *u, const SO_T *udot,
+                   int gravity_on, SO_T *tau)
 {
     const int n = m->ndof;
     /* the base accelerates upward at -g: gravity without a force term */
-    T a0[6] = {0, 0, 0, 0, 0, 0};
+    SO_T a0[6] = {0, 0, 0, 0, 0, 0};
     if (gravity_on) { a0[3] = -m->gravity[0]; a0[4] = -m->gravity[1]; a0[5] = -m->gravity[2]; }
-    const T v0[6] = {0, 0, 0, 0, 0, 0};
+    const SO_T v0[6] = {0, 0, 0, 0, 0, 0};
     for (int i = 0; i < n; i++) {
         int par = m->dof_parent[i];
-        const T *vp = par < 0 ? v0 : d->v[par];
-        const T *ap = par < 0 ? a0 : d->a[par];
-        T S[6], vJ[6], t[6];
+        const SO_T *vp = par < 0 ? v0 : d->v[par];
+        const SO_T *ap = par < 0 ? a0 : d->a[par];
+        SO_T S[6], vJ[6], t[6];
         subspace(m, i, S);
         for (int k = 0; k < 6; k++) vJ[k] = S[k] * u[i];
         sx_motion(d->E[i], d->r[i], vp, d->v[i]);
         for (int k = 0; k < 6; k++) d->v[i][k] += vJ[k];
         sx_motion(d->E[i], d->r[i], ap, d->a[i]);
         s_crm(d->v[i], vJ, t);
-        T qdd = udot ? udot[i] : 0.0;
+        SO_T qdd = udot ? udot[i] : 0.0;
         for (int k = 0; k < 6; k++) d->a[i][k] += S[k] * qdd + t[k];
         if (m->link_mass[i] > 0.0) {
             so_rbi I;
             link_inertia(m, i, &I);
-            T Ia[6], Iv[6], vxIv[6];
+            SO_T Ia[6], Iv[6], vxIv[6];
             rbi_mul(&I, d->a[i], Ia);
             rbi_mul(&I, d->v[i], Iv);
             s_crf(d->v[i], Iv, vxIv);
@@ -37,14 +37,14 @@ TLINK void so_rnea(const so_model *m, DATA *d, const T *u, const T *udot,
         }
     }
     for (int i = n - 1; i >= 0; i--) {
-        T S[6];
+        SO_T S[6];
         subspace(m, i, S);
-        T s = 0.0;
+        SO_T s = 0.0;
         for (int k = 0; k < 6; k++) s += S[k] * d->f[i][k];
         tau[i] = s;
         int par = m->dof_parent[i];
         if (par >= 0) {
-            T fp[6];
+            SO_T fp[6];
             sx_force_t(d->E[i], d->r[i], d->f[i], fp);
             for (int k = 0; k < 6; k++) d->f[par][k] += fp[k];
         }

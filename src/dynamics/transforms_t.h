@@ -1,13 +1,13 @@
-/* Joint transforms of every link for coordinates q (template: T, SIN, COS,
- * DATA, TLINK defined by the including file). */
-TLINK void so_joint_transforms(const so_model *m, DATA *d, const T *q)
+/* Joint transforms of every link for coordinates q (template: SO_T, SO_SIN, SO_COS,
+ * SO_DATA, SO_TLINK defined by the including file). */
+SO_TLINK void so_joint_transforms(const so_model *m, SO_DATA *d, const SO_T *q)
 {
     for (int i = 0; i < m->ndof; i++) {
         const double *ax = m->dof_axis[i];
-        T *E = d->E[i];
+        SO_T *E = d->E[i];
         if (m->dof_kind[i] == SO_AXIS_ROT) {
-            T R[9];
-            rot_axis(ax, SIN(q[i]), COS(q[i]), R);
+            SO_T R[9];
+            rot_axis(ax, SO_SIN(q[i]), SO_COS(q[i]), R);
             /* E = R^T : parent coordinates -> link coordinates */
             E[0] = R[0]; E[1] = R[3]; E[2] = R[6];
             E[3] = R[1]; E[4] = R[4]; E[5] = R[7];

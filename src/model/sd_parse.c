@@ -3,7 +3,8 @@
  * its own, "#" starts a comment); each statement is KEYWORD = VALUES.
  * Statements may share a line ("body = femur inb = pelvis joint = pin")
  * and a value list may span lines ("inertia = ..." over three lines). */
-#include "model_internal.h"
+#include "model/joint.h"
+#include "model/model_internal.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -177,59 +178,19 @@ static int expect_n(parser *ps, const char *key, int line, double *out, int want
     return SO_OK;
 }
 
-static const struct {
-    const char *name;
-    so_joint_type type;
-    int naxes;
-} joint_types[] = {
-    {"weld", SO_JOINT_WELD, 0},       {"pin", SO_JOINT_PIN, 1},
-    {"slider", SO_JOINT_SLIDER, 1},   {"planar", SO_JOINT_PLANAR, 3},
-    {"cylinder", SO_JOINT_CYLINDER, 1}, {"ujoint", SO_JOINT_UJOINT, 2},
-    {"gimbal", SO_JOINT_GIMBAL, 3},   {"bushing", SO_JOINT_BUSHING, 6},
-};
-
-int so_joint_naxes(so_joint_type t)
-{
-    for (size_t i = 0; i < sizeof joint_types / sizeof joint_types[0]; i++)
-        if (joint_types[i].type == t) return joint_types[i].naxes;
-    return -1;
-}
-
-const char *so_joint_name(so_joint_type t)
-{
-    for (size_t i = 0; i < sizeof joint_types / sizeof joint_types[0]; i++)
-        if (joint_types[i].type == t) return joint_types[i].name;
-    return "?";
-}
-
-int so_joint_ndof(so_joint_type t)
-{
-    /* a cylinder joint has one axis line but two coordinates */
-    return t == SO_JOINT_CYLINDER ? 2 : so_joint_naxes(t);
-}
-
 static int parse_joint_type(parser *ps, const tok *t, so_body *b)
 {
     char low[sizeof t->text];
     size_t n = strlen(t->text);
     for (size_t i = 0; i <= n; i++) low[i] = (char)tolower((unsigned char)t->text[i]);
-    for (size_t i = 0; i < sizeof joint_types / sizeof joint_types[0]; i++)
-        if (!strcmp(low, joint_types[i].name)) {
-            b->joint = joint_types[i].type;
-            return SO_OK;
-        }
-    static const char *const known_unsupported[] = {
-        "ball", "free", "bearing", "rpin", "rslider", "rplanar", "rcylinder",
-        "rujoint", "rgimbal", "rbushing", "rbearing", "rball", "rfree", "rweld", NULL};
-    for (int i = 0; known_unsupported[i]; i++)
-        if (!strcmp(low, known_unsupported[i]))
-            return so_error_at(ps->err, SO_EINPUT, ps->file, t->line,
-                               "joint type '%s' is valid SD/FAST but not supported by swingopt "
-                               "(supported: weld, pin, slider, planar, cylinder, ujoint, gimbal, bushing)",
-                               t->text);
+    b->joint = so_joint_from_name(low);
+    if (b->joint != SO_JOINT_NTYPES) return SO_OK;
+    if (so_joint_unsupported(low))
+        return so_error_at(ps->err, SO_EINPUT, ps->file, t->line,
+                           "joint type '%s' is valid SD/FAST but not supported by swingopt "
+                           "(supported: " SO_JOINT_SUPPORTED_NAMES ")", t->text);
     return so_error_at(ps->err, SO_EINPUT, ps->file, t->line,
-                       "unknown joint type '%s' (supported: weld, pin, slider, planar, cylinder, "
-                       "ujoint, gimbal, bushing)", t->text);
+                       "unknown joint type '%s' (supported: " SO_JOINT_SUPPORTED_NAMES ")", t->text);
 }
 
 static int cur_body(parser *ps, const tok *key)

@@ -2,10 +2,10 @@
 #ifndef SWINGOPT_SPATIAL_H
 #define SWINGOPT_SPATIAL_H
 
-#define T double
-#define RE(x) (x)
-#include "dynamics/spatial_t.h"
-#undef T
-#undef RE
+#define SO_T double
+#define SO_RE(x) (x)
+#include "util/spatial_t.h"
+#undef SO_T
+#undef SO_RE
 
 #endif
