@@ -36,9 +36,12 @@ so_deps = [m_dep, thread_dep, sundials_deps, nlopt_dep, ipopt_dep, cjson_dep,
 
 subdir('src')
 
+# Only what include/swingopt/*.h declares is exported (the headers push
+# default visibility); tests/layering checks a shared build for strays.
 libswingopt = library('swingopt', so_sources,
   include_directories : inc,
   dependencies : so_deps,
+  gnu_symbol_visibility : 'hidden',
   install : true)
 
 swingopt_dep = declare_dependency(link_with : libswingopt,

@@ -32,6 +32,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* the library is built with hidden visibility: this header is its API */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 typedef enum so_colloc_scheme {
     SO_COLLOC_TRAPEZOIDAL = 0,
@@ -211,6 +215,9 @@ int so_colloc_scheme_parse(const char *name, so_colloc_scheme *s);
  * q_acc and q_torque for every coordinate (angles in degrees). */
 so_motion *so_colloc_to_motion(const so_model *m, const so_colloc_result *r);
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif

@@ -12,6 +12,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* the library is built with hidden visibility: this header is its API */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 #define SO_VERSION "0.1.0"
 
@@ -84,6 +88,9 @@ int so_interrupted(void);
 void so_interrupt_request(void);
 void so_interrupt_clear(void);
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif

@@ -15,6 +15,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* the library is built with hidden visibility: this header is its API */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 typedef struct so_data so_data;
 
@@ -66,6 +70,9 @@ void so_com_motion(const so_model *m, so_data *d, const double *q,
                    const double *u, const double *udot, double pos[3],
                    double vel[3], double acc[3]);
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif

@@ -15,6 +15,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* the library is built with hidden visibility: this header is its API */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 typedef struct so_data_cs so_data_cs;
 
@@ -33,6 +37,9 @@ int so_mixed_cs(const so_model *m, so_data_cs *d, const double complex *q,
                 const double complex *u, const int *prescribed,
                 double complex *udot, double complex *tau);
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif

@@ -38,6 +38,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* the library is built with hidden visibility: this header is its API */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 typedef struct so_ligament {
     int dof;            /* coordinate index in the model */
@@ -102,6 +106,9 @@ double so_ligament_torque(const so_ligament *l, double q, double u, double *dq,
 int so_ligament_extra(double t, const double *q, const double *u, double *tau,
                       double *dtau_dq, double *dtau_du, void *user);
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif

@@ -14,6 +14,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* the library is built with hidden visibility: this header is its API */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 #define SO_MAX_BODIES 32
 #define SO_MAX_DOF 48
@@ -151,6 +155,9 @@ char *so_model_scaled_text(double mass_kg, double height_m, so_error *err);
 /* Write an .sd description of m (round trip of what was parsed). */
 int so_model_write(const so_model *m, const char *path, so_error *err);
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif

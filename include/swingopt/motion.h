@@ -12,6 +12,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* the library is built with hidden visibility: this header is its API */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 typedef enum so_motion_format {
     SO_FMT_AUTO = 0,
@@ -79,6 +83,9 @@ int so_motion_write_dat(const char *path, const so_motion *mo, so_error *err);
  * rotational coordinate names and their _vel/_acc (not _torque, not tx/ty). */
 int so_label_is_angle(const char *label);
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif

@@ -15,6 +15,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* the library is built with hidden visibility: this header is its API */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 /* A finite number / an integer in +-1e9 (surrounding blanks allowed). */
 int so_opt_double(const char *v, const char *key, const char *file, int line, double *x,
@@ -30,6 +34,9 @@ int so_opt_choice(const char *v, const char *key, const char *file, int line,
 int so_opt_integrator(const char *key, const char *v, const char *file, int line, double *rtol,
                       double *atol, long *max_steps, int *rc, so_error *err);
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif

@@ -54,6 +54,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* the library is built with hidden visibility: this header is its API */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 #define SO_PASSIVE_MAX_FREE 4
 #define SO_PASSIVE_MAX_MINIMA 32
@@ -191,6 +195,9 @@ int so_passive_objective(const so_model *m, const so_swing *swing, const so_pass
                          const double *p, double *f, double *grad, double *H,
                          so_sim_result *sim, so_error *err);
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif

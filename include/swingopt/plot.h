@@ -26,6 +26,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* the library is built with hidden visibility: this header is its API */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 /* One line on a panel.  Points with a non-finite x or y break the line. */
 typedef struct so_plot_line {
@@ -109,6 +113,9 @@ void so_plot_preload(void);
 /* The PLplot device used for path's extension, or NULL (unsupported). */
 const char *so_plot_device_for(const char *path);
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif

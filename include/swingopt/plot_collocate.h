@@ -11,6 +11,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* the library is built with hidden visibility: this header is its API */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 /* The title is title (NULL: "Collocation: minimal torques") with
  * ": NOT CONVERGED (best iterate)" or ": INTERRUPTED (best iterate)"
@@ -20,6 +24,9 @@ extern "C" {
 int so_plot_collocation(const char *path, const so_model *m, const so_colloc_result *r,
                         const char *title, so_error *err);
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif

@@ -17,6 +17,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* the library is built with hidden visibility: this header is its API */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 typedef enum so_mark_symbol {
     SO_MARK_CROSS = 0,   /* x */
@@ -52,6 +56,9 @@ int so_plot_heatmap(const char *path, const so_heatmap *h, const so_plot_opts *o
 /* The colour of t in [0, 1] on the heat map's scale (0-255 RGB). */
 void so_heatmap_colour(double t, int rgb[3]);
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif

@@ -15,6 +15,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* the library is built with hidden visibility: this header is its API */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 /* ---- cubic splines ---------------------------------------------------- */
 
@@ -135,6 +139,9 @@ int so_prepare_write(const so_model *m, const so_swing *s, const char *name,
                      const char *mot_path, const char *dat_path,
                      so_error *err);
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif

@@ -36,6 +36,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* the library is built with hidden visibility: this header is its API */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 typedef enum so_task {
     SO_TASK_INVERSE = 0,
@@ -148,6 +152,9 @@ typedef struct so_body_change {
 so_model *so_model_change(const so_model *m, const so_body_change *c, int n,
                           so_error *err);
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif

@@ -40,6 +40,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* the library is built with hidden visibility: this header is its API */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 typedef enum so_lab_step_id {
     SO_LAB_DATA = 0,
@@ -107,6 +111,9 @@ int so_lab_run(const so_lab_opts *o, so_lab_result *res, so_error *err);
  * summaries and the plots found there. */
 int so_lab_report(const char *dir, so_error *err);
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif

@@ -17,6 +17,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* the library is built with hidden visibility: this header is its API */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 typedef enum so_drive {
     SO_DRIVE_ZERO = 0,     /* no torque: passive */
@@ -106,6 +110,9 @@ so_swing *so_sim_to_swing(const so_sim_result *res);
  * out of memory. */
 so_motion *so_sim_motion(const so_model *m, const so_sim_result *res, const char *name);
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif

@@ -31,6 +31,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* the library is built with hidden visibility: this header is its API */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 /* Default foot points, calcn COM frame (m). */
 extern const double so_stick_heel_default[3];
@@ -100,6 +104,9 @@ int so_plot_stick(const char *path, const so_model *m, const so_swing *const *sw
                   const char *const *labels, int n, const so_stick_opts *o,
                   so_stick_info *info, so_error *err);
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif

@@ -26,6 +26,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* the library is built with hidden visibility: this header is its API */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 typedef struct so_summary so_summary;
 struct cJSON;
@@ -81,6 +85,9 @@ const char *so_summary_get_string(const so_summary *s, const char *path);
 /* 1 if the path exists (any type), else 0. */
 int so_summary_has(const so_summary *s, const char *path);
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif

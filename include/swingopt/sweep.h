@@ -49,6 +49,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* the library is built with hidden visibility: this header is its API */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 typedef struct so_sweep so_sweep;
 
@@ -119,6 +123,9 @@ int so_sweep_plot(const so_sweep *s, const char *csv, const char *path, char *wr
 /* 1 if the sweep file has a [plot] section. */
 int so_sweep_has_plot(const so_sweep *s);
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif

@@ -14,6 +14,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* the library is built with hidden visibility: this header is its API */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 typedef struct so_swing {
     int n;           /* samples */
@@ -87,6 +91,9 @@ so_motion *so_swing_to_motion(const so_model *m, const so_swing *s,
                               int with_vel, int with_acc,
                               const double *tau /* n*ndof or NULL */);
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif

@@ -32,6 +32,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* the library is built with hidden visibility: this header is its API */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 #define SO_SYNTH_MAX_KNOTS 64
 #define SO_SYNTH_MAX_HARMONICS 20
@@ -97,6 +101,9 @@ int so_synth_write(const so_synth_spec *spec, const so_model *m,
                    const so_swing *s, const char *mot_path,
                    const char *dat_path, so_error *err);
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif

@@ -37,6 +37,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* the library is built with hidden visibility: this header is its API */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 #define SO_TRACK_DEFAULT_BANDWIDTH_HZ 10.0
 
@@ -121,6 +125,9 @@ int so_track_control(const so_model *m, const so_swing *swing, const so_track_op
                      double t, const double *q, const double *u, double *tau,
                      double *tau_fb, double *dtau_dq, double *dtau_du, so_error *err);
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif

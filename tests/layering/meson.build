@@ -8,3 +8,20 @@ test('include_cycles', python3,
      args : [cycles, '--tap', '--allow', 'lab.c:report.c', meson.project_source_root()],
      protocol : 'tap', suite : 'layering')
 test('include_cycles_selftest', python3, args : [cycles, '--self-test'], suite : 'layering')
+
+# A shared libswingopt from the same objects (compiled with hidden
+# visibility): it may export only what include/swingopt declares, and the
+# CLI must link against it, i.e. use nothing but the public API.
+libswingopt_shared = shared_library('swingopt_shared',
+  objects : libswingopt.extract_all_objects(recursive : true),
+  dependencies : so_deps,
+  install : false)
+executable('swingopt_shared_cli', cli_sources,
+  include_directories : inc,
+  link_with : libswingopt_shared,
+  dependencies : so_deps,
+  install : false)
+test('exported_symbols', python3,
+     args : [meson.project_source_root() / 'tools/exported_symbols.py', '--tap',
+             libswingopt_shared.full_path(), meson.project_source_root() / 'include'],
+     depends : libswingopt_shared, protocol : 'tap', suite : 'layering')
