@@ -262,40 +262,43 @@ static void doc_fig(doc *d, const char *file, const char *caption)
 
 /* ---- numbers ---------------------------------------------------------- */
 
-/* Formatted numbers live in a ring of buffers, enough for one table row
- * or one sentence. */
-static char ring[64][48];
-static int ring_at = 0;
+/* Formatted numbers live in a ring of buffers owned by the report being
+ * written (no state shared between reports), enough for one table row or
+ * one sentence. */
+typedef struct numring {
+    char s[64][48];
+    int at;
+} numring;
 
-static char *slot(void)
+static char *slot(numring *r)
 {
-    char *s = ring[ring_at];
-    ring_at = (ring_at + 1) % 64;
+    char *s = r->s[r->at];
+    r->at = (r->at + 1) % 64;
     return s;
 }
 
 /* fixed decimals */
-static const char *fx(double x, int dec)
+static const char *fx(numring *r, double x, int dec)
 {
-    char *s = slot();
+    char *s = slot(r);
     if (!isfinite(x)) snprintf(s, 48, "n/a");
     else snprintf(s, 48, "%.*f", dec, fabs(x) < 0.5 * pow(10, -dec) ? 0.0 : x);
     return s;
 }
 
 /* significant digits (%.3g style, exponent when small) */
-static const char *sg(double x)
+static const char *sg(numring *r, double x)
 {
-    char *s = slot();
+    char *s = slot(r);
     if (!isfinite(x)) snprintf(s, 48, "n/a");
     else snprintf(s, 48, "%.3g", x);
     return s;
 }
 
 /* signed fixed decimals, "+1.23" */
-static const char *sx(double x, int dec)
+static const char *sx(numring *r, double x, int dec)
 {
-    char *s = slot();
+    char *s = slot(r);
     if (!isfinite(x)) snprintf(s, 48, "n/a");
     else snprintf(s, 48, "%+.*f", dec, x);
     return s;
@@ -305,6 +308,7 @@ static const char *sx(double x, int dec)
 
 typedef struct rep {
     doc d;
+    numring nr;
     so_summary *S[SO_LAB_NSTEPS];
     so_summary *lab;
 } rep;
@@ -363,7 +367,7 @@ static void sec_run(rep *R)
     snprintf(belt, sizeof belt,
              " (the pelvis stays nearly in place in the data's frame, as on a treadmill; the stick figures shift "
              "every pose forward by %s m/s x (t - t0) so that the poses do not overlap)",
-             fx(num(R->S[SO_LAB_PASSIVE], "stick.belt_speed_m_s"), 2));
+             fx(&R->nr, num(R->S[SO_LAB_PASSIVE], "stick.belt_speed_m_s"), 2));
     doc_h(d, 1, "Swing phase of gait: Simulation Lab 2 report");
     const char *from = str(D, "from");
     if (!strcmp(from, "kinematics"))
@@ -371,20 +375,20 @@ static void sec_run(rep *R)
               "Data: swing %s of the inverse-kinematics trial `%s` (side %s), cut at toe-off t0 = %s s and heel "
               "strike t1 = %s s where `%s` of `%s` crosses %s N. The whole trial was low-pass filtered (%s, %s Hz, "
               "zero lag) and differentiated before the cut; %s rows every %s s, swing duration %s s.",
-              fx(num(D, "swing"), 0), str(D, "kinematics"), str(D, "side"), fx(num(D, "t0"), 4),
-              fx(num(D, "t1"), 4), str(D, "grf_column"), str(D, "grf"), fx(num(D, "threshold_n"), 0),
-              str(D, "smoother"), fx(num(D, "cutoff_hz"), 1), fx(num(D, "rows"), 0),
-              fx(num(D, "sample_interval_s"), 5), fx(num(D, "duration_s"), 4));
+              fx(&R->nr, num(D, "swing"), 0), str(D, "kinematics"), str(D, "side"), fx(&R->nr, num(D, "t0"), 4),
+              fx(&R->nr, num(D, "t1"), 4), str(D, "grf_column"), str(D, "grf"), fx(&R->nr, num(D, "threshold_n"), 0),
+              str(D, "smoother"), fx(&R->nr, num(D, "cutoff_hz"), 1), fx(&R->nr, num(D, "rows"), 0),
+              fx(&R->nr, num(D, "sample_interval_s"), 5), fx(&R->nr, num(D, "duration_s"), 4));
     else
         doc_p(d, "Data: %s `%s`, %s rows from t0 = %s s to t1 = %s s (swing duration %s s).",
               !strcmp(from, "builtin") ? "the built-in synthetic swing" : "the swing file", str(D, "source"),
-              fx(num(D, "rows"), 0), fx(num(D, "t0"), 4), fx(num(D, "t1"), 4), fx(num(D, "duration_s"), 4));
+              fx(&R->nr, num(D, "rows"), 0), fx(&R->nr, num(D, "t0"), 4), fx(&R->nr, num(D, "t1"), 4), fx(&R->nr, num(D, "duration_s"), 4));
     doc_p(d,
           "Every number below is read from the JSON summaries that this run of `swingopt lab` (swingopt %s) wrote "
           "next to this report; the motion files and plots are in the same directory. Mean forward speed of the "
           "pelvis over the swing: %s m/s%s. Joint angles: hip flexion, knee extension and ankle dorsiflexion are "
           "positive; torques are positive in the same directions.",
-          str(R->lab, "version"), fx(num(D, "mean_pelvis_speed_m_s"), 3),
+          str(R->lab, "version"), fx(&R->nr, num(D, "mean_pelvis_speed_m_s"), 3),
           num(R->S[SO_LAB_PASSIVE], "stick.belt_speed_m_s") > 0 ? belt : "");
 
     doc_h(d, 2, "Steps of this run");
@@ -400,11 +404,11 @@ static void sec_run(rep *R)
         char stb[64];
         snprintf(stb, sizeof stb, strcmp(st, "ok") ? "**%s**" : "%s", st);
         const char *cells[5] = {so_lab_step_title((so_lab_step_id)k), stb,
-                                fx(num(R->S[k], "lab_step_seconds"), 3), file, note};
+                                fx(&R->nr, num(R->S[k], "lab_step_seconds"), 3), file, note};
         doc_row(d, cells);
     }
     doc_table_end(d);
-    doc_p(d, "All steps together took %s s (wall clock).", fx(num(R->lab, "steps_wall_seconds"), 2));
+    doc_p(d, "All steps together took %s s (wall clock).", fx(&R->nr, num(R->lab, "steps_wall_seconds"), 2));
 }
 
 static void sec_model(rep *R)
@@ -416,7 +420,7 @@ static void sec_model(rep *R)
     doc_p(d,
           "`leg_model.sd` in this directory is the SD/FAST system description used (from `%s`): pelvis on a planar "
           "joint to ground (x, y, rotation), hip, knee and ankle pins about z; total mass %s kg.%s",
-          str(M, "source"), fx(num(M, "total_mass_kg"), 2),
+          str(M, "source"), fx(&R->nr, num(M, "total_mass_kg"), 2),
           strstr(str(M, "source"), "builtin")
               ? " Its comments derive the femur and tibia entries from Winter (1990) for a 75 kg, 1.77 m subject "
                 "and state the Ix, Iy assumptions (Ix = Iz for the long segments, Iy of a cylinder)."
@@ -429,8 +433,8 @@ static void sec_model(rep *R)
                                         "calcn (heel to toe, drawing)"};
     doc_table(d, 4, head);
     for (int b = 0; b < 4; b++) {
-        const char *cells[4] = {what[b], fx(num(M, "bodies.%s.mass_kg", body[b]), 2),
-                                fx(num(M, "bodies.%s.Iz_kgm2", body[b]), 4), fx(num(M, "segments_m.%s", seg[b]), 4)};
+        const char *cells[4] = {what[b], fx(&R->nr, num(M, "bodies.%s.mass_kg", body[b]), 2),
+                                fx(&R->nr, num(M, "bodies.%s.Iz_kgm2", body[b]), 4), fx(&R->nr, num(M, "segments_m.%s", seg[b]), 4)};
         doc_row(d, cells);
     }
     doc_table_end(d);
@@ -438,9 +442,9 @@ static void sec_model(rep *R)
           "Stick-figure foot points (drawing only, calcn frame about its COM): heel (%s, %s) m and toe (%s, %s) m, "
           "i.e. the sole 0.069 m (0.039 H) below the ankle and a 0.269 m (0.152 H) foot, heel 0.05 m behind the "
           "ankle. Standing upright (all q = 0) the pelvis origin is %s m above the sole.",
-          fx(num(M, "stick_foot_points_m.heel_x"), 3), fx(num(M, "stick_foot_points_m.heel_y"), 3),
-          fx(num(M, "stick_foot_points_m.toe_x"), 3), fx(num(M, "stick_foot_points_m.toe_y"), 3),
-          fx(num(M, "segments_m.pelvis_origin_to_sole"), 3));
+          fx(&R->nr, num(M, "stick_foot_points_m.heel_x"), 3), fx(&R->nr, num(M, "stick_foot_points_m.heel_y"), 3),
+          fx(&R->nr, num(M, "stick_foot_points_m.toe_x"), 3), fx(&R->nr, num(M, "stick_foot_points_m.toe_y"), 3),
+          fx(&R->nr, num(M, "segments_m.pelvis_origin_to_sole"), 3));
 }
 
 static void sec_torques(rep *R)
@@ -453,11 +457,11 @@ static void sec_torques(rep *R)
     static const char *const head[6] = {"joint", "max (N m)", "at t (s)", "min (N m)", "at t (s)", "RMS (N m)"};
     doc_table(d, 6, head);
     for (int j = 0; j < 3; j++) {
-        const char *cells[6] = {jshort[j], fx(num(I, "max_torque.%s", joints[j]), 2),
-                                fx(num(I, "max_torque_time_s.%s", joints[j]), 3),
-                                fx(num(I, "min_torque.%s", joints[j]), 2),
-                                fx(num(I, "min_torque_time_s.%s", joints[j]), 3),
-                                fx(num(I, "torque_rms.%s", joints[j]), 2)};
+        const char *cells[6] = {jshort[j], fx(&R->nr, num(I, "max_torque.%s", joints[j]), 2),
+                                fx(&R->nr, num(I, "max_torque_time_s.%s", joints[j]), 3),
+                                fx(&R->nr, num(I, "min_torque.%s", joints[j]), 2),
+                                fx(&R->nr, num(I, "min_torque_time_s.%s", joints[j]), 3),
+                                fx(&R->nr, num(I, "torque_rms.%s", joints[j]), 2)};
         doc_row(d, cells);
     }
     doc_table_end(d);
@@ -470,8 +474,8 @@ static void sec_torques(rep *R)
     }
     doc_li(d,
            "**Hip** (%s, %s, %s N m): %s in early swing, %s at the end (down to %s N m at t = %s s). %s",
-           sx(e[0], 2), sx(mi[0], 2), sx(l[0], 2), e[0] > 0 ? "flexor" : "extensor", l[0] < 0 ? "extensor" : "flexor",
-           fx(num(I, "min_torque.hip_angle"), 2), fx(num(I, "min_torque_time_s.hip_angle"), 3),
+           sx(&R->nr, e[0], 2), sx(&R->nr, mi[0], 2), sx(&R->nr, l[0], 2), e[0] > 0 ? "flexor" : "extensor", l[0] < 0 ? "extensor" : "flexor",
+           fx(&R->nr, num(I, "min_torque.hip_angle"), 2), fx(&R->nr, num(I, "min_torque_time_s.hip_angle"), 3),
            e[0] > 0 && l[0] < 0
                ? "The flexor torque (iliopsoas, rectus femoris) swings the thigh forward after toe-off; the extensor "
                  "torque (hamstrings, gluteus maximus) brakes the thigh and, through the knee, the shank before heel "
@@ -479,8 +483,8 @@ static void sec_torques(rep *R)
                : "This is not the usual flexor-then-extensor pattern of swing.");
     doc_li(d,
            "**Knee** (%s, %s, %s N m; positive = extensor): %s early, %s late (down to %s N m at t = %s s). %s",
-           sx(e[1], 2), sx(mi[1], 2), sx(l[1], 2), e[1] > 0 ? "extensor" : "flexor", l[1] < 0 ? "flexor" : "extensor",
-           fx(num(I, "min_torque.knee_angle"), 2), fx(num(I, "min_torque_time_s.knee_angle"), 3),
+           sx(&R->nr, e[1], 2), sx(&R->nr, mi[1], 2), sx(&R->nr, l[1], 2), e[1] > 0 ? "extensor" : "flexor", l[1] < 0 ? "flexor" : "extensor",
+           fx(&R->nr, num(I, "min_torque.knee_angle"), 2), fx(&R->nr, num(I, "min_torque_time_s.knee_angle"), 3),
            l[1] < 0 ? (fabs(mi[1]) < 0.25 * fmax(fabs(e[1]), fabs(l[1]))
                            ? "The late flexor torque (hamstrings) decelerates the extending shank so the knee does not "
                              "snap into hyperextension before heel strike; the small torque in mid swing lets the "
@@ -490,7 +494,7 @@ static void sec_torques(rep *R)
                     : "There is no late flexor torque braking the shank.");
     doc_li(d,
            "**Ankle** (%s, %s, %s N m; positive = dorsiflexor): RMS only %s N m. %s",
-           sx(e[2], 2), sx(mi[2], 2), sx(l[2], 2), fx(num(I, "torque_rms.ankle_angle"), 2),
+           sx(&R->nr, e[2], 2), sx(&R->nr, mi[2], 2), sx(&R->nr, l[2], 2), fx(&R->nr, num(I, "torque_rms.ankle_angle"), 2),
            (e[2] + mi[2] + l[2]) > 0
                ? "Mostly dorsiflexor (tibialis anterior): it lifts and holds the foot against gravity so the toes "
                  "clear the ground."
@@ -502,13 +506,13 @@ static void sec_torques(rep *R)
               "How a torque at one joint moves the others (dynamic coupling): angular accelerations produced by "
               "1 N m at each joint alone, at t = %s s (mid-swing) with the pelvis held and zero speeds, from the "
               "mass matrix (M_FF^-1):",
-              fx(at, 3));
+              fx(&R->nr, at, 3));
         static const char *const h2[4] = {"1 N m at", "hip (deg/s^2)", "knee (deg/s^2)", "ankle (deg/s^2)"};
         doc_table(d, 4, h2);
         for (int c = 0; c < 3; c++) {
             const char *cells[4] = {jshort[c]};
             for (int r = 0; r < 3; r++)
-                cells[1 + r] = fx(num(I, "induced_acceleration.deg_s2_per_Nm.%s.%s", joints[c], joints[r]), 1);
+                cells[1 + r] = fx(&R->nr, num(I, "induced_acceleration.deg_s2_per_Nm.%s.%s", joints[c], joints[r]), 1);
             doc_row(d, cells);
         }
         doc_table_end(d);
@@ -519,8 +523,8 @@ static void sec_torques(rep *R)
               "A hip flexor torque flexes the hip and %s the knee (%s deg/s^2 per N m) and %s the ankle (%s): the "
               "thigh swings forward and the shank, hanging from the knee, lags behind; a hip extensor torque does "
               "the opposite. A knee extensor torque extends the knee and %s the hip (%s deg/s^2 per N m).",
-              hk < 0 ? "flexes" : "extends", fx(hk, 1), ha > 0 ? "dorsiflexes" : "plantarflexes", fx(ha, 1),
-              kh > 0 ? "flexes" : "extends", fx(kh, 1));
+              hk < 0 ? "flexes" : "extends", fx(&R->nr, hk, 1), ha > 0 ? "dorsiflexes" : "plantarflexes", fx(&R->nr, ha, 1),
+              kh > 0 ? "flexes" : "extends", fx(&R->nr, kh, 1));
     }
 }
 
@@ -542,7 +546,7 @@ static void sec_pelvis(rep *R)
           "system of mass M = %s kg: the force must equal M (a_G - g), with the centre-of-mass acceleration a_G from "
           "`so_com_motion`, and the moment about the pelvis origin P must equal the sum over the segments of "
           "Iz alpha + (r_i - P) x m_i (a_i - g).",
-          fx(num(I, "pelvis_check.total_mass_kg"), 2));
+          fx(&R->nr, num(I, "pelvis_check.total_mass_kg"), 2));
     static const char *const head[5] = {"generalized force", "mean", "largest magnitude", "max discrepancy",
                                         "relative"};
     static const char *const pq[3] = {"pelvis_tx", "pelvis_ty", "pelvis_rotation"};
@@ -554,9 +558,9 @@ static void sec_pelvis(rep *R)
         double md = num(I, "pelvis_check.max_discrepancy.%s", pq[k]);
         if (k < 2) worst_f = fmax(worst_f, md);
         else worst_m = md;
-        const char *cells[5] = {lab3[k], fx(num(I, "pelvis_check.mean.%s", pq[k]), 2),
-                                fx(num(I, "pelvis_check.peak_abs.%s", pq[k]), 2), sg(md),
-                                sg(num(I, "pelvis_check.relative_discrepancy.%s", pq[k]))};
+        const char *cells[5] = {lab3[k], fx(&R->nr, num(I, "pelvis_check.mean.%s", pq[k]), 2),
+                                fx(&R->nr, num(I, "pelvis_check.peak_abs.%s", pq[k]), 2), sg(&R->nr, md),
+                                sg(&R->nr, num(I, "pelvis_check.relative_discrepancy.%s", pq[k]))};
         doc_row(d, cells);
     }
     doc_table_end(d);
@@ -567,7 +571,7 @@ static void sec_pelvis(rep *R)
           "that external load. The mean vertical force, %s N, is close to the weight of the modelled segments, "
           "M g = %s N: the rest of the body carries the pelvis and leg; the difference, %s N, is the mean rate of "
           "change of their vertical momentum.",
-          fx(num(I, "pelvis_check.samples"), 0), sg(worst_f), sg(worst_m), fx(fy, 2), fx(W, 2), sx(fy - W, 2));
+          fx(&R->nr, num(I, "pelvis_check.samples"), 0), sg(&R->nr, worst_f), sg(&R->nr, worst_m), fx(&R->nr, fy, 2), fx(&R->nr, W, 2), sx(&R->nr, fy - W, 2));
     doc_fig(d, "pelvis_forces.png",
             "Pelvis generalized forces from inverse dynamics (black) and from Newton-Euler for the whole system "
             "(dashed): the curves coincide.");
@@ -578,8 +582,8 @@ static void fwd_row(rep *R, int k, const char *label)
     const so_summary *F = R->S[k];
     const char *cells[7] = {label};
     for (int j = 0; j < 3; j++) {
-        cells[1 + 2 * j] = sg(num(F, "rms_error_deg.%s", joints[j]));
-        cells[2 + 2 * j] = sg(num(F, "max_error_deg.%s", joints[j]));
+        cells[1 + 2 * j] = sg(&R->nr, num(F, "rms_error_deg.%s", joints[j]));
+        cells[2 + 2 * j] = sg(&R->nr, num(F, "max_error_deg.%s", joints[j]));
     }
     if (!ok_state(R, k))
         for (int c = 1; c < 7; c++) cells[c] = "n/a";
@@ -626,9 +630,9 @@ static void sec_forward(rep *R)
           "horizontally, %s m vertically and %s deg in rotation. With the inverse dynamics evaluated at every integrator step from the "
           "smooth interpolant of the data (consistent torques) the largest error is %s deg, the integration error "
           "at rtol %s.",
-          verdict, fx(num(Fs, "torque_samples"), 0), sg(ms), sg(fs), sg(num(Fs, "max_error_all.pelvis_tx")),
-          sg(num(Fs, "max_error_all.pelvis_ty")), sg(num(Fs, "max_error_all.pelvis_rotation")), sg(mc),
-          sg(num(Fs, "rtol")));
+          verdict, fx(&R->nr, num(Fs, "torque_samples"), 0), sg(&R->nr, ms), sg(&R->nr, fs), sg(&R->nr, num(Fs, "max_error_all.pelvis_tx")),
+          sg(&R->nr, num(Fs, "max_error_all.pelvis_ty")), sg(&R->nr, num(Fs, "max_error_all.pelvis_rotation")), sg(&R->nr, mc),
+          sg(&R->nr, num(Fs, "rtol")));
     doc_p(d,
           "**Why** (Risher, Schutte and Runge 1997, J Biomech Eng 119:417-422): forward integration of "
           "inverse-dynamics torques drifts away from the measured motion because (1) the torques are known only at "
@@ -640,14 +644,14 @@ static void sec_forward(rep *R)
           "the exact derivatives of one C2 interpolant (quintic Hermite through q, u and udot), which is why the "
           "sampled-torque drift stays at %s deg; what remains is the interpolation of the torques (1) and the "
           "sensitivity (4).",
-          sg(ms));
+          sg(&R->nr, ms));
     doc_p(d,
           "**Modifications that make forward dynamics reproduce the data:** smooth the kinematics and take "
           "consistent derivatives (one filter or spline for q, u and udot); evaluate the inverse-dynamics torques "
           "at every integrator step from that smooth motion instead of interpolating samples (error %s deg above); "
           "integrate with tight tolerances; and close the loop with feedback control, which bounds whatever drift "
           "remains (Section 7.1).",
-          sg(mc));
+          sg(&R->nr, mc));
 }
 
 static void sec_prescribed(rep *R)
@@ -663,8 +667,8 @@ static void sec_prescribed(rep *R)
           "coordinates are computed, not applied). Largest hip error %s deg, knee %s deg (table of Section 4), "
           "against %s and %s deg with everything free: the simulation reproduces the forward dynamics, and with "
           "the pelvis held to the data nothing upstream can drift.",
-          sg(num(Fp, "max_error_deg.hip_angle")), sg(num(Fp, "max_error_deg.knee_angle")),
-          sg(num(Fs, "max_error_deg.hip_angle")), sg(num(Fs, "max_error_deg.knee_angle")));
+          sg(&R->nr, num(Fp, "max_error_deg.hip_angle")), sg(&R->nr, num(Fp, "max_error_deg.knee_angle")),
+          sg(&R->nr, num(Fs, "max_error_deg.hip_angle")), sg(&R->nr, num(Fs, "max_error_deg.knee_angle")));
 }
 
 /* rows of a passive result: initial velocities, errors */
@@ -683,7 +687,7 @@ static void passive_table(rep *R, const so_summary *S, int nj)
                  {"time of the max error (s)", "max_error_time_s", 3}};
     for (int r = 0; r < 5; r++) {
         const char *cells[4] = {rows[r].label};
-        for (int j = 0; j < nj; j++) cells[1 + j] = fx(num(S, "%s.%s", rows[r].key, joints[j]), rows[r].dec);
+        for (int j = 0; j < nj; j++) cells[1 + j] = fx(&R->nr, num(S, "%s.%s", rows[r].key, joints[j]), rows[r].dec);
         doc_row(d, cells);
     }
     doc_table_end(d);
@@ -701,10 +705,10 @@ static void sec_passive(rep *R)
           "%s-point grid over [%s, %s] deg/s, NLopt %s local searches from its lowest points (gradients from "
           "CVODES sensitivities), a polish at rtol %s. Search: **%s** (NLopt result %s, Gauss-Newton step %s rad/s; "
           "%s simulations, %s s).",
-          fx(num(S, "search.grid_points"), 0), fx(num(S, "search.bounds_deg_s.lower"), 0),
-          fx(num(S, "search.bounds_deg_s.upper"), 0), str(S, "search.algorithm"), sg(num(S, "search.rtol")),
-          str(S, "status"), str(S, "search.nlopt_result"), sg(num(S, "search.gauss_newton_step_rad_s")),
-          fx(num(S, "simulations"), 0), fx(num(S, "wall_seconds"), 2));
+          fx(&R->nr, num(S, "search.grid_points"), 0), fx(&R->nr, num(S, "search.bounds_deg_s.lower"), 0),
+          fx(&R->nr, num(S, "search.bounds_deg_s.upper"), 0), str(S, "search.algorithm"), sg(&R->nr, num(S, "search.rtol")),
+          str(S, "status"), str(S, "search.nlopt_result"), sg(&R->nr, num(S, "search.gauss_newton_step_rad_s")),
+          fx(&R->nr, num(S, "simulations"), 0), fx(&R->nr, num(S, "wall_seconds"), 2));
     passive_table(R, S, 2);
     doc_fig(d, "pass_angles.png", "Passive swing (for_pass_swing.mot) against the data (inv_swing.mot).");
     doc_fig(d, "stick_passive.png",
@@ -717,16 +721,16 @@ static void sec_passive(rep *R)
         snprintf(below, sizeof below,
                  "; the data's own foot dips below the ground line because the model's leg (pelvis origin %s m "
                  "above the sole standing) is longer than the data's pelvis height allows (pelvis_ty %s to %s m)",
-                 fx(num(R->S[SO_LAB_MODEL], "segments_m.pelvis_origin_to_sole"), 3),
-                 fx(num(R->S[SO_LAB_DATA], "pelvis_ty_min_m"), 3), fx(num(R->S[SO_LAB_DATA], "pelvis_ty_max_m"), 3));
+                 fx(&R->nr, num(R->S[SO_LAB_MODEL], "segments_m.pelvis_origin_to_sole"), 3),
+                 fx(&R->nr, num(R->S[SO_LAB_DATA], "pelvis_ty_min_m"), 3), fx(&R->nr, num(R->S[SO_LAB_DATA], "pelvis_ty_max_m"), 3));
     doc_p(d,
           "**How good?** The best passive swing follows the data with an RMS error of %s deg at the hip and %s deg "
           "at the knee; the largest errors are %s deg (hip, t = %s s) and %s deg (knee, t = %s s), against %s deg "
           "for the torque-driven run of Section 5. The lowest point of the foot (heel or toe) over the swing is at "
           "y = %s m in the data and %s m in the passive swing (ground line y = 0)%s. %s",
-          fx(hr, 2), fx(kr, 2), fx(num(S, "max_error_deg.hip_angle"), 2), fx(num(S, "max_error_time_s.hip_angle"), 3),
-          fx(num(S, "max_error_deg.knee_angle"), 2), fx(num(S, "max_error_time_s.knee_angle"), 3), sg(fwd),
-          fx(num(S, "stick.lowest_foot_m.data"), 3), fx(num(S, "stick.lowest_foot_m.simulation"), 3), below,
+          fx(&R->nr, hr, 2), fx(&R->nr, kr, 2), fx(&R->nr, num(S, "max_error_deg.hip_angle"), 2), fx(&R->nr, num(S, "max_error_time_s.hip_angle"), 3),
+          fx(&R->nr, num(S, "max_error_deg.knee_angle"), 2), fx(&R->nr, num(S, "max_error_time_s.knee_angle"), 3), sg(&R->nr, fwd),
+          fx(&R->nr, num(S, "stick.lowest_foot_m.data"), 3), fx(&R->nr, num(S, "stick.lowest_foot_m.simulation"), 3), below,
           fmax(hr, kr) > 2.0
               ? "A passive leg with the right initial velocities gives the overall shape of the swing - the "
                 "ballistic walking idea of Mochon and McMahon (J Biomech 13:49-57, 1980) - but not its timing and "
@@ -738,15 +742,15 @@ static void sec_passive(rep *R)
            "Muscle action: inverse dynamics needs hip torque from %s to %s N m and knee torque down to %s N m "
            "(Section 2); the passive leg gets none. The smallest torques that keep the swing within %s / %s deg RMS "
            "of the data (hip / knee, collocation, Section 7.4) are still %s and %s N m RMS.",
-           fx(num(I, "max_torque.hip_angle"), 2), fx(num(I, "min_torque.hip_angle"), 2),
-           fx(num(I, "min_torque.knee_angle"), 2), fx(num(C, "rms_error_deg.hip_angle"), 3),
-           fx(num(C, "rms_error_deg.knee_angle"), 3), fx(num(C, "torque_rms_nm.hip_angle"), 2),
-           fx(num(C, "torque_rms_nm.knee_angle"), 2));
+           fx(&R->nr, num(I, "max_torque.hip_angle"), 2), fx(&R->nr, num(I, "min_torque.hip_angle"), 2),
+           fx(&R->nr, num(I, "min_torque.knee_angle"), 2), fx(&R->nr, num(C, "rms_error_deg.hip_angle"), 3),
+           fx(&R->nr, num(C, "rms_error_deg.knee_angle"), 3), fx(&R->nr, num(C, "torque_rms_nm.hip_angle"), 2),
+           fx(&R->nr, num(C, "torque_rms_nm.knee_angle"), 2));
     doc_li(d,
            "Passive joint structures: ligaments and the joint capsule that stop knee hyperextension (the passive "
            "knee reaches %s deg of extension, the data %s deg; Section 7.3), passive stiffness of muscles and "
            "tendons crossing the hip and knee, and joint damping.",
-           fx(num(S, "max_knee_angle_deg"), 2), fx(num(S, "data_max_knee_angle_deg"), 2));
+           fx(&R->nr, num(S, "max_knee_angle_deg"), 2), fx(&R->nr, num(S, "data_max_knee_angle_deg"), 2));
     doc_li(d, "Two-joint muscles (rectus femoris, hamstrings) that couple hip and knee, and the ankle muscles, "
               "replaced here by prescribing the ankle.");
     doc_li(d, "Model simplifications: rigid planar segments, a pin knee (SIMM's knee rolls and slides), and the "
@@ -767,23 +771,23 @@ static void sec_stretches(rep *R)
               "computed torque M(q)(-Kp e - Kd e'), e = q - q_data, with Kp = %s 1/s^2 and Kd = %s 1/s (natural "
               "frequency %s Hz, damping ratio %s), so every coordinate's error obeys e'' + Kd e' + Kp e = d(t), "
               "d being the effect of the torque interpolation error: the error stays bounded instead of drifting.",
-              fx(num(T, "kp"), 1), fx(num(T, "kd"), 2), fx(num(T, "bandwidth_hz"), 2), fx(num(T, "damping"), 2));
+              fx(&R->nr, num(T, "kp"), 1), fx(&R->nr, num(T, "kd"), 2), fx(&R->nr, num(T, "bandwidth_hz"), 2), fx(&R->nr, num(T, "damping"), 2));
         static const char *const head[6] = {"joint", "RMS error (deg)", "max error (deg)", "feedback RMS (N m)",
                                             "total RMS (N m)", "feedback share"};
         doc_table(d, 6, head);
         for (int j = 0; j < 3; j++) {
-            const char *cells[6] = {jshort[j], sg(num(T, "rms_error_deg.%s", joints[j])),
-                                    sg(num(T, "max_error_deg.%s", joints[j])),
-                                    sg(num(T, "feedback_torque_rms_nm.%s", joints[j])),
-                                    fx(num(T, "torque_rms_nm.%s", joints[j]), 3),
-                                    sg(num(T, "feedback_share.%s", joints[j]))};
+            const char *cells[6] = {jshort[j], sg(&R->nr, num(T, "rms_error_deg.%s", joints[j])),
+                                    sg(&R->nr, num(T, "max_error_deg.%s", joints[j])),
+                                    sg(&R->nr, num(T, "feedback_torque_rms_nm.%s", joints[j])),
+                                    fx(&R->nr, num(T, "torque_rms_nm.%s", joints[j]), 3),
+                                    sg(&R->nr, num(T, "feedback_share.%s", joints[j]))};
             doc_row(d, cells);
         }
         doc_table_end(d);
         doc_p(d,
               "What it changes: the largest joint-angle error falls from %s deg (same torques, no feedback, Section "
               "4) to %s deg, with a feedback torque of at most a fraction %s of the total torque (RMS)%s.",
-              sg(max3(Fs, "max_error_deg")), sg(max3(T, "max_error_deg")), sg(max3(T, "feedback_share")),
+              sg(&R->nr, max3(Fs, "max_error_deg")), sg(&R->nr, max3(T, "max_error_deg")), sg(&R->nr, max3(T, "feedback_share")),
               max3(T, "feedback_share") < 0.1 ? ": the feedback only corrects the drift, the feedforward still does "
                                                 "the work"
                                               : "");
@@ -796,19 +800,19 @@ static void sec_stretches(rep *R)
     if (!step_missing(R, SO_LAB_PASSIVE_FREE_ANKLE)) {
         doc_p(d, "The ankle is passive too; initial hip, knee and ankle velocities searched (%s-point grid). "
                  "Search: **%s** (%s simulations, %s s).",
-              fx(num(PA, "search.grid_points"), 0), str(PA, "status"), fx(num(PA, "simulations"), 0),
-              fx(num(PA, "wall_seconds"), 2));
+              fx(&R->nr, num(PA, "search.grid_points"), 0), str(PA, "status"), fx(&R->nr, num(PA, "simulations"), 0),
+              fx(&R->nr, num(PA, "wall_seconds"), 2));
         passive_table(R, PA, 3);
         doc_p(d,
               "What it changes: without the dorsiflexor torque that holds it (inverse dynamics: RMS %s N m), the "
               "foot is free to swing: ankle RMS error %s deg (max %s deg), and hip and knee RMS errors %s and %s "
               "deg against %s and %s deg with the ankle prescribed. The lowest foot point is at y = %s m (data %s "
               "m)%s.",
-              fx(num(R->S[SO_LAB_INVERSE], "torque_rms.ankle_angle"), 2), fx(num(PA, "rms_error_deg.ankle_angle"), 2),
-              fx(num(PA, "max_error_deg.ankle_angle"), 2), fx(num(PA, "rms_error_deg.hip_angle"), 2),
-              fx(num(PA, "rms_error_deg.knee_angle"), 2), fx(num(P0, "rms_error_deg.hip_angle"), 2),
-              fx(num(P0, "rms_error_deg.knee_angle"), 2), fx(num(PA, "stick.lowest_foot_m.simulation"), 3),
-              fx(num(PA, "stick.lowest_foot_m.data"), 3),
+              fx(&R->nr, num(R->S[SO_LAB_INVERSE], "torque_rms.ankle_angle"), 2), fx(&R->nr, num(PA, "rms_error_deg.ankle_angle"), 2),
+              fx(&R->nr, num(PA, "max_error_deg.ankle_angle"), 2), fx(&R->nr, num(PA, "rms_error_deg.hip_angle"), 2),
+              fx(&R->nr, num(PA, "rms_error_deg.knee_angle"), 2), fx(&R->nr, num(P0, "rms_error_deg.hip_angle"), 2),
+              fx(&R->nr, num(P0, "rms_error_deg.knee_angle"), 2), fx(&R->nr, num(PA, "stick.lowest_foot_m.simulation"), 3),
+              fx(&R->nr, num(PA, "stick.lowest_foot_m.data"), 3),
               num(PA, "stick.lowest_foot_m.simulation") < 0 && !(num(PA, "stick.lowest_foot_m.data") < 0)
                   ? ": below the ground line, the passive foot would strike the floor"
                   : "");
@@ -825,9 +829,9 @@ static void sec_stretches(rep *R)
               "/rad, limit = %s deg of extension, c = %s N m s/rad (Anderson and Pandy's constants as used by "
               "Falisse et al. 2019, J R Soc Interface 16:20190402); the initial velocities searched again. Search: "
               "**%s** (%s distinct local minima, %s simulations, %s s).",
-              fx(num(PL, "ligament.k_Nm"), 2), fx(num(PL, "ligament.shape_per_rad"), 2),
-              fx(num(PL, "ligament.limit_deg"), 2), fx(num(PL, "ligament.damping_Nms_per_rad"), 2), str(PL, "status"),
-              fx(num(PL, "local_minima"), 0), fx(num(PL, "simulations"), 0), fx(num(PL, "wall_seconds"), 2));
+              fx(&R->nr, num(PL, "ligament.k_Nm"), 2), fx(&R->nr, num(PL, "ligament.shape_per_rad"), 2),
+              fx(&R->nr, num(PL, "ligament.limit_deg"), 2), fx(&R->nr, num(PL, "ligament.damping_Nms_per_rad"), 2), str(PL, "status"),
+              fx(&R->nr, num(PL, "local_minima"), 0), fx(&R->nr, num(PL, "simulations"), 0), fx(&R->nr, num(PL, "wall_seconds"), 2));
         passive_table(R, PL, 2);
         const double k0 = num(P0, "rms_error_deg.knee_angle"), k1 = num(PL, "rms_error_deg.knee_angle");
         doc_p(d,
@@ -835,10 +839,10 @@ static void sec_stretches(rep *R)
               "the ligament moment peaks at %s N m at t = %s s (the stiff exponential is what stops the knee). Knee "
               "RMS error %s deg (without: %s), hip %s deg "
               "(without: %s): the stop %s.",
-              fx(num(PL, "max_knee_angle_deg"), 2), fx(num(P0, "max_knee_angle_deg"), 2),
-              fx(num(PL, "data_max_knee_angle_deg"), 2), fx(num(PL, "ligament.peak_moment_Nm"), 2),
-              fx(num(PL, "ligament.peak_time_s"), 3), fx(k1, 2), fx(k0, 2), fx(num(PL, "rms_error_deg.hip_angle"), 2),
-              fx(num(P0, "rms_error_deg.hip_angle"), 2),
+              fx(&R->nr, num(PL, "max_knee_angle_deg"), 2), fx(&R->nr, num(P0, "max_knee_angle_deg"), 2),
+              fx(&R->nr, num(PL, "data_max_knee_angle_deg"), 2), fx(&R->nr, num(PL, "ligament.peak_moment_Nm"), 2),
+              fx(&R->nr, num(PL, "ligament.peak_time_s"), 3), fx(&R->nr, k1, 2), fx(&R->nr, k0, 2), fx(&R->nr, num(PL, "rms_error_deg.hip_angle"), 2),
+              fx(&R->nr, num(P0, "rms_error_deg.hip_angle"), 2),
               k1 < k0 ? "brings the passive swing closer to the data by keeping the knee out of hyperextension late in "
                         "swing"
                       : "does not bring the passive swing closer to the data");
@@ -856,20 +860,20 @@ static void sec_stretches(rep *R)
               "the squared angle errors, subject to the equations of motion at every collocation point (%s, %s "
               "nodes, %s points; pelvis and ankle prescribed). Ipopt: **%s** after %s iterations, %s s; largest "
               "constraint violation %s.",
-              sg(num(C, "track_weight")), str(C, "scheme"), fx(num(C, "nodes"), 0),
-              fx(num(C, "collocation_points"), 0), str(C, "ipopt_status"), fx(num(C, "iterations"), 0),
-              fx(num(C, "wall_seconds"), 3), sg(num(C, "constraint_violation")));
+              sg(&R->nr, num(C, "track_weight")), str(C, "scheme"), fx(&R->nr, num(C, "nodes"), 0),
+              fx(&R->nr, num(C, "collocation_points"), 0), str(C, "ipopt_status"), fx(&R->nr, num(C, "iterations"), 0),
+              fx(&R->nr, num(C, "wall_seconds"), 3), sg(&R->nr, num(C, "constraint_violation")));
         static const char *const head[7] = {"joint", "RMS error (deg)", "max error (deg)", "peak torque (N m)",
                                             "RMS torque (N m)", "inverse dynamics RMS (N m)",
                                             "forward check (deg)"};
         doc_table(d, 7, head);
         for (int j = 0; j < 2; j++) {
-            const char *cells[7] = {jshort[j], fx(num(C, "rms_error_deg.%s", joints[j]), 3),
-                                    fx(num(C, "max_error_deg.%s", joints[j]), 3),
-                                    fx(num(C, "peak_torque_nm.%s", joints[j]), 2),
-                                    fx(num(C, "torque_rms_nm.%s", joints[j]), 2),
-                                    fx(num(C, "id_torque_rms_nm.%s", joints[j]), 2),
-                                    sg(num(C, "forward_check.max_dev_deg.%s", joints[j]))};
+            const char *cells[7] = {jshort[j], fx(&R->nr, num(C, "rms_error_deg.%s", joints[j]), 3),
+                                    fx(&R->nr, num(C, "max_error_deg.%s", joints[j]), 3),
+                                    fx(&R->nr, num(C, "peak_torque_nm.%s", joints[j]), 2),
+                                    fx(&R->nr, num(C, "torque_rms_nm.%s", joints[j]), 2),
+                                    fx(&R->nr, num(C, "id_torque_rms_nm.%s", joints[j]), 2),
+                                    sg(&R->nr, num(C, "forward_check.max_dev_deg.%s", joints[j]))};
             doc_row(d, cells);
         }
         doc_table_end(d);
@@ -878,10 +882,10 @@ static void sec_stretches(rep *R)
               "RMS at the hip and %s at the knee, against %s and %s N m for the exact inverse-dynamics torques: the "
               "rest of the inverse-dynamics torque only removes the last %s deg (RMS) of error. A forward "
               "simulation (CVODES, rtol %s) driven by these torques stays within %s deg of the collocation motion%s.",
-              fx(num(C, "rms_error_deg.hip_angle"), 3), fx(num(C, "rms_error_deg.knee_angle"), 3),
-              fx(num(C, "torque_rms_nm.hip_angle"), 2), fx(num(C, "torque_rms_nm.knee_angle"), 2),
-              fx(num(C, "id_torque_rms_nm.hip_angle"), 2), fx(num(C, "id_torque_rms_nm.knee_angle"), 2),
-              fx(max3(C, "rms_error_deg"), 3), sg(num(C, "forward_check.rtol")), sg(max3(C, "forward_check.max_dev_deg")),
+              fx(&R->nr, num(C, "rms_error_deg.hip_angle"), 3), fx(&R->nr, num(C, "rms_error_deg.knee_angle"), 3),
+              fx(&R->nr, num(C, "torque_rms_nm.hip_angle"), 2), fx(&R->nr, num(C, "torque_rms_nm.knee_angle"), 2),
+              fx(&R->nr, num(C, "id_torque_rms_nm.hip_angle"), 2), fx(&R->nr, num(C, "id_torque_rms_nm.knee_angle"), 2),
+              fx(&R->nr, max3(C, "rms_error_deg"), 3), sg(&R->nr, num(C, "forward_check.rtol")), sg(&R->nr, max3(C, "forward_check.max_dev_deg")),
               max3(C, "forward_check.max_dev_deg") < 0.01 ? ", so the solution is physical (its torques really "
                                                            "produce its motion)"
                                                          : "");
