@@ -40,7 +40,8 @@ if [ ! -f "$out/default_model.c" ] || [ "$root/problems/leg_model.sd" -nt "$out/
     "$cc" -O1 -o "$out/so-embed" "$root/tools/embed.c"
     "$out/so-embed" "$root/problems/leg_model.sd" "$out/default_model.c" so_embedded_model
 fi
-model_src=("$root/src/model/sd_parse.c" "$root/src/model/model.c" "$root/src/model/scale.c"
+model_src=("$root/src/model/sd_parse.c" "$root/src/model/joint.c" "$root/src/model/build.c"
+           "$root/src/model/model.c" "$root/src/model/role.c" "$root/src/model/scale.c"
            "$out/default_model.c" "$root/src/util/error.c" "$root/src/util/outfile.c"
            "$root/src/util/files.c")
 for t in "${targets[@]}"; do
