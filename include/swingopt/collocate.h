@@ -32,6 +32,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* the library is built with hidden visibility: this header is its API */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 typedef enum so_colloc_scheme {
     SO_COLLOC_TRAPEZOIDAL = 0,
@@ -205,6 +209,9 @@ const char *so_colloc_scheme_name(so_colloc_scheme s);
 int so_colloc_scheme_parse(const char *name, so_colloc_scheme *s);
 
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif

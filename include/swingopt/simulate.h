@@ -17,6 +17,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* the library is built with hidden visibility: this header is its API */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 typedef enum so_drive {
     SO_DRIVE_ZERO = 0,     /* no torque: passive */
@@ -100,6 +104,9 @@ void so_sim_error(const so_model *m, const so_traj *swing, const so_sim_result *
 int so_swing_inverse(const so_model *m, const so_traj *s, double *tau, so_error *err);
 
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif

@@ -15,6 +15,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* the library is built with hidden visibility: this header is its API */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
 
 /* The reference swing is a trajectory (traj.h) without tau; heap
  * swings are freed with so_traj_delete. */
@@ -73,6 +77,9 @@ int so_motion_torques(const so_model *m, const so_motion *mo, const char *name, 
                       double **tau, int *n, so_error *err);
 
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif
