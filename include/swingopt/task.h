@@ -37,6 +37,7 @@
 #include "swingopt/summary.h"
 #include "swingopt/swing.h"
 
+#pragma GCC visibility push(default)
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -167,4 +168,5 @@ int so_task_write(const so_task_result *r, so_error *err);
 #ifdef __cplusplus
 }
 #endif
+#pragma GCC visibility pop
 #endif

@@ -8,6 +8,7 @@
 #include "swingopt/model.h"
 #include "swingopt/motion.h"
 
+#pragma GCC visibility push(default)
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -52,4 +53,5 @@ so_motion *so_traj_motion(const so_model *m, const so_traj *tr, const char *name
 #ifdef __cplusplus
 }
 #endif
+#pragma GCC visibility pop
 #endif
