@@ -30,6 +30,10 @@ def exported(lib):
         parts = line.split()
         if len(parts) >= 3 and parts[1] in 'TDBRVWGSi' and parts[1] != 'U':
             name = parts[2].split('@')[0]
+            # AddressSanitizer's one-definition-rule marker of a global
+            # variable: stands for that variable
+            if name.startswith('__odr_asan.'):
+                name = name[len('__odr_asan.'):]
             if name not in LINKER:
                 names.add(name)
     return names
