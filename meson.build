@@ -23,6 +23,7 @@ plplot_dep = dependency('plplot')
 png_dep = dependency('libpng')
 cairo_dep = dependency('cairo')
 inih_dep = dependency('inih')
+xml_dep = dependency('libxml-2.0')
 
 inc = include_directories('include', 'src')
 
@@ -32,7 +33,7 @@ embed = executable('so-embed', 'tools/embed.c', native : true)
 
 so_sources = []
 so_deps = [m_dep, thread_dep, sundials_deps, nlopt_dep, ipopt_dep, cjson_dep,
-           plplot_dep, cairo_dep, png_dep, inih_dep]
+           plplot_dep, cairo_dep, png_dep, inih_dep, xml_dep]
 
 subdir('src')
 

@@ -10,6 +10,7 @@
 #define SWINGOPT_MODEL_H
 
 #include "swingopt/common.h"
+#include "swingopt/function.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -66,7 +67,22 @@ typedef struct so_body {
     double axis[6][3];        /* unit axes, in the inboard (= body at q=0) frame */
     int first_dof;            /* index of this joint's first coordinate */
     int line;                 /* line of "body =" in the source file */
+    char note[512];           /* where it came from (importers); written as
+                               * comments above the body, not read back */
 } so_body;
+
+#define SO_MAX_MOVING 4
+/* A pin joint whose centre moves with its own angle (OpenSim's CustomJoint
+ * knee): the joint point is itj + p(q), p(q) = sum_k dir_k f_k(q) in the
+ * inboard body's axes; the rotation is about the moved point.  In .sd files
+ * one "#@ translation = ..." annotation per component (see so_model_write). */
+typedef struct so_moving {
+    int body;                 /* body whose pin joint moves */
+    int ncomp;
+    double dir[3][3];         /* unit directions, inboard axes */
+    so_func f[3];
+    int line;                 /* of the first annotation, 0 for importers */
+} so_moving;
 
 typedef struct so_model {
     char name[SO_NAME_LEN];   /* file stem, e.g. "leg_model" */
@@ -106,6 +122,13 @@ typedef struct so_model {
      * ground with axes x, y, z (the pelvis): the articulated-body algorithm
      * then treats them as one 3-dof joint. */
     int planar_root;
+    /* Moving joint centres; dof_moving[i] is 1 + the index into moving[] of
+     * coordinate i's, 0 for a fixed joint point. */
+    int nmoving;
+    so_moving moving[SO_MAX_MOVING];
+    int dof_moving[SO_MAX_DOF];
+    char note[4096];          /* importer's notes (what was ignored, held,
+                               * projected): written as comments */
 } so_model;
 
 /* Parse an .sd file.  Returns a new model or NULL with err set
@@ -134,6 +157,16 @@ int so_model_body(const so_model *m, const char *name);
  * and foot scaled from the lab's 75 kg / 1.77 m values).  Writes .sd text
  * into a malloc'd string. */
 char *so_model_scaled_text(double mass_kg, double height_m, so_error *err);
+
+/* Read a model by file extension: .osim (case-insensitive) is an OpenSim
+ * model imported for leg `side` ('r' or 'l'; 0 = 'r'), see osim.h; any other
+ * name is an .sd file (side unused). */
+so_model *so_model_load(const char *path, char side, so_error *err);
+
+/* Joint point offset p(q) of coordinate i and its first two derivatives in
+ * the parent link's axes (zero for a fixed joint point). */
+void so_model_moving(const so_model *m, int i, double q, double p[3], double dp[3],
+                     double ddp[3]);
 
 /* Write an .sd description of m (round trip of what was parsed). */
 int so_model_write(const so_model *m, const char *path, so_error *err);

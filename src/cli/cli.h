@@ -33,7 +33,9 @@ int cli_usage(const char *cmd, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)));
 
 /* Model from --model FILE or the built-in default; prints errors. */
-int cli_load_model(const char *cmd, const char *path, so_model **m);
+/* Model from path (.osim: imported for side, 0 = r; its notes on stderr
+ * unless --quiet; else an .sd file) or the built-in one (path NULL). */
+int cli_load_model(const char *cmd, const char *path, char side, so_model **m);
 /* Swing from --data FILE (with --map/--side) or the built-in default. */
 int cli_load_swing(const char *cmd, const so_model *m, const char *path,
                    const so_map_opts *map, so_swing **s);

@@ -27,11 +27,20 @@ int cli_usage(const char *cmd, const char *fmt, ...)
     return SO_EINPUT;
 }
 
-int cli_load_model(const char *cmd, const char *path, so_model **m)
+int cli_load_model(const char *cmd, const char *path, char side, so_model **m)
 {
     so_error err = {0};
-    *m = path ? so_model_read(path, &err) : so_model_default(&err);
+    *m = path ? so_model_load(path, side, &err) : so_model_default(&err);
     if (!*m) return cli_fail(cmd, &err);
+    if ((*m)->note[0] && !cli_quiet) {
+        const char *p = (*m)->note;
+        while (*p) {
+            const char *e = strchr(p, '\n');
+            int len = e ? (int)(e - p) : (int)strlen(p);
+            fprintf(stderr, "swingopt %s: %.*s\n", cmd, len, p);
+            p = e ? e + 1 : p + len;
+        }
+    }
     return SO_OK;
 }
 

@@ -224,7 +224,7 @@ int cmd_collocate(int argc, char **argv)
     memset(&ligs, 0, sizeof ligs);
     so_colloc_check chk;
     int have_chk = 0;
-    if ((rc = cli_load_model(CMD, model, &m))) return rc;
+    if ((rc = cli_load_model(CMD, model, map.side, &m))) return rc;
     for (int k = 0; k < kv.n; k++)
         if (so_colloc_option(&o, m, kv.key[k], kv.value[k], NULL, 0, &err)) {
             rc = cli_option_error(CMD, &err);

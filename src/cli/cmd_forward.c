@@ -109,7 +109,7 @@ int cmd_forward(int argc, char **argv)
     so_sim_result r = {0};
     so_motion *mo = NULL, *dmo = NULL;
     so_error err = {0};
-    if ((rc = cli_load_model("forward", in.model, &m))) return rc;
+    if ((rc = cli_load_model("forward", in.model, in.map.side, &m))) return rc;
     for (int k = 0; k < kv.n; k++)
         if (so_sim_option(&o, m, kv.key[k], kv.value[k], NULL, 0, &err)) {
             rc = cli_option_error("forward", &err);

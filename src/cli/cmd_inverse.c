@@ -66,7 +66,7 @@ int cmd_inverse(int argc, char **argv)
     double wall0 = so_wall_seconds();
     so_model *m = NULL;
     so_swing *s = NULL;
-    if ((rc = cli_load_model("inverse", in.model, &m))) return rc;
+    if ((rc = cli_load_model("inverse", in.model, in.map.side, &m))) return rc;
     if ((rc = cli_load_swing("inverse", m, in.data, &in.map, &s))) {
         so_model_free(m);
         return rc;

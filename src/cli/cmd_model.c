@@ -1,5 +1,6 @@
 /* swingopt model: write a leg model scaled to another subject. */
 #include "cli.h"
+#include "swingopt/osim.h"
 
 #include <getopt.h>
 #include <stdio.h>
@@ -9,6 +10,7 @@
 static void help(void)
 {
     printf("usage: swingopt model [--mass KG] [--height M] [--out FILE.sd]\n"
+           "       swingopt model --osim FILE.osim [--side r|l] --out FILE.sd\n"
            "       swingopt model --print-default\n\n"
            "Write an SD/FAST system description of the four-link leg scaled to a subject:\n"
            "femur and tibia from Winter (1990) fractions of body mass and height, pelvis\n"
@@ -17,7 +19,49 @@ static void help(void)
            "  --mass KG        body mass (default 75)\n"
            "  --height M       body height (default 1.77)\n"
            "  --out FILE.sd    output (default results/leg_model_scaled.sd)\n"
-           "  --print-default  print the built-in model (problems/leg_model.sd) and exit\n");
+           "  --print-default  print the built-in model (problems/leg_model.sd) and exit\n\n"
+           "With --osim, import the leg of an OpenSim 4 model instead (pelvis, femur,\n"
+           "tibia and one foot body made of the bodies rigidly attached below the ankle;\n"
+           "the knee's moving centre as '#@ translation' annotations; out-of-plane\n"
+           "coordinates held at zero; muscles and other forces ignored) and write it,\n"
+           "with comments naming the OpenSim bodies, joints and frames it came from.\n"
+           "Every command's --model also reads .osim files directly (with --side).\n"
+           "  --osim FILE      OpenSim model to import\n"
+           "  --side r|l       leg to import (default r)\n");
+}
+
+/* Import, write, and read the written file back: it must give the same
+ * model (what the test checks in detail). */
+static int import_osim(const char *path, char side, const char *out)
+{
+    so_error err = {0};
+    so_model *m = so_model_read_osim(path, side, &err);
+    if (!m) return cli_fail("model", &err);
+    int rc = so_model_write(m, out, &err);
+    if (rc) {
+        so_model_free(m);
+        return cli_fail("model", &err);
+    }
+    so_model *back = so_model_read(out, &err);
+    if (!back) {
+        so_model_free(m);
+        fprintf(stderr, "swingopt model: internal error: the written model does not read back\n");
+        return cli_fail("model", &err);
+    }
+    const char *p = m->note;
+    while (*p) {
+        const char *e = strchr(p, '\n');
+        int len = e ? (int)(e - p) : (int)strlen(p);
+        printf("  %.*s\n", len, p);
+        p = e ? e + 1 : p + len;
+    }
+    printf("wrote %s: %d bodies, %d coordinates, leg mass %.6g kg", out, m->nbody, m->ndof,
+           m->total_mass);
+    for (int b = 0; b < m->nbody; b++) printf("%s %s %.6g kg", b ? "," : " (", m->body[b].name, m->body[b].mass);
+    printf(")\n");
+    so_model_free(back);
+    so_model_free(m);
+    return 0;
 }
 
 int cmd_model(int argc, char **argv)
@@ -25,7 +69,10 @@ int cmd_model(int argc, char **argv)
     static const struct option opts[] = {
         {"mass", required_argument, 0, 'm'}, {"height", required_argument, 0, 'H'},
         {"out", required_argument, 0, 'o'},  {"print-default", no_argument, 0, 'p'},
+        {"osim", required_argument, 0, 'O'}, {"side", required_argument, 0, 'S'},
         {"help", no_argument, 0, 'h'},       {0, 0, 0, 0}};
+    const char *osim = NULL;
+    char side = 'r';
     double mass = 75.0, height = 1.77;
     const char *out = "results/leg_model_scaled.sd";
     int c, rc;
@@ -37,12 +84,19 @@ int cmd_model(int argc, char **argv)
         case 'H': if ((rc = cli_parse_double("model", "--height", optarg, &height))) return rc; break;
         case 'o': out = optarg; break;
         case 'p': fputs(so_model_default_text(), stdout); return 0;
+        case 'O': osim = optarg; break;
+        case 'S':
+            if (strcmp(optarg, "r") && strcmp(optarg, "l"))
+                return cli_usage("model", "--side must be r or l, not '%s'", optarg);
+            side = optarg[0];
+            break;
         case 'h': help(); return 0;
         default: return cli_usage("model", "unknown or incomplete option '%s'", argv[optind - 1]);
         }
     }
     if (optind < argc) return cli_usage("model", "unexpected argument '%s'", argv[optind]);
     so_error err = {0};
+    if (osim) return import_osim(osim, side, out);
     char *text = so_model_scaled_text(mass, height, &err);
     if (!text) return cli_fail("model", &err);
     so_model *m = so_model_parse(text, out, &err);

@@ -191,7 +191,7 @@ int cmd_passive(int argc, char **argv)
     double wall0 = so_wall_seconds();
     so_model *m = NULL;
     so_swing *s = NULL;
-    if ((rc = cli_load_model(CMD, model, &m))) return rc;
+    if ((rc = cli_load_model(CMD, model, map.side, &m))) return rc;
     so_error err = {0};
     so_passive_opts po;
     so_ligaments ligs;

@@ -101,7 +101,7 @@ static int plot_stick(const char *const *files, int nfiles, const char *out, con
         for (int i = 0; i < nfiles; i++) label_ptr[i] = items[i];
     }
     so_model *m = NULL;
-    int rc = cli_load_model(cmd, model_path, &m);
+    int rc = cli_load_model(cmd, model_path, 0, &m);
     if (rc) return rc;
     so_error err = {0};
     so_motion *mo[2] = {0};

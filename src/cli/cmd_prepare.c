@@ -204,7 +204,7 @@ int cmd_prepare(int argc, char **argv)
         return cli_usage(cmd, "--summary: same file as an output");
 
     so_model *m = NULL;
-    int rc = cli_load_model(cmd, model_path, &m);
+    int rc = cli_load_model(cmd, model_path, o.map.side, &m);
     if (rc) return rc;
     so_error err = {0};
     so_motion *kin = NULL, *grf = NULL;

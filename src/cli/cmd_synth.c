@@ -91,7 +91,7 @@ int cmd_synth(int argc, char **argv)
         return cli_usage(cmd, "--dat: same file as --out (%s)", out);
 
     so_model *m = NULL;
-    int rc = cli_load_model(cmd, model_path, &m);
+    int rc = cli_load_model(cmd, model_path, 0, &m);
     if (rc) return rc;
 
     const so_synth_spec *spec = so_synth_default_spec();

@@ -174,7 +174,7 @@ int cmd_track(int argc, char **argv)
     so_track_result r = {0};
     so_motion *mo = NULL, *dmo = NULL;
     so_error err = {0};
-    if ((rc = cli_load_model("track", in.model, &m))) return rc;
+    if ((rc = cli_load_model("track", in.model, in.map.side, &m))) return rc;
     for (int k = 0; k < kv.n; k++)
         if (so_track_option(&o, m, kv.key[k], kv.value[k], NULL, 0, &err)) {
             rc = cli_option_error("track", &err);

@@ -16,7 +16,7 @@ TLINK void so_crba(const so_model *m, DATA *d, T *M)
     }
     for (int i = n - 1; i >= 0; i--) {
         T S[6], F[6];
-        subspace(m, i, S);
+        subspace(m, d, i, S);
         rbi_mul(&d->Ic[i], S, F);
         M[i * n + i] = v3_dot(S, F) + v3_dot(S + 3, F + 3);
         int j = i;
@@ -25,7 +25,7 @@ TLINK void so_crba(const so_model *m, DATA *d, T *M)
             sx_force_t(d->E[j], d->r[j], F, Fp);
             for (int k = 0; k < 6; k++) F[k] = Fp[k];
             j = m->dof_parent[j];
-            subspace(m, j, S);
+            subspace(m, d, j, S);
             T s = v3_dot(S, F) + v3_dot(S + 3, F + 3);
             M[i * n + j] = M[j * n + i] = s;
         }

@@ -17,6 +17,9 @@
     T_ L[SO_MAX_DOF * SO_MAX_DOF];                                         \
     T_ c[SO_MAX_DOF];                                                      \
     T_ tmp[4][SO_MAX_DOF];                                                 \
+    /* moving joint centres: linear part of the motion subspace and the    \
+     * velocity-product acceleration per unit u^2, link axes (transforms) */ \
+    T_ sj[SO_MAX_DOF][3], cj[SO_MAX_DOF][3];                               \
     /* planar algebra (planar_t.h) */                                      \
     T_ pc[SO_MAX_DOF], ps[SO_MAX_DOF], pr[SO_MAX_DOF][2];                  \
     T_ pv[SO_MAX_DOF][3], pa[SO_MAX_DOF][3], pf[SO_MAX_DOF][3];            \

@@ -15,9 +15,11 @@ void so_energy(const so_model *m, so_data *d, const double *q, const double *u,
         int par = m->dof_parent[i];
         sx_motion(d->E[i], d->r[i], par < 0 ? v0 : d->v[par], d->v[i]);
         const double *ax = m->dof_axis[i];
-        if (m->dof_kind[i] == SO_AXIS_ROT)
+        if (m->dof_kind[i] == SO_AXIS_ROT) {
             for (int k = 0; k < 3; k++) d->v[i][k] += ax[k] * u[i];
-        else
+            if (m->dof_moving[i]) /* the moving centre's own velocity */
+                for (int k = 0; k < 3; k++) d->v[i][3 + k] += d->sj[i][k] * u[i];
+        } else
             for (int k = 0; k < 3; k++) d->v[i][3 + k] += ax[k] * u[i];
         if (m->link_mass[i] > 0.0) {
             so_rbi I;

@@ -1,12 +1,13 @@
 /* Helpers shared by the RNEA and CRBA templates. */
-/* motion subspace of link i as a spatial vector (angular, linear) */
-static inline void subspace(const so_model *m, int i, T S[6])
+/* motion subspace of link i as a spatial vector (angular, linear); a
+ * moving joint centre's linear part depends on q (set by the transforms) */
+static inline void subspace(const so_model *m, const DATA *d, int i, T S[6])
 {
     const double *ax = m->dof_axis[i];
     int rot = m->dof_kind[i] == SO_AXIS_ROT;
     for (int k = 0; k < 3; k++) {
         S[k] = rot ? ax[k] : 0.0;
-        S[3 + k] = rot ? 0.0 : ax[k];
+        S[3 + k] = rot ? (m->dof_moving[i] ? d->sj[i][k] : 0.0) : ax[k];
     }
 }
 

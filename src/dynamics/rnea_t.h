@@ -16,7 +16,7 @@ TLINK void so_rnea(const so_model *m, DATA *d, const T *u, const T *udot,
         const T *vp = par < 0 ? v0 : d->v[par];
         const T *ap = par < 0 ? a0 : d->a[par];
         T S[6], vJ[6], t[6];
-        subspace(m, i, S);
+        subspace(m, d, i, S);
         for (int k = 0; k < 6; k++) vJ[k] = S[k] * u[i];
         sx_motion(d->E[i], d->r[i], vp, d->v[i]);
         for (int k = 0; k < 6; k++) d->v[i][k] += vJ[k];
@@ -24,6 +24,8 @@ TLINK void so_rnea(const so_model *m, DATA *d, const T *u, const T *udot,
         s_crm(d->v[i], vJ, t);
         T qdd = udot ? udot[i] : 0.0;
         for (int k = 0; k < 6; k++) d->a[i][k] += S[k] * qdd + t[k];
+        if (m->dof_moving[i]) /* c_J = (dS/dq) u^2 of a moving joint centre */
+            for (int k = 0; k < 3; k++) d->a[i][3 + k] += d->cj[i][k] * u[i] * u[i];
         if (m->link_mass[i] > 0.0) {
             so_rbi I;
             link_inertia(m, i, &I);
@@ -38,7 +40,7 @@ TLINK void so_rnea(const so_model *m, DATA *d, const T *u, const T *udot,
     }
     for (int i = n - 1; i >= 0; i--) {
         T S[6];
-        subspace(m, i, S);
+        subspace(m, d, i, S);
         T s = 0.0;
         for (int k = 0; k < 6; k++) s += S[k] * d->f[i][k];
         tau[i] = s;

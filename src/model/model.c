@@ -159,7 +159,7 @@ int so_model_build(so_model *m, const so_model_names *nm, so_error *err)
         for (int i = 3; i < m->ndof; i++) ok = ok && m->dof_parent[i] != 0 && m->dof_parent[i] != 1;
         m->planar_root = ok;
     }
-    return SO_OK;
+    return so_moving_build(m, err);
 }
 
 so_model *so_model_read(const char *path, so_error *err)
@@ -228,20 +228,28 @@ int so_model_write(const so_model *m, const char *path, so_error *err)
     int rc = so_file_open(&of, path, err);
     if (rc) return rc;
     FILE *fp = of.fp;
+    /* imported models are written exactly (17 digits), so they read back
+     * to the same numbers; .sd models keep their 10 */
+    int pr = m->note[0] || m->nmoving ? 17 : 10;
     fprintf(fp, "# %s: written by swingopt %s from %s\n", m->name, SO_VERSION, m->source);
-    fprintf(fp, "gravity = %.10g %.10g %.10g\n", m->gravity[0], m->gravity[1], m->gravity[2]);
+    so_comment_lines(fp, m->note);
+    fprintf(fp, "gravity = %.*g %.*g %.*g\n", pr, m->gravity[0], pr, m->gravity[1], pr, m->gravity[2]);
     for (int bi = 0; bi < m->nbody; bi++) {
         const so_body *b = &m->body[bi];
-        fprintf(fp, "\nbody = %s inb = %s joint = %s\n", b->name,
+        fprintf(fp, "\n");
+        so_comment_lines(fp, b->note);
+        fprintf(fp, "body = %s inb = %s joint = %s\n", b->name,
                 b->inboard < 0 ? "ground" : m->body[b->inboard].name, so_joint_name(b->joint));
-        fprintf(fp, "mass = %.10g\n", b->mass);
-        fprintf(fp, "inertia = %.10g %.10g %.10g\n          %.10g %.10g %.10g\n          %.10g %.10g %.10g\n",
-                b->inertia[0], b->inertia[1], b->inertia[2], b->inertia[3], b->inertia[4],
-                b->inertia[5], b->inertia[6], b->inertia[7], b->inertia[8]);
-        fprintf(fp, "bodytojoint = %.10g %.10g %.10g\n", b->btj[0], b->btj[1], b->btj[2]);
-        fprintf(fp, "inbtojoint = %.10g %.10g %.10g\n", b->itj[0], b->itj[1], b->itj[2]);
+        fprintf(fp, "mass = %.*g\n", pr, b->mass);
+        fprintf(fp, "inertia = %.*g %.*g %.*g\n          %.*g %.*g %.*g\n          %.*g %.*g %.*g\n",
+                pr, b->inertia[0], pr, b->inertia[1], pr, b->inertia[2], pr, b->inertia[3], pr,
+                b->inertia[4], pr, b->inertia[5], pr, b->inertia[6], pr, b->inertia[7], pr,
+                b->inertia[8]);
+        fprintf(fp, "bodytojoint = %.*g %.*g %.*g\n", pr, b->btj[0], pr, b->btj[1], pr, b->btj[2]);
+        fprintf(fp, "inbtojoint = %.*g %.*g %.*g\n", pr, b->itj[0], pr, b->itj[1], pr, b->itj[2]);
         for (int k = 0; k < b->naxes; k++)
-            fprintf(fp, "pin = %.10g %.10g %.10g\n", b->axis[k][0], b->axis[k][1], b->axis[k][2]);
+            fprintf(fp, "pin = %.*g %.*g %.*g\n", pr, b->axis[k][0], pr, b->axis[k][1], pr,
+                    b->axis[k][2]);
         int nd = so_joint_ndof(b->joint);
         if (nd > 0) {
             fprintf(fp, "prescribed =");
@@ -253,6 +261,7 @@ int so_model_write(const so_model *m, const char *path, so_error *err)
             for (int k = 0; k < nd; k++) fprintf(fp, " %s", m->dof_name[b->first_dof + k]);
             fprintf(fp, "\n");
         }
+        so_moving_write(fp, m, bi);
     }
     return so_file_commit(&of, err);
 }

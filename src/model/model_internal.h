@@ -19,4 +19,15 @@ int so_inertia_check(const double I[9], const char *body, const char *file, int 
 /* Flatten the parsed bodies into single-axis links. */
 int so_model_build(so_model *m, const so_model_names *nm, so_error *err);
 
+/* Moving joint centres (moving.c): one "#@ translation = ..." annotation
+ * of body `body` (its value tokens); the link-tree hook, called by
+ * so_model_build; the annotation writer. */
+int so_moving_parse(so_model *m, int body, const char *const *tok, int ntok, const char *file,
+                    int line, so_error *err);
+int so_moving_build(so_model *m, so_error *err);
+#include <stdio.h>
+void so_moving_write(FILE *fp, const so_model *m, int body);
+/* Each line of text as a "# " comment line. */
+void so_comment_lines(FILE *fp, const char *text);
+
 #endif

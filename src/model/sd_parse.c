@@ -106,7 +106,7 @@ static int is_number(const char *s, double *x)
 
 static const char *const keywords[] = {
     "gravity", "body", "inb", "joint", "mass", "inertia", "bodytojoint",
-    "inbtojoint", "pin", "prescribed", "language", "names", NULL};
+    "inbtojoint", "pin", "prescribed", "language", "names", "translation", NULL};
 
 static int is_keyword(const char *s)
 {
@@ -254,6 +254,10 @@ static int parse_statement(parser *ps)
         return so_error_at(ps->err, SO_EINPUT, ps->file, key->line,
                            "unknown keyword '%s'", key->text);
     }
+    if (!strcmp(key->text, "translation") && !key->annot)
+        return so_error_at(ps->err, SO_EINPUT, ps->file, key->line,
+                           "'translation' is a swingopt annotation: write it as "
+                           "'#@ translation = ...'");
     if (!strcmp(key->text, "names") && !key->annot)
         return so_error_at(ps->err, SO_EINPUT, ps->file, key->line,
                            "'names' is a swingopt annotation: write it as '#@ names = ...'");
@@ -308,7 +312,9 @@ static int parse_statement(parser *ps)
     int bi = cur_body(ps, key);
     if (bi < 0) return SO_EINPUT;
     so_body *b = &m->body[bi];
-    if (strcmp(k, "pin")) { /* one pin line per axis; everything else once */
+    if (strcmp(k, "pin") && strcmp(k, "translation")) { /* one pin line per axis, one
+                                                         * translation per component;
+                                                         * everything else once */
         int kw = 0;
         while (strcmp(keywords[kw], k)) kw++;
         if (ps->seen[bi][kw])
@@ -438,6 +444,17 @@ static int parse_statement(parser *ps)
         }
         ps->nnames[bi] = n;
         return SO_OK;
+    }
+    if (!strcmp(k, "translation")) { /* moving.c reads the values of this line */
+        const char *vals[2 * SO_FN_MAX + 8];
+        int n = 0;
+        while (peek(ps) && peek(ps)->line == line && !is_keyword(peek(ps)->text)) {
+            if (n == (int)(sizeof vals / sizeof vals[0]))
+                return so_error_at(ps->err, SO_EINPUT, ps->file, line, "translation: too many values");
+            vals[n++] = peek(ps)->text;
+            ps->pos++;
+        }
+        return so_moving_parse(m, bi, vals, n, ps->file, line, ps->err);
     }
     return so_error_at(ps->err, SO_EINPUT, ps->file, line, "unknown keyword '%s'", k);
 }

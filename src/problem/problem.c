@@ -202,6 +202,12 @@ int so_problem_build(const so_ptext *t, const so_vars *v, so_resources *res, int
     int mline = 0;
     if (!spec) { rc = so_error_set(err, SO_ENUMERIC, "out of memory"); goto fail; }
     if ((rc = model_spec(t, v, spec, &mfile, &mline, err))) { free(spec); goto fail; }
+    { /* the leg of an .osim model (the side is checked with the data below) */
+        const so_entry *sde = so_ptext_find(t, "problem", "side");
+        spec->side = 0;
+        if (sde && !value_of(sde, v, val, NULL) && (!strcmp(val, "r") || !strcmp(val, "l")))
+            spec->side = val[0];
+    }
     p->m = so_res_model(res, spec, mfile ? mfile : p->file, mline, err);
     free(spec);
     if (!p->m) { rc = err && err->code ? err->code : SO_EINPUT; goto fail; }

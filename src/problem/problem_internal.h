@@ -78,6 +78,7 @@ typedef struct so_model_spec {
     char file[SO_PATH_MAX];     /* "" = built-in or scaled */
     int scaled;
     double mass, height;
+    char side;                  /* leg of an .osim file (0 = r) */
     int nchange;
     so_body_change change[64];
     char change_name[64][SO_NAME_LEN]; /* body names (resolved when built) */

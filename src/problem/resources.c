@@ -81,7 +81,7 @@ static int insert(so_resources *r, int kind, const char *key, void *ptr)
 static void base_key(const so_model_spec *s, char *key, size_t n)
 {
     if (s->scaled) snprintf(key, n, "scaled:%.17g:%.17g", s->mass, s->height);
-    else if (s->file[0]) snprintf(key, n, "file:%s", s->file);
+    else if (s->file[0]) snprintf(key, n, "file:%c:%s", s->side ? s->side : 'r', s->file);
     else snprintf(key, n, "builtin");
 }
 
@@ -103,7 +103,7 @@ static so_model *base_model(so_resources *r, const so_model_spec *s, const char 
             free(text);
         }
     } else if (s->file[0]) {
-        m = so_model_read(s->file, &e);
+        m = so_model_load(s->file, s->side, &e);
     } else {
         m = so_model_default(&e);
     }
