@@ -141,6 +141,7 @@ int so_model_build(so_model *m, const so_model_names *nm, so_error *err)
     /* roles: an importer's, else from the canonical names */
     for (int i = 0; i < m->ndof; i++)
         if (!m->dof_role[i]) m->dof_role[i] = (int)so_role_from_name(m->dof_name[i]);
+    so_roles_from_opensim_names(m);
     m->planar = fabs(m->gravity[2]) == 0.0;
     for (int i = 0; i < m->ndof; i++) {
         const double *a = m->dof_axis[i];

@@ -27,6 +27,11 @@ int so_moving_parse(so_model *m, int body, const char *const *tok, int ntok, con
 int so_moving_build(so_model *m, so_error *err);
 #include <stdio.h>
 void so_moving_write(FILE *fp, const so_model *m, int body);
+/* Roles of coordinates still without one that carry OpenSim's gait-model
+ * names (pelvis_tilt, hip_flexion_<s>, knee_angle_<s>, ankle_angle_<s>;
+ * pelvis_tx/ty are canonical already), so an imported model written as .sd
+ * reads back with its roles. */
+void so_roles_from_opensim_names(so_model *m);
 /* Each line of text as a "# " comment line. */
 void so_comment_lines(FILE *fp, const char *text);
 

@@ -152,3 +152,20 @@ void so_comment_lines(FILE *fp, const char *text)
         p = e ? e + 1 : NULL;
     }
 }
+
+void so_roles_from_opensim_names(so_model *m)
+{
+    static const struct { const char *prefix; so_role role; int sided; } names[] = {
+        {"pelvis_tilt", SO_ROLE_PELVIS_TILT, 0}, {"hip_flexion_", SO_ROLE_HIP, 1},
+        {"knee_angle_", SO_ROLE_KNEE, 1}, {"ankle_angle_", SO_ROLE_ANKLE, 1}};
+    for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) {
+        if (so_model_role_dof(m, names[k].role) >= 0) continue;
+        for (int i = 0; i < m->ndof; i++) {
+            const char *q = m->dof_name[i];
+            size_t n = strlen(names[k].prefix);
+            int match = names[k].sided ? !strncmp(q, names[k].prefix, n) && (q[n] == 'r' || q[n] == 'l') && !q[n + 1]
+                                       : !strcmp(q, names[k].prefix);
+            if (!m->dof_role[i] && match) { m->dof_role[i] = (int)names[k].role; break; }
+        }
+    }
+}

@@ -5,7 +5,11 @@
  *   2. the SIMM name itself (pelvis_tx, hip_angle, ...), except as below;
  *   3. the OpenSim name for the chosen side: hip_angle -> hip_flexion_<s>,
  *      knee_angle -> knee_angle_<s>, ankle_angle -> ankle_angle_<s>, any
- *      other q -> q_<s>; pelvis_rotation -> pelvis_tilt.
+ *      other q -> q_<s>; pelvis_rotation -> pelvis_tilt;
+ *   4. the canonical name of the coordinate's role (so_role_name), for
+ *      models with their own names (OpenSim imports: hip_flexion_r reads
+ *      hip_angle; pelvis_tilt reads pelvis_rotation only from a table in
+ *      the planar naming).
  *
  * The pelvis_rotation trap.  In the lab's planar SIMM model pelvis_rotation
  * is the rotation about +z (posterior tilt).  In OpenSim's (and SIMM's 3D)
@@ -176,6 +180,13 @@ int so_motion_map(const so_model *m, const so_motion *mo, const so_map_opts *opt
                 c = so_motion_column(mo, q);
                 if (c < 0) c = so_motion_column(mo, alt);
             }
+            /* a model with its own names (an OpenSim import: hip_flexion_r,
+             * ...) reads our tables by role: hip_angle, knee_angle, ...;
+             * pelvis_rotation is the tilt only in the planar naming */
+            int role = m->dof_role[i];
+            if (c < 0 && role && strcmp(q, so_role_name((so_role)role)) &&
+                !(role == SO_ROLE_PELVIS_TILT && names3d))
+                c = so_motion_column(mo, so_role_name((so_role)role));
         }
         if (c <= 0) {
             char other[SO_NAME_LEN + 8], cols[1024];

@@ -34,7 +34,8 @@ command -v "$cc" > /dev/null || { echo "fuzz: $cc not found (apt-get install cla
 mkdir -p "$out/artifacts"
 
 flags=(-g -O1 -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -fsanitize=fuzzer,address,undefined
-       -fno-sanitize-recover=undefined -fno-omit-frame-pointer -I"$root/include" -I"$root/src" -I"$out")
+       -fno-sanitize-recover=undefined -fno-omit-frame-pointer -I"$root/include" -I"$root/src" -I"$out"
+       $(pkg-config --cflags libxml-2.0))
 # the built-in model, compiled in as the library does
 if [ ! -f "$out/default_model.c" ] || [ "$root/problems/leg_model.sd" -nt "$out/default_model.c" ]; then
     "$cc" -O1 -o "$out/so-embed" "$root/tools/embed.c"
@@ -42,12 +43,14 @@ if [ ! -f "$out/default_model.c" ] || [ "$root/problems/leg_model.sd" -nt "$out/
 fi
 model_src=("$root/src/model/sd_parse.c" "$root/src/model/model.c" "$root/src/model/scale.c"
            "$out/default_model.c" "$root/src/util/error.c" "$root/src/util/outfile.c"
-           "$root/src/util/files.c")
+           "$root/src/util/files.c" "$root/src/model/function.c" "$root/src/model/moving.c"
+           "$root/src/model/osim.c")
+xml_libs=($(pkg-config --libs libxml-2.0))
 for t in "${targets[@]}"; do
     case $t in
-    sd) src=("${model_src[@]}"); libs=(-lm) ;;
+    sd) src=("${model_src[@]}"); libs=("${xml_libs[@]}" -lm) ;;
     motion) src=("${model_src[@]}" "$root/src/motion/motion_read.c" "$root/src/motion/motion.c"
-                 "$root/src/motion/columns.c"); libs=(-lm) ;;
+                 "$root/src/motion/columns.c"); libs=("${xml_libs[@]}" -lm) ;;
     problem) src=("$root/src/problem/ptext.c" "$root/src/util/error.c"); libs=($(pkg-config --libs inih) -lm) ;;
     esac
     "$cc" "${flags[@]}" -o "$out/fuzz_$t" "$root/tests/fuzz/fuzz_$t.c" "${src[@]}" "${libs[@]}" ||
