@@ -3,6 +3,7 @@
 #ifndef SWINGOPT_CLI_H
 #define SWINGOPT_CLI_H
 
+#include <stdio.h>
 #include "swingopt/common.h"
 
 #include <getopt.h>
@@ -33,6 +34,8 @@ int cli_usage(const char *cmd, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)));
 
 /* Model from --model FILE or the built-in default; prints errors. */
+/* Each line of text with prefix in front. */
+void cli_print_lines(FILE *fp, const char *prefix, const char *text);
 /* Model from path (.osim: imported for side, 0 = r; its notes on stderr
  * unless --quiet; else an .sd file) or the built-in one (path NULL). */
 int cli_load_model(const char *cmd, const char *path, char side, so_model **m);

@@ -27,19 +27,26 @@ int cli_usage(const char *cmd, const char *fmt, ...)
     return SO_EINPUT;
 }
 
+void cli_print_lines(FILE *fp, const char *prefix, const char *text)
+{
+    const char *p = text;
+    while (*p) {
+        const char *e = strchr(p, '\n');
+        int len = e ? (int)(e - p) : (int)strlen(p);
+        fprintf(fp, "%s%.*s\n", prefix, len, p);
+        p = e ? e + 1 : p + len;
+    }
+}
+
 int cli_load_model(const char *cmd, const char *path, char side, so_model **m)
 {
     so_error err = {0};
     *m = path ? so_model_load(path, side, &err) : so_model_default(&err);
     if (!*m) return cli_fail(cmd, &err);
     if ((*m)->note[0] && !cli_quiet) {
-        const char *p = (*m)->note;
-        while (*p) {
-            const char *e = strchr(p, '\n');
-            int len = e ? (int)(e - p) : (int)strlen(p);
-            fprintf(stderr, "swingopt %s: %.*s\n", cmd, len, p);
-            p = e ? e + 1 : p + len;
-        }
+        char prefix[64];
+        snprintf(prefix, sizeof prefix, "swingopt %s: ", cmd);
+        cli_print_lines(stderr, prefix, (*m)->note);
     }
     return SO_OK;
 }

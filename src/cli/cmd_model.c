@@ -48,13 +48,7 @@ static int import_osim(const char *path, char side, const char *out)
         fprintf(stderr, "swingopt model: internal error: the written model does not read back\n");
         return cli_fail("model", &err);
     }
-    const char *p = m->note;
-    while (*p) {
-        const char *e = strchr(p, '\n');
-        int len = e ? (int)(e - p) : (int)strlen(p);
-        printf("  %.*s\n", len, p);
-        p = e ? e + 1 : p + len;
-    }
+    cli_print_lines(stdout, "  ", m->note);
     printf("wrote %s: %d bodies, %d coordinates, leg mass %.6g kg", out, m->nbody, m->ndof,
            m->total_mass);
     for (int b = 0; b < m->nbody; b++) printf("%s %s %.6g kg", b ? "," : " (", m->body[b].name, m->body[b].mass);
