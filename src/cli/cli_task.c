@@ -125,7 +125,7 @@ int cli_task_main(so_task task, int argc, char **argv)
     so_model *m = NULL;
     so_traj *s = NULL;
     so_task_spec *t = NULL;
-    if ((rc = cli_load_model(cmd, in.model, &m))) return rc;
+    if ((rc = cli_load_model(cmd, in.model, in.map.side, &m))) return rc;
     if ((rc = cli_load_swing(cmd, m, in.data, &in.map, &s)) || (rc = build(task, m, s, &g, &t))) {
         so_traj_delete(s);
         so_model_free(m);

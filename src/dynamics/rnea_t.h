@@ -16,7 +16,7 @@ SO_TLINK void so_rnea(const so_model *m, SO_DATA *d, const SO_T *u, const SO_T *
         const SO_T *vp = par < 0 ? v0 : d->v[par];
         const SO_T *ap = par < 0 ? a0 : d->a[par];
         SO_T S[6], vJ[6], t[6];
-        subspace(m, i, S);
+        subspace(m, d, i, S);
         for (int k = 0; k < 6; k++) vJ[k] = S[k] * u[i];
         sx_motion(d->E[i], d->r[i], vp, d->v[i]);
         for (int k = 0; k < 6; k++) d->v[i][k] += vJ[k];
@@ -24,6 +24,8 @@ SO_TLINK void so_rnea(const so_model *m, SO_DATA *d, const SO_T *u, const SO_T *
         s_crm(d->v[i], vJ, t);
         SO_T qdd = udot ? udot[i] : 0.0;
         for (int k = 0; k < 6; k++) d->a[i][k] += S[k] * qdd + t[k];
+        if (m->dof_moving[i]) /* c_J = (dS/dq) u^2 of a moving joint centre */
+            for (int k = 0; k < 3; k++) d->a[i][3 + k] += d->cj[i][k] * u[i] * u[i];
         if (m->link_mass[i] > 0.0) {
             so_rbi I;
             link_inertia(m, i, &I);
@@ -38,7 +40,7 @@ SO_TLINK void so_rnea(const so_model *m, SO_DATA *d, const SO_T *u, const SO_T *
     }
     for (int i = n - 1; i >= 0; i--) {
         SO_T S[6];
-        subspace(m, i, S);
+        subspace(m, d, i, S);
         SO_T s = 0.0;
         for (int k = 0; k < 6; k++) s += S[k] * d->f[i][k];
         tau[i] = s;

@@ -119,6 +119,7 @@ int so_model_build(so_model *m, const so_model_names *nm, so_error *err)
     /* roles: an importer's, else from the canonical names */
     for (int i = 0; i < m->ndof; i++)
         if (!m->dof_role[i]) m->dof_role[i] = (int)so_role_from_name(m->dof_name[i]);
+    so_roles_from_opensim_names(m);
     m->planar = fabs(m->gravity[2]) == 0.0;
     for (int i = 0; i < m->ndof; i++) {
         const double *a = m->dof_axis[i];
@@ -137,5 +138,5 @@ int so_model_build(so_model *m, const so_model_names *nm, so_error *err)
         for (int i = 3; i < m->ndof; i++) ok = ok && m->dof_parent[i] != 0 && m->dof_parent[i] != 1;
         m->planar_root = ok;
     }
-    return SO_OK;
+    return so_moving_build(m, err);
 }
