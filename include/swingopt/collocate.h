@@ -90,6 +90,10 @@ typedef struct so_colloc_opts {
      * a wrong derivative: 1 multiplies one Jacobian entry by 1.01, 2 one
      * Hessian entry (and adds 0.01).  0. */
     int fault_injection;
+    /* Polled at every Ipopt iteration (common.h): non-zero stops Ipopt,
+     * the best iterate is kept, status SO_EINTERRUPT.  NULL: never. */
+    so_cancel_fn cancel;
+    void *cancel_user;
 } so_colloc_opts;
 
 void so_colloc_defaults(so_colloc_opts *o);
@@ -107,15 +111,15 @@ int so_colloc_option(so_colloc_opts *o, const so_model *m, const char *key, cons
 
 typedef struct so_colloc_result {
     /* Outcome.  status: SO_OK only when Ipopt reports success (or, with
-     * derivative_only, the check ran); SO_EINTERRUPT when so_interrupted()
-     * became true (checked at every Ipopt iteration); else SO_ENUMERIC.
+     * derivative_only, the check ran); SO_EINTERRUPT when the options'
+     * cancel function returned non-zero (checked at every Ipopt iteration); else SO_ENUMERIC.
      * When not converged, the trajectory
      * below is the best iterate seen (see `point`). */
     int status;
     int ipopt_status;            /* Ipopt ApplicationReturnStatus */
     char ipopt_message[96];      /* e.g. "Solve_Succeeded" */
     int converged;
-    int interrupted;             /* stopped by SIGINT/SIGTERM (common.h): status
+    int interrupted;             /* stopped by opts.cancel (common.h): status
                                     SO_EINTERRUPT, the best iterate kept */
     const char *point;           /* "solution", "best iterate (not converged)",
                                     "best iterate (interrupted)" */

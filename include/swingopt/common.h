@@ -6,7 +6,6 @@
 #ifndef SWINGOPT_COMMON_H
 #define SWINGOPT_COMMON_H
 
-#include <signal.h>
 #include <stddef.h>
 
 #ifdef __cplusplus
@@ -64,25 +63,15 @@ void so_path_stem(const char *path, char *out, size_t n);
 /* Create the parent directory of path if missing (like mkdir -p). */
 int so_make_parent_dirs(const char *path, so_error *err);
 
-/* Interrupts.  After so_interrupt_install(), SIGINT or SIGTERM sets a
- * process-wide flag (and says so on stderr); a second signal, half a
- * second or more after the first, ends the process at once with exit
- * status SO_EINTERRUPT (one that comes sooner is the same interruption
- * delivered twice, as timeout(1), schedulers and wrapper scripts do by
- * signalling the process and its group).  Long computations poll
- * so_interrupted() (so_passive does: it stops at the next simulation, keeps
- * the best point found and returns SO_EINTERRUPT); the command then writes
- * complete, labelled results and exits with SO_EINTERRUPT (3).  Without
- * so_interrupt_install the flag is only set by so_interrupt_request (tests,
- * or a caller with its own signal handling). */
-void so_interrupt_install(void);
-/* The same handling, but the first signal sets *flag (and prints message)
- * instead of the flag so_interrupted() reads: for a caller that lets
- * running work finish (swingopt sweep). */
-void so_interrupt_install_flag(volatile sig_atomic_t *flag, const char *message);
-int so_interrupted(void);
-void so_interrupt_request(void);
-void so_interrupt_clear(void);
+/* Cancellation of a long computation.  A solver whose options hold
+ * `so_cancel_fn cancel; void *cancel_user;` calls cancel(cancel_user) at
+ * its check points (documented with each solver) and stops when it returns
+ * non-zero, keeping what it has, with SO_EINTERRUPT.  NULL: never
+ * cancelled.  A solver that runs threads may call it from any of them, so
+ * it must be thread-safe (reading an atomic flag is).  The library installs
+ * no signal handlers: the command-line program maps SIGINT/SIGTERM to its
+ * cancel function (src/cli/interrupt.c). */
+typedef int (*so_cancel_fn)(void *user);
 
 #ifdef __cplusplus
 }

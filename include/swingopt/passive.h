@@ -113,6 +113,11 @@ typedef struct so_passive_opts {
     void *extra_user;
     so_progress_fn progress;     /* progress lines, NULL for none */
     void *progress_user;
+    /* Polled before every simulation, from the search threads too
+     * (common.h): once it returns non-zero the search stops, keeps the
+     * best point found and returns SO_EINTERRUPT.  NULL: never. */
+    so_cancel_fn cancel;
+    void *cancel_user;
 } so_passive_opts;
 
 /* Defaults for model m (free hip_angle and knee_angle).  Returns SO_EINPUT
@@ -139,7 +144,7 @@ typedef struct so_passive_minimum {
 
 typedef struct so_passive_result {
     int converged;               /* see above */
-    int interrupted;             /* stopped by SIGINT/SIGTERM (common.h):
+    int interrupted;             /* stopped by opts.cancel (common.h):
                                   * the best point so far, not converged */
     int nlopt_result;            /* of the polish (nlopt_result) */
     int stopped_by_step;         /* the polish stopped NLopt (FORCED_STOP)
@@ -173,7 +178,7 @@ typedef struct so_passive_result {
 /* Run the search.  Returns SO_OK when converged, SO_ENUMERIC when the
  * search stopped early or a simulation failed (res holds the best point
  * found and res->note says why; res->sim is filled if any simulation
- * succeeded), SO_EINTERRUPT when so_interrupted() became true (the
+ * succeeded), SO_EINTERRUPT when o->cancel returned non-zero (the
  * remaining grid points and NLopt iterations are skipped; res holds the
  * best point so far, simulated at rtol, with interrupted = 1), SO_EINPUT
  * for bad options. */

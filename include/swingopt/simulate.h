@@ -55,6 +55,11 @@ typedef struct so_sim_opts {
      * coordinates (each must be free) */
     int nsens;
     int sens_dof[SO_SIM_MAX_SENS];
+    /* Polled at every output time (common.h): non-zero stops the
+     * integration with SO_EINTERRUPT, the outputs so far kept.  NULL:
+     * never. */
+    so_cancel_fn cancel;
+    void *cancel_user;
 } so_sim_opts;
 
 void so_sim_defaults(so_sim_opts *o);
@@ -84,7 +89,10 @@ typedef struct so_sim_result {
 
 /* Integrate.  swing may be NULL if q0, u0, t0, t1, nout are given and
  * nothing is prescribed.  On integrator failure returns SO_ENUMERIC with
- * the time reached and what was tried; bad options give SO_EINPUT. */
+ * the time reached and what was tried; bad options give SO_EINPUT; then
+ * *res is freed.  Cancelled (o->cancel): SO_EINTERRUPT, *res holds the
+ * outputs so far (so_sim_result_free it; that is harmless after a
+ * failure too). */
 int so_simulate(const so_model *m, const so_traj *swing, const so_sim_opts *o,
                 so_sim_result *res, so_error *err);
 /* Frees the trajectory (so_traj_free) and the sensitivities, zeroes *res. */

@@ -42,7 +42,6 @@
 #ifndef SWINGOPT_SWEEP_H
 #define SWINGOPT_SWEEP_H
 
-#include <signal.h>
 
 #include "swingopt/problem.h"
 
@@ -75,9 +74,11 @@ typedef struct so_sweep_opts {
     int restart;              /* discard a previous partial run */
     int max_points;           /* stop after this many new points (> 0;
                                  for tests), like an interrupt */
-    /* Set non-zero (e.g. by a signal handler) to stop: no new points are
-     * started, running ones finish, their rows are kept. */
-    volatile sig_atomic_t *stop;
+    /* Polled before each point (from the worker threads): non-zero stops
+     * the sweep: no new points are started, running ones finish (they are
+     * not cancelled), their rows are kept.  NULL: never. */
+    so_cancel_fn cancel;
+    void *cancel_user;
     /* progress lines (NULL: none); called from the calling thread */
     void (*progress)(const char *line, int final, void *user);
     void *progress_user;

@@ -67,6 +67,10 @@ typedef struct so_track_opts {
     double init_u_offset[SO_MAX_DOF];
     double rtol, atol;           /* default 1e-8, 1e-10 (as so_simulate) */
     long max_steps;              /* default 200000 */
+    /* Handed to the simulation (so_sim_opts.cancel): polled at every
+     * output time; NULL: never. */
+    so_cancel_fn cancel;
+    void *cancel_user;
 } so_track_opts;
 
 void so_track_defaults(so_track_opts *o);

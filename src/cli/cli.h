@@ -26,6 +26,19 @@ int cmd_run(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
 int cmd_merge(int argc, char **argv);
 
+/* Interrupts (interrupt.c).  After cli_interrupt_install, SIGINT or
+ * SIGTERM sets a process-wide flag and prints message (NULL: "stopping at
+ * the next check, keeping the best result so far"); a second signal, half
+ * a second or more after the first, ends the process at once with exit
+ * status SO_EINTERRUPT (one that comes sooner is the same interruption
+ * delivered twice, as timeout(1), schedulers and wrapper scripts do by
+ * signalling the process and its group).  cli_cancelled is the so_cancel_fn
+ * (common.h) the commands pass to the solvers: non-zero once the flag is
+ * set (user unused).  The command then writes complete, labelled results
+ * and exits with SO_EINTERRUPT (3). */
+void cli_interrupt_install(const char *message);
+int cli_cancelled(void *user);
+
 /* Print "swingopt CMD: message" to stderr and return err->code. */
 int cli_fail(const char *cmd, const so_error *err);
 /* Usage error: prints the message and a hint to --help, returns 2. */

@@ -242,7 +242,8 @@ int cmd_collocate(int argc, char **argv)
         o.ligaments = ligs.n ? &ligs : NULL;
     }
 
-    so_interrupt_install();
+    cli_interrupt_install(NULL);
+    o.cancel = cli_cancelled;
     int solve_rc = so_collocate(m, s, &o, &r, &err);
     if (solve_rc == SO_EINPUT || !r.traj.t) {
         rc = solve_rc;

@@ -231,7 +231,8 @@ int cmd_passive(int argc, char **argv)
     so_passive_result res;
     /* SIGINT/SIGTERM: the search stops at its next simulation and the best
      * point so far is written, labelled interrupted (exit 3) */
-    so_interrupt_install();
+    cli_interrupt_install(NULL);
+    po.cancel = cli_cancelled;
     /* The plotter's start-up (~20 ms: the cairo driver, fonts) runs on the
      * side while the search runs. */
     pthread_t preload;

@@ -4,7 +4,6 @@
 #include "swingopt/sweep.h"
 
 #include <getopt.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -73,8 +72,6 @@ static void help(void)
         "exit status: 0 complete (failed points are rows with status failed); 2 bad input;\n"
         "3 interrupted (rerun to resume)\n");
 }
-
-static volatile sig_atomic_t stop_flag = 0;
 
 typedef struct prog {
     int tty;
@@ -184,9 +181,9 @@ int cmd_sweep(int argc, char **argv)
     }
     if (!plot_only) {
         /* the journal holds whole lines: a second signal may end it at once */
-        so_interrupt_install_flag(&stop_flag, "\nswingopt sweep: stopping: running points finish, their "
+        cli_interrupt_install("\nswingopt sweep: stopping: running points finish, their "
                                               "rows are kept (signal again to stop now)\n");
-        so.stop = &stop_flag;
+        so.cancel = cli_cancelled;
         prog pr = {isatty(2), 0};
         if (!cli_quiet) {
             so.progress = progress_line;

@@ -1,4 +1,4 @@
-cli_sources = files('main.c', 'cli_util.c',
+cli_sources = files('main.c', 'cli_util.c', 'interrupt.c',
   'cmd_model.c', 'cmd_prepare.c', 'cmd_inverse.c', 'cmd_forward.c',
   'cmd_plot.c', 'cmd_synth.c', 'cmd_passive.c', 'cmd_collocate.c',
   'cmd_track.c', 'cmd_run.c', 'cmd_sweep.c', 'cmd_merge.c', 'cmd_lab.c')

@@ -74,7 +74,7 @@ typedef struct colloc_ctx {
     double best_viol, best_obj;
     int have_best, have_iter;
     int iters;
-    int interrupted;   /* so_interrupted() seen: Ipopt asked to stop */
+    int interrupted;   /* o->cancel returned non-zero: Ipopt asked to stop */
 } colloc_ctx;
 
 /* ---- layout ------------------------------------------------------------ */
@@ -573,7 +573,7 @@ static Bool intermediate(Index alg_mod, Index iter, Number obj, Number inf_pr, N
     (void)alpha_du; (void)alpha_pr; (void)ls;
     colloc_ctx *c = user;
     c->iters = iter;
-    if (so_interrupted()) c->interrupted = 1;
+    if (c->o->cancel && c->o->cancel(c->o->cancel_user)) c->interrupted = 1;
     if (c->have_iter) {
         constraints(c, c->x_iter, c->gtmp);
         double viol = max_abs(c->gtmp, c->ng);
@@ -593,8 +593,12 @@ static Bool intermediate(Index alg_mod, Index iter, Number obj, Number inf_pr, N
 /* ---- public ------------------------------------------------------------ */
 
 /* Ipopt 3.11 with the sequential MUMPS is not reentrant (MUMPS keeps
- * Fortran module state, its dummy MPI layer is global), so the Ipopt part of
- * every so_collocate call is serialised process-wide. */
+ * Fortran module state, its dummy MPI layer is global), so the Ipopt calls
+ * of every so_collocate call -- CreateIpoptProblem through
+ * FreeIpoptProblem, the solve with its callbacks included -- are
+ * serialised process-wide by this lock, and nothing else is: the set-up
+ * (mesh, guess, bounds) and the extraction of the result (trajectory,
+ * statistics) of concurrent calls run in parallel. */
 static pthread_mutex_t ipopt_mutex = PTHREAD_MUTEX_INITIALIZER;
 
 void so_colloc_defaults(so_colloc_opts *o)
@@ -954,6 +958,10 @@ int so_collocate(const so_model *m, const so_traj *sw, const so_colloc_opts *o,
     res->ipopt_status = (int)st;
     snprintf(res->ipopt_message, sizeof res->ipopt_message, "%s", ipopt_status_name(st));
     res->iterations = c.iters;
+    FreeIpoptProblem(nlp);
+    nlp = NULL;
+    pthread_mutex_unlock(&ipopt_mutex);
+    locked = 0;
     if (o->derivative_test) res->derivative_errors = parse_derivative_check(logpath);
 
     /* converged only on Ipopt's success; "acceptable level" and every

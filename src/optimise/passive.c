@@ -6,6 +6,7 @@
 #include <math.h>
 #include <nlopt.h>
 #include <pthread.h>
+#include <stdatomic.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -31,7 +32,19 @@ typedef struct pctx {
     double step_tol;             /* effective convergence test (rad/s) */
     int maxeval;                 /* effective per local search */
     so_sim_opts base;
+    atomic_int *stop;            /* o->cancel has returned non-zero (latched) */
 } pctx;
+
+/* o->cancel, latched: once it said stop, every later check says so too
+ * (without calling it again), so the search and its result agree. */
+static int cancelled(const pctx *c)
+{
+    if (!c->o->cancel) return 0;
+    if (atomic_load(c->stop)) return 1;
+    if (!c->o->cancel(c->o->cancel_user)) return 0;
+    atomic_store(c->stop, 1);
+    return 1;
+}
 
 /* One local search (or grid slice): its own counters, cache and best. */
 typedef struct worker {
@@ -306,8 +319,8 @@ static double nl_objective(unsigned nz, const double *z, double *grad, void *dat
     const int n = (int)nz;
     double p[NF_MAX], f, g[NF_MAX], H[NF_MAX * NF_MAX];
     z_to_p(w, z, p);
-    if (w->failed || w->stopped_by_step || so_interrupted()) {
-        /* SIGINT/SIGTERM (common.h): the best point so far is the result */
+    if (w->failed || w->stopped_by_step || cancelled(w->c)) {
+        /* cancelled (common.h): the best point so far is the result */
         nlopt_force_stop(w->opt);
         return w->failed ? HUGE_VAL : w->best_f;
     }
@@ -504,7 +517,7 @@ static int gauss_newton_refine(worker *w, double step_stop, int maxsteps, int re
     memcpy(H, w->best_H, sizeof H);
     memcpy(B, H, sizeof B);
     double step = newton_step(c, p, g, H, &atb), best_step = step;
-    for (int k = 0; k < maxsteps && best_step > step_stop && !so_interrupted(); k++) {
+    for (int k = 0; k < maxsteps && best_step > step_stop && !cancelled(c); k++) {
         int idx[NF_MAX], nfr = 0;
         for (int i = 0; i < n; i++) {
             double tol = 1e-9 * fmax(1.0, fabs(c->hi[i] - c->lo[i]));
@@ -711,7 +724,7 @@ static void *grid_run(void *arg)
     for (int idx = g->first; idx < g->npts; idx += g->stride) {
         double p[NF_MAX], f;
         grid_point(g->c, g->dims, idx, p);
-        if (so_interrupted() || evaluate(&w, p, w.rtol, 0, &f, NULL, NULL, NULL)) f = HUGE_VAL;
+        if (cancelled(g->c) || evaluate(&w, p, w.rtol, 0, &f, NULL, NULL, NULL)) f = HUGE_VAL;
         g->F[idx] = f;
     }
     g->sims = w.sims;
@@ -803,8 +816,10 @@ int so_passive(const so_model *m, const so_traj *swing, const so_passive_opts *o
     res->nlopt_result = NLOPT_FAILURE;
     res->nlopt_result_name = "none";
     pctx c;
+    atomic_int stop = 0;
     int rc = setup(m, swing, o, &c, err);
     if (rc) return rc;
+    c.stop = &stop;
     const int nf = c.nf;
     res->nfree = nf;
     for (int j = 0; j < nf; j++) {
@@ -923,7 +938,7 @@ int so_passive(const so_model *m, const so_traj *swing, const so_passive_opts *o
         free(order);
         free(chosen);
         free(F);
-        if (nstart == 0 && so_interrupted()) {
+        if (nstart == 0 && cancelled(&c)) {
             /* interrupted before any grid point: start from the data */
             starts[0][0] = HUGE_VAL;
             for (int j = 0; j < nf; j++) starts[0][1 + j] = c.data_p[j];
@@ -949,7 +964,7 @@ int so_passive(const so_model *m, const so_traj *swing, const so_passive_opts *o
     double polish_start[NF_MAX];
     so_error lerr = {0};
     int lfailed = 0;
-    if (o->global == SO_PASSIVE_GLOBAL_GRID && so_interrupted()) {
+    if (o->global == SO_PASSIVE_GLOBAL_GRID && cancelled(&c)) {
         /* the best grid point goes straight to the polish, which stops
          * after evaluating it */
         for (int j = 0; j < nf; j++) polish_start[j] = starts[0][1 + j];
@@ -1025,7 +1040,7 @@ int so_passive(const so_model *m, const so_traj *swing, const so_passive_opts *o
     local_search(&pw, polish_start, c.step_tol, o->xtol, c.maxeval);
     /* not after MAXEVAL/MAXTIME: a search that ran out of budget is
      * reported as such */
-    if (!pw.stopped_by_step && !pw.failed && isfinite(pw.best_f) && pw.best_has_grad && !so_interrupted() &&
+    if (!pw.stopped_by_step && !pw.failed && isfinite(pw.best_f) && pw.best_has_grad && !cancelled(&c) &&
         pw.nlopt_result != NLOPT_MAXEVAL_REACHED && pw.nlopt_result != NLOPT_MAXTIME_REACHED) {
         progress(o, "polish: NLopt stopped with %s short of the step test; quasi-Newton steps on the exact "
                     "gradient from its best point",
@@ -1092,7 +1107,7 @@ int so_passive(const so_model *m, const so_traj *swing, const so_passive_opts *o
     res->stopped_by_step = pw.stopped_by_step;
     int step_ok = res->newton_step <= c.step_tol;
     res->step_tol = c.step_tol;
-    res->interrupted = so_interrupted();
+    res->interrupted = cancelled(&c);
     res->converged = nlopt_ok && step_ok && !pw.failed && !res->interrupted;
     if (res->interrupted)
         snprintf(res->note, sizeof res->note,
@@ -1125,8 +1140,10 @@ int so_passive_objective(const so_model *m, const so_traj *swing, const so_passi
                          double *f, double *grad, double *H, so_sim_result *sim, so_error *err)
 {
     pctx c;
+    atomic_int stop = 0;
     int rc = setup(m, swing, o, &c, err);
     if (rc) return rc;
+    c.stop = &stop;
     worker w;
     worker_init(&w, &c, o->rtol, 0);
     double pf[NF_MAX], g[NF_MAX], HH[NF_MAX * NF_MAX];

@@ -314,6 +314,8 @@ int so_track(const so_model *m, const so_traj *swing, const so_track_opts *o,
     so.max_steps = o->max_steps;
     so.extra = track_extra;
     so.extra_user = &c;
+    so.cancel = o->cancel;
+    so.cancel_user = o->cancel_user;
     if ((rc = so_simulate(m, swing, &so, &res->sim, err))) goto done;
 
     /* feedback torque and error at the output samples */

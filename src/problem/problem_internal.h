@@ -194,8 +194,4 @@ int so_metric_index(so_task t, const char *name);
 void so_sim_metrics(const so_model *m, const so_traj *s, const so_sim_result *res,
                     const int *prescribed, double *err_rms_deg, double rms3[3], double max3[3]);
 
-/* Serialise collocations (MUMPS is not thread-safe). */
-void so_colloc_lock(void);
-void so_colloc_unlock(void);
-
 #endif

@@ -4,7 +4,6 @@
 
 #include <errno.h>
 #include <math.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -102,10 +101,6 @@ void so_run_result_free(so_run_result *r)
     so_motion_free(r->motion);
     r->motion = NULL;
 }
-
-static pthread_mutex_t colloc_mutex = PTHREAD_MUTEX_INITIALIZER;
-void so_colloc_lock(void) { pthread_mutex_lock(&colloc_mutex); }
-void so_colloc_unlock(void) { pthread_mutex_unlock(&colloc_mutex); }
 
 void so_sim_metrics(const so_model *m, const so_traj *s, const so_sim_result *res,
                     const int *prescribed, double *err_rms_deg, double rms3[3], double max3[3])

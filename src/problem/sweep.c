@@ -466,7 +466,7 @@ static void *worker(void *arg)
 {
     pool *P = arg;
     for (;;) {
-        if (P->o->stop && *P->o->stop) break;
+        if (P->o->cancel && P->o->cancel(P->o->cancel_user)) break;
         int k = atomic_fetch_add(&P->next, 1);
         if (k >= P->ntodo || (P->limit > 0 && k >= P->limit)) break;
         pthread_mutex_lock(&P->mu);

@@ -62,9 +62,7 @@ static int run(const so_problem *p, int want_motion, so_run_result *r, so_error 
     const so_model *m = p->m;
     so_colloc_result res;
     memset(&res, 0, sizeof res);
-    so_colloc_lock();
-    int rc = so_collocate(m, p->s, &p->col, &res, err);
-    so_colloc_unlock();
+    int rc = so_collocate(m, p->s, &p->col, &res, err);  /* serialises its Ipopt calls itself */
     if (rc == SO_EINPUT || !res.traj.t) {
         r->state = SO_RUN_FAILED;
         so_colloc_result_free(&res);

@@ -357,6 +357,12 @@ int so_simulate(const so_model *m, const so_traj *swing, const so_sim_opts *o,
     for (int s = 0; s < (swing ? swing->n : nout); s++) {
         double ts = swing ? swing->t[s] : t0 + (t1 - t0) * s / (nout - 1);
         if (swing && (ts < t0 - 1e-12 || ts > t1 + 1e-12)) continue;
+        if (o->cancel && o->cancel(o->cancel_user)) {
+            res->traj.n = k;
+            rc = so_error_set(err, SO_EINTERRUPT, "simulation interrupted at t = %.6g s "
+                              "(%d outputs kept)", t, k);
+            goto done;
+        }
         if (ts > t + 1e-14 * (1 + fabs(ts))) {
             int flag = CVode(cv, ts, y, &t, CV_NORMAL);
             if (flag < 0) {
@@ -394,7 +400,7 @@ done:
     so_data_free(c.d);
     so_data_cs_free(c.dc);
     res->wall_seconds = so_wall_seconds() - wall0;
-    if (rc) so_sim_result_free(res);
+    if (rc && rc != SO_EINTERRUPT) so_sim_result_free(res);
     return rc;
 }
 

@@ -1,5 +1,7 @@
-/* SIGINT/SIGTERM as a flag that long computations poll. */
-#include "swingopt/common.h"
+/* SIGINT/SIGTERM for the command-line program: the first signal sets a
+ * flag that the commands hand to the library as a cancel function
+ * (so_cancel_fn, common.h); a second one ends the process. */
+#include "cli.h"
 
 #include <signal.h>
 #include <stdatomic.h>
@@ -19,8 +21,6 @@ static atomic_llong first_ns;   /* CLOCK_MONOTONIC time of the first signal, 0: 
 static const char default_msg[] =
     "\nswingopt: interrupted: stopping at the next check, keeping the best result so far "
     "(signal again to stop at once)\n";
-/* so_interrupt_install_flag: the caller's flag and message instead */
-static volatile sig_atomic_t *custom_flag;
 static const char *msg = default_msg;
 static size_t msg_len = sizeof default_msg - 1;
 
@@ -34,14 +34,15 @@ static void on_signal(int sig)
         if (now - first >= SAME_INTERRUPTION_NS) _exit(SO_EINTERRUPT);
         return; /* the same interruption delivered twice */
     }
-    if (custom_flag) *custom_flag = 1;
-    else atomic_store(&interrupted, sig);
+    atomic_store(&interrupted, sig);
     ssize_t r = write(STDERR_FILENO, msg, msg_len);
     (void)r;
 }
 
-static void install(void)
+void cli_interrupt_install(const char *message)
 {
+    msg = message ? message : default_msg;
+    msg_len = strlen(msg);
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
@@ -50,28 +51,8 @@ static void install(void)
     sigaction(SIGTERM, &sa, NULL);
 }
 
-void so_interrupt_install(void)
+int cli_cancelled(void *user)
 {
-    custom_flag = NULL;
-    msg = default_msg;
-    msg_len = sizeof default_msg - 1;
-    install();
-}
-
-void so_interrupt_install_flag(volatile sig_atomic_t *flag, const char *message)
-{
-    custom_flag = flag;
-    msg = message ? message : default_msg;
-    msg_len = strlen(msg);
-    install();
-}
-
-int so_interrupted(void) { return atomic_load(&interrupted) != 0; }
-
-void so_interrupt_request(void) { atomic_store(&interrupted, SIGINT); }
-
-void so_interrupt_clear(void)
-{
-    atomic_store(&interrupted, 0);
-    atomic_store(&first_ns, 0);
+    (void)user;
+    return atomic_load(&interrupted) != 0;
 }
