@@ -57,6 +57,8 @@ extern "C" {
 
 #define SO_PASSIVE_MAX_FREE 4
 #define SO_PASSIVE_MAX_MINIMA 32
+/* most threads of one search (so_passive_opts.threads) */
+#define SO_PASSIVE_MAX_THREADS 64
 
 typedef enum so_passive_global {
     SO_PASSIVE_GLOBAL_GRID = 0,  /* coarse grid, its local minima as starts */
@@ -107,7 +109,8 @@ typedef struct so_passive_opts {
     double minima_merge_tol;     /* rad/s: one minimum if closer (0.02) */
     int maxeval;                 /* simulations per local search (0: 50
                                   * for gradient algorithms, 200 else) */
-    int threads;                 /* grid and local searches (0: 2) */
+    int threads;                 /* grid and local searches, 1..SO_PASSIVE_MAX_THREADS
+                                  * (0: 2); any count gives the same result */
     /* Extra generalized force (e.g. so_ligament_extra), NULL for none. */
     so_extra_fn extra;
     void *extra_user;

@@ -617,6 +617,9 @@ static int setup(const so_model *m, const so_traj *s, const so_passive_opts *o, 
     c->s = s;
     c->o = o;
     if (!s || s->n < 2) return so_error_set(err, SO_EINPUT, "the passive search needs a swing with >= 2 samples");
+    if (o->threads < 0 || o->threads > SO_PASSIVE_MAX_THREADS)
+        return so_error_set(err, SO_EINPUT, "threads: %d (want 1..%d, or 0 for the default)", o->threads,
+                            SO_PASSIVE_MAX_THREADS);
     if (s->ndof != m->ndof)
         return so_error_set(err, SO_EINPUT, "%s: swing has %d coordinates, model %s has %d", s->source, s->ndof,
                             m->name, m->ndof);
@@ -705,6 +708,7 @@ typedef struct grid_job {
     const int *dims;
     double *F;
     int sims;
+    int ran;                     /* set when the job has run */
 } grid_job;
 
 static void grid_point(const pctx *c, const int *dims, int idx, double *p)
@@ -728,6 +732,7 @@ static void *grid_run(void *arg)
         g->F[idx] = f;
     }
     g->sims = w.sims;
+    g->ran = 1;
     return NULL;
 }
 
@@ -736,12 +741,14 @@ typedef struct local_job {
     double start[NF_MAX];
     double step_stop, xtol;
     int maxeval;
+    int ran;                     /* set when the search has run */
 } local_job;
 
 static void *local_run(void *arg)
 {
     local_job *j = arg;
     local_search(&j->w, j->start, j->step_stop, j->xtol, j->maxeval);
+    j->ran = 1;
     return NULL;
 }
 
@@ -752,26 +759,42 @@ static int nthreads(const so_passive_opts *o)
     return n >= 2 ? 2 : 1;
 }
 
-/* Run jobs on up to nt threads (job k on thread k mod nt, in waves). */
+/* A queue of njob jobs of `size` bytes each: every thread takes the next
+ * job index until none is left. */
+typedef struct job_queue {
+    void *(*fn)(void *);
+    char *jobs;
+    size_t size;
+    int njob, next;
+    pthread_mutex_t mu;
+} job_queue;
+
+static void *queue_drain(void *arg)
+{
+    job_queue *q = arg;
+    for (;;) {
+        pthread_mutex_lock(&q->mu);
+        int k = q->next < q->njob ? q->next++ : -1;
+        pthread_mutex_unlock(&q->mu);
+        if (k < 0) return NULL;
+        q->fn(q->jobs + (size_t)k * q->size);
+    }
+}
+
+/* Run every job, on up to nt threads (the caller's among them).  The
+ * calling thread drains the queue too, so all jobs run even when no
+ * thread can be started. */
 static void run_parallel(void *(*fn)(void *), void *jobs, size_t size, int njob, int nt)
 {
-    if (nt <= 1 || njob <= 1) {
-        for (int k = 0; k < njob; k++) fn((char *)jobs + k * size);
-        return;
-    }
-    for (int k0 = 0; k0 < njob; k0 += nt) {
-        pthread_t th[16];
-        int started[16] = {0};
-        int nw = njob - k0 < nt ? njob - k0 : nt;
-        if (nw > 16) nw = 16;
-        for (int t = 1; t < nw; t++)
-            started[t] = pthread_create(&th[t], NULL, fn, (char *)jobs + (k0 + t) * size) == 0;
-        fn((char *)jobs + k0 * size);
-        for (int t = 1; t < nw; t++) {
-            if (started[t]) pthread_join(th[t], NULL);
-            else fn((char *)jobs + (k0 + t) * size);
-        }
-    }
+    job_queue q = {fn, jobs, size, njob, 0, PTHREAD_MUTEX_INITIALIZER};
+    if (nt > njob) nt = njob;
+    pthread_t *th = nt > 1 ? malloc((size_t)(nt - 1) * sizeof *th) : NULL;
+    int started = 0;
+    while (th && started < nt - 1 && pthread_create(&th[started], NULL, queue_drain, &q) == 0) started++;
+    queue_drain(&q);
+    for (int t = 0; t < started; t++) pthread_join(th[t], NULL);
+    free(th);
+    pthread_mutex_destroy(&q.mu);
 }
 
 /* ---- the search --------------------------------------------------------- */
@@ -845,12 +868,14 @@ int so_passive(const so_model *m, const so_traj *swing, const so_passive_opts *o
             free(starts);
             return so_error_set(err, SO_ENUMERIC, "out of memory");
         }
-        grid_job jobs[16];
-        int njob = nt < 16 ? nt : 16;
+        /* a point no job evaluated counts as failed, never as a start */
+        for (int idx = 0; idx < npts; idx++) F[idx] = HUGE_VAL;
+        grid_job jobs[SO_PASSIVE_MAX_THREADS];
+        int njob = nt < npts ? nt : npts;
         for (int k = 0; k < njob; k++)
             jobs[k] = (grid_job){.c = &c, .npts = npts, .first = k, .stride = njob, .dims = dims, .F = F};
         run_parallel(grid_run, jobs, sizeof jobs[0], njob, njob);
-        for (int k = 0; k < njob; k++) res->sim_grid += jobs[k].sims;
+        for (int k = 0; k < njob; k++) res->sim_grid += jobs[k].ran ? jobs[k].sims : 0;
         res->grid_points = npts;
         /* Starts: the grid points lower than all their neighbours (diagonals
          * included), lowest first, at most max_starts; then, up to
@@ -991,7 +1016,11 @@ int so_passive(const so_model *m, const so_traj *swing, const so_passive_opts *o
                 lfailed = 1;
                 lerr = w->err;
             }
-            if (!isfinite(w->result_f)) continue;
+            /* only a search that ran to its end counts as a minimum */
+            if (!jobs[k].ran || w->failed || !isfinite(w->result_f)) {
+                worker_free(w);
+                continue;
+            }
             /* cluster */
             int hit = -1;
             for (int q = 0; q < res->local_minima; q++) {

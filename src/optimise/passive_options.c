@@ -153,6 +153,7 @@ int so_passive_option(so_passive_opts *o, const so_model *m, const char *key, co
     if (!strcmp(key, "max-starts"))
         return set_int(&o->max_starts, 1, SO_PASSIVE_MAX_MINIMA, key, v, file, line, err);
     if (!strcmp(key, "maxeval")) return set_int(&o->maxeval, 2, 1000000000, key, v, file, line, err);
-    if (!strcmp(key, "threads")) return set_int(&o->threads, 1, 16, key, v, file, line, err);
+    if (!strcmp(key, "threads"))
+        return set_int(&o->threads, 1, SO_PASSIVE_MAX_THREADS, key, v, file, line, err);
     return so_error_at(err, SO_EINPUT, file, line, "%s: not an option of the passive search", key);
 }
