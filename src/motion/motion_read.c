@@ -251,287 +251,341 @@ static int guess_degrees(const so_motion *mo)
     return 0;
 }
 
-int so_motion_parse(const char *text, const char *name,
-                    const so_motion_read_opts *opts, so_motion **out,
-                    so_error *err)
+/* so_motion_parse, stage by stage; each stage returns SO_OK or an error
+ * (what it allocated stays in the state for so_motion_parse to free). */
+typedef struct parse_state {
+    const char *name;
+    const so_motion_read_opts *opts;
+    text_line *ln;
+    int nlines;
+    char **fields;               /* split_fields buffer */
+    int fcap;
+    int first_text;              /* first non-blank line */
+    int endheader, label_idx, body_start, label_line;
+    header_info h;
+    so_motion_format fmt;
+    int ncol;
+    const char *const *labels;
+    const char **label_tok;      /* labels of a file with a header */
+    int nrow;
+    so_motion *mo;
+} parse_state;
+
+/* Lines of buf (cut in place), refusing binary files and empty ones. */
+static int split_lines(parse_state *P, char *buf, so_error *err)
 {
-    static const so_motion_read_opts defaults = {0};
-    if (!opts) opts = &defaults;
-    if (!name) name = "<text>";
-    *out = NULL;
-
+    const char *name = P->name;
     int rc = SO_OK;
-    char *buf = strdup(text ? text : "");
-    text_line *ln = NULL;
-    char **fields = NULL;
-    int fcap = 0;
-    so_motion *mo = NULL;
-    /* declared before the first goto: done frees it */
-    const char **label_tok = NULL;
-    if (!buf) return so_error_set(err, SO_ENUMERIC, "%s: out of memory", name);
-
     /* lines */
-    int nlines = 0, lcap = 0;
+    int lcap = 0;
     for (char *p = buf; *p || p == buf; ) {
-        if (nlines == lcap) {
+        if (P->nlines == lcap) {
             lcap = lcap ? 2 * lcap : 256;
-            text_line *t = realloc(ln, (size_t)lcap * sizeof *t);
-            if (!t) { rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", name); goto done; }
-            ln = t;
+            text_line *t = realloc(P->ln, (size_t)lcap * sizeof *t);
+            if (!t) { rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", name); return rc; }
+            P->ln = t;
         }
         char *nl = strchr(p, '\n');
         if (nl) *nl = '\0';
         size_t len = strlen(p);
         if (len && p[len - 1] == '\r') p[len - 1] = '\0';
-        ln[nlines].s = p;
-        ln[nlines].no = nlines + 1;
-        nlines++;
+        P->ln[P->nlines].s = p;
+        P->ln[P->nlines].no = P->nlines + 1;
+        P->nlines++;
         if (!nl) break;
         p = nl + 1;
         if (!*p) break;
     }
     /* control characters other than whitespace mean a binary file (the
      * bytes would also garble every message that quotes a field) */
-    for (int i = 0; i < nlines; i++)
-        for (const unsigned char *c = (const unsigned char *)ln[i].s; *c; c++)
+    for (int i = 0; i < P->nlines; i++)
+        for (const unsigned char *c = (const unsigned char *)P->ln[i].s; *c; c++)
             if ((*c < 32 && !isspace(*c)) || *c == 127) {
-                rc = so_error_at(err, SO_EINPUT, name, ln[i].no,
+                rc = so_error_at(err, SO_EINPUT, name, P->ln[i].no,
                                  "control character (byte 0x%02x, column %d): not a text "
-                                 "motion file", *c, (int)(c - (const unsigned char *)ln[i].s) + 1);
-                goto done;
+                                 "motion file", *c, (int)(c - (const unsigned char *)P->ln[i].s) + 1);
+                return rc;
             }
-    int first_text = -1;
-    for (int i = 0; i < nlines; i++)
-        if (!is_blank(ln[i].s)) { first_text = i; break; }
-    if (first_text < 0) {
+    P->first_text = -1;
+    for (int i = 0; i < P->nlines; i++)
+        if (!is_blank(P->ln[i].s)) { P->first_text = i; break; }
+    if (P->first_text < 0) {
         rc = so_error_at(err, SO_EINPUT, name, 0, "empty file (no header, no data)");
-        goto done;
+        return rc;
     }
 
-    int endheader = -1;
-    for (int i = 0; i < nlines; i++) {
+    return rc;
+}
+
+/* The header up to endheader (SIMM, OpenSim) or none (.dat): the format and where the labels and rows start. */
+static int read_header(parse_state *P, so_error *err)
+{
+    const char *name = P->name;
+    const so_motion_read_opts *opts = P->opts;
+    int rc = SO_OK;
+    P->endheader = -1;
+    for (int i = 0; i < P->nlines; i++) {
         char tmp[32];
-        const char *s = ln[i].s;
+        const char *s = P->ln[i].s;
         while (*s == ' ' || *s == '\t') s++;
         size_t n = strcspn(s, " \t");
         if (n == 9 && n < sizeof tmp) {
             memcpy(tmp, s, n); tmp[n] = '\0';
-            if (!strcasecmp(tmp, "endheader") && is_blank(s + n)) { endheader = i; break; }
+            if (!strcasecmp(tmp, "endheader") && is_blank(s + n)) { P->endheader = i; break; }
         }
     }
 
-    header_info h;
-    memset(&h, 0, sizeof h);
-    h.datacolumns = h.datarows = h.nrows_kv = h.ncols_kv = -1;
-    h.in_degrees = -1;
-    so_motion_format fmt;
-    int label_idx = -1, body_start;
-    if (endheader >= 0) {
+    P->h.datacolumns = P->h.datarows = P->h.nrows_kv = P->h.ncols_kv = -1;
+    P->h.in_degrees = -1;
+    P->label_idx = -1;
+    if (P->endheader >= 0) {
         if (opts->format == SO_FMT_DAT) {
-            rc = so_error_at(err, SO_EINPUT, name, ln[endheader].no,
+            rc = so_error_at(err, SO_EINPUT, name, P->ln[P->endheader].no,
                              "'endheader' in a file read as headerless .dat");
-            goto done;
+            return rc;
         }
-        rc = parse_header(name, ln, endheader, &h, err);
-        if (rc) goto done;
-        fmt = opts->format != SO_FMT_AUTO ? opts->format
-              : h.simm_keywords ? SO_FMT_SIMM : SO_FMT_OPENSIM;
-        for (int i = endheader + 1; i < nlines; i++)
-            if (!is_blank(ln[i].s)) { label_idx = i; break; }
-        if (label_idx < 0) {
-            rc = so_error_at(err, SO_EINPUT, name, ln[endheader].no,
+        rc = parse_header(name, P->ln, P->endheader, &P->h, err);
+        if (rc) return rc;
+        P->fmt = opts->format != SO_FMT_AUTO ? opts->format
+              : P->h.simm_keywords ? SO_FMT_SIMM : SO_FMT_OPENSIM;
+        for (int i = P->endheader + 1; i < P->nlines; i++)
+            if (!is_blank(P->ln[i].s)) { P->label_idx = i; break; }
+        if (P->label_idx < 0) {
+            rc = so_error_at(err, SO_EINPUT, name, P->ln[P->endheader].no,
                              "nothing after endheader: expected a line of column labels");
-            goto done;
+            return rc;
         }
-        body_start = label_idx + 1;
+        P->body_start = P->label_idx + 1;
     } else {
         if (opts->format == SO_FMT_SIMM || opts->format == SO_FMT_OPENSIM) {
             rc = so_error_at(err, SO_EINPUT, name, 0, "no 'endheader' line in a %s file",
                              opts->format == SO_FMT_SIMM ? "SIMM motion" : "OpenSim motion");
-            goto done;
+            return rc;
         }
-        fmt = SO_FMT_DAT;
-        body_start = first_text;
+        P->fmt = SO_FMT_DAT;
+        P->body_start = P->first_text;
     }
 
+    return rc;
+}
+
+/* The column labels: the line after endheader, or for .dat the given or default ones. */
+static int read_labels(parse_state *P, so_error *err)
+{
+    const char *name = P->name;
+    const so_motion_read_opts *opts = P->opts;
+    int rc = SO_OK;
     /* labels */
-    int ncol;
-    const char *const *labels;
-    int label_line = 0;
-    if (fmt != SO_FMT_DAT) {
-        label_line = ln[label_idx].no;
-        char *copy = ln[label_idx].s;
-        ncol = split_fields(copy, &fields, &fcap);
-        if (ncol < 0) { rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", name); goto done; }
+    if (P->fmt != SO_FMT_DAT) {
+        P->label_line = P->ln[P->label_idx].no;
+        char *copy = P->ln[P->label_idx].s;
+        P->ncol = split_fields(copy, &P->fields, &P->fcap);
+        if (P->ncol < 0) { rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", name); return rc; }
         double x;
-        if (parse_num(fields[0], &x) == 0) {
-            rc = so_error_at(err, SO_EINPUT, name, label_line,
+        if (parse_num(P->fields[0], &x) == 0) {
+            rc = so_error_at(err, SO_EINPUT, name, P->label_line,
                              "expected the column labels after endheader, found numbers");
-            goto done;
+            return rc;
         }
-        if (strcasecmp(fields[0], "time")) {
-            rc = so_error_at(err, SO_EINPUT, name, label_line,
-                             "the first column is '%s'; it must be 'time'", fields[0]);
-            goto done;
+        if (strcasecmp(P->fields[0], "time")) {
+            rc = so_error_at(err, SO_EINPUT, name, P->label_line,
+                             "the first column is '%s'; it must be 'time'", P->fields[0]);
+            return rc;
         }
         int dup_a = 0, dup_b = 0;
-        if (find_duplicate((const char *const *)fields, ncol, &dup_a, &dup_b)) {
-            rc = so_error_at(err, SO_EINPUT, name, label_line,
+        if (find_duplicate((const char *const *)P->fields, P->ncol, &dup_a, &dup_b)) {
+            rc = so_error_at(err, SO_EINPUT, name, P->label_line,
                              "column label '%s' appears twice (columns %d and %d)",
-                             fields[dup_a], dup_a + 1, dup_b + 1);
-            goto done;
+                             P->fields[dup_a], dup_a + 1, dup_b + 1);
+            return rc;
         }
-        if (h.datacolumns >= 0 && h.datacolumns != ncol) {
-            rc = so_error_at(err, SO_EINPUT, name, h.datacolumns_line,
+        if (P->h.datacolumns >= 0 && P->h.datacolumns != P->ncol) {
+            rc = so_error_at(err, SO_EINPUT, name, P->h.datacolumns_line,
                              "datacolumns says %ld but the label line (line %d) has %d columns",
-                             h.datacolumns, label_line, ncol);
-            goto done;
+                             P->h.datacolumns, P->label_line, P->ncol);
+            return rc;
         }
-        if (h.ncols_kv >= 0 && h.ncols_kv != ncol) {
-            rc = so_error_at(err, SO_EINPUT, name, h.ncols_line,
+        if (P->h.ncols_kv >= 0 && P->h.ncols_kv != P->ncol) {
+            rc = so_error_at(err, SO_EINPUT, name, P->h.ncols_line,
                              "nColumns=%ld but the label line (line %d) has %d columns",
-                             h.ncols_kv, label_line, ncol);
-            goto done;
+                             P->h.ncols_kv, P->label_line, P->ncol);
+            return rc;
         }
-        label_tok = malloc((size_t)ncol * sizeof *label_tok);
-        if (!label_tok) { rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", name); goto done; }
-        memcpy(label_tok, fields, (size_t)ncol * sizeof *label_tok);
-        label_tok[0] = "time";
-        labels = label_tok;
+        P->label_tok = malloc((size_t)P->ncol * sizeof *P->label_tok);
+        if (!P->label_tok) { rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", name); return rc; }
+        memcpy(P->label_tok, P->fields, (size_t)P->ncol * sizeof *P->label_tok);
+        P->label_tok[0] = "time";
+        P->labels = P->label_tok;
     } else {
         /* column count from the first row */
-        char *tmp = strdup(ln[first_text].s);
-        ncol = tmp ? split_fields(tmp, &fields, &fcap) : -1;
-        if (ncol < 0) { free(tmp); rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", name); goto done; }
-        for (int c = 0; c < ncol; c++) {
+        char *tmp = strdup(P->ln[P->first_text].s);
+        P->ncol = tmp ? split_fields(tmp, &P->fields, &P->fcap) : -1;
+        if (P->ncol < 0) { free(tmp); rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", name); return rc; }
+        for (int c = 0; c < P->ncol; c++) {
             double x;
-            if (parse_num(fields[c], &x) == 1) {
-                rc = so_error_at(err, SO_EINPUT, name, ln[first_text].no,
+            if (parse_num(P->fields[c], &x) == 1) {
+                rc = so_error_at(err, SO_EINPUT, name, P->ln[P->first_text].no,
                                  "no 'endheader' line, and this first line is not numeric "
                                  "data ('%s'): expected a SIMM or OpenSim header, or a "
-                                 "headerless .dat", fields[c]);
+                                 "headerless .dat", P->fields[c]);
                 free(tmp);
-                goto done;
+                return rc;
             }
         }
         free(tmp);
         if (opts->dat_labels) {
-            if (opts->dat_nlabels != ncol) {
-                rc = so_error_at(err, SO_EINPUT, name, ln[first_text].no,
+            if (opts->dat_nlabels != P->ncol) {
+                rc = so_error_at(err, SO_EINPUT, name, P->ln[P->first_text].no,
                                  "the .dat row has %d columns but %d column labels were given",
-                                 ncol, opts->dat_nlabels);
-                goto done;
+                                 P->ncol, opts->dat_nlabels);
+                return rc;
             }
-            labels = opts->dat_labels;
+            P->labels = opts->dat_labels;
         } else {
-            if (ncol != 7 && ncol != 13 && ncol != 19) {
-                rc = so_error_at(err, SO_EINPUT, name, ln[first_text].no,
+            if (P->ncol != 7 && P->ncol != 13 && P->ncol != 19) {
+                rc = so_error_at(err, SO_EINPUT, name, P->ln[P->first_text].no,
                                  "the .dat row has %d columns; the .dat layout is time, "
                                  "q1..q6 [, u1..u6 [, udot1..udot6]] (7, 13 or 19 columns)",
-                                 ncol);
-                goto done;
+                                 P->ncol);
+                return rc;
             }
-            labels = dat_default_labels;
+            P->labels = dat_default_labels;
         }
-        for (int a = 0; a < ncol; a++)
-            for (int b = a + 1; b < ncol; b++)
-                if (!strcmp(labels[a], labels[b])) {
+        for (int a = 0; a < P->ncol; a++)
+            for (int b = a + 1; b < P->ncol; b++)
+                if (!strcmp(P->labels[a], P->labels[b])) {
                     rc = so_error_at(err, SO_EINPUT, name, 0,
-                                     "column label '%s' given twice", labels[a]);
-                    goto done;
+                                     "column label '%s' given twice", P->labels[a]);
+                    return rc;
                 }
     }
 
+    return rc;
+}
+
+/* The data rows into a new motion table: field counts, numbers, time increasing. */
+static int read_rows(parse_state *P, so_error *err)
+{
+    const char *name = P->name;
+    int rc = SO_OK;
     /* count rows */
-    int nrow = 0;
-    for (int i = body_start; i < nlines; i++)
-        if (!is_blank(ln[i].s)) nrow++;
-    mo = so_motion_create(nrow, ncol, labels);
-    free(label_tok);
-    label_tok = NULL;
-    if (!mo || !(mo->line = calloc((size_t)(nrow > 0 ? nrow : 1), sizeof *mo->line))) {
+    P->nrow = 0;
+    for (int i = P->body_start; i < P->nlines; i++)
+        if (!is_blank(P->ln[i].s)) P->nrow++;
+    P->mo = so_motion_create(P->nrow, P->ncol, P->labels);
+    free(P->label_tok);
+    P->label_tok = NULL;
+    if (!P->mo || !(P->mo->line = calloc((size_t)(P->nrow > 0 ? P->nrow : 1), sizeof *P->mo->line))) {
         rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", name);
-        goto done;
+        return rc;
     }
-    if (nrow == 0) {
-        rc = so_error_at(err, SO_EINPUT, name, fmt == SO_FMT_DAT ? 0 : label_line,
+    if (P->nrow == 0) {
+        rc = so_error_at(err, SO_EINPUT, name, P->fmt == SO_FMT_DAT ? 0 : P->label_line,
                          "no data rows after the column labels");
-        goto done;
+        return rc;
     }
     int r = 0;
-    for (int i = body_start; i < nlines; i++) {
-        if (is_blank(ln[i].s)) continue;
-        int nf = split_fields(ln[i].s, &fields, &fcap);
-        if (nf < 0) { rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", name); goto done; }
-        if (nf != ncol) {
-            rc = so_error_at(err, SO_EINPUT, name, ln[i].no,
-                             "row has %d fields, expected %d (%s)%s", nf, ncol,
-                             fmt == SO_FMT_DAT ? "as many as the first row" : "one per column label",
-                             nf < ncol ? ": truncated row?" : "");
-            goto done;
+    for (int i = P->body_start; i < P->nlines; i++) {
+        if (is_blank(P->ln[i].s)) continue;
+        int nf = split_fields(P->ln[i].s, &P->fields, &P->fcap);
+        if (nf < 0) { rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", name); return rc; }
+        if (nf != P->ncol) {
+            rc = so_error_at(err, SO_EINPUT, name, P->ln[i].no,
+                             "row has %d fields, expected %d (%s)%s", nf, P->ncol,
+                             P->fmt == SO_FMT_DAT ? "as many as the first row" : "one per column label",
+                             nf < P->ncol ? ": truncated row?" : "");
+            return rc;
         }
-        for (int c = 0; c < ncol; c++) {
+        for (int c = 0; c < P->ncol; c++) {
             double x;
-            int e = parse_num(fields[c], &x);
+            int e = parse_num(P->fields[c], &x);
             if (e) {
-                rc = so_error_at(err, SO_EINPUT, name, ln[i].no,
-                                 "field %d (column '%s') is %s: '%s'", c + 1, mo->label[c],
+                rc = so_error_at(err, SO_EINPUT, name, P->ln[i].no,
+                                 "field %d (column '%s') is %s: '%s'", c + 1, P->mo->label[c],
                                  e == 1 ? "not a number" : "not finite (NaN/Inf/overflow)",
-                                 fields[c]);
-                goto done;
+                                 P->fields[c]);
+                return rc;
             }
-            so_motion_set(mo, r, c, x);
+            so_motion_set(P->mo, r, c, x);
         }
-        mo->line[r] = ln[i].no;
+        P->mo->line[r] = P->ln[i].no;
         if (r > 0) {
-            double tp = so_motion_get(mo, r - 1, 0), t = so_motion_get(mo, r, 0);
+            double tp = so_motion_get(P->mo, r - 1, 0), t = so_motion_get(P->mo, r, 0);
             if (!(t > tp)) {
-                rc = so_error_at(err, SO_EINPUT, name, ln[i].no,
+                rc = so_error_at(err, SO_EINPUT, name, P->ln[i].no,
                                  "time %.10g %s the previous row's %.10g (line %d): time must "
                                  "increase strictly", t, t == tp ? "repeats" : "is before",
-                                 tp, mo->line[r - 1]);
-                goto done;
+                                 tp, P->mo->line[r - 1]);
+                return rc;
             }
         }
         r++;
     }
-    if (h.datarows >= 0 && h.datarows != nrow) {
-        rc = so_error_at(err, SO_EINPUT, name, h.datarows_line,
-                         "datarows says %ld but the file has %d data rows", h.datarows, nrow);
-        goto done;
+    return rc;
+}
+
+/* The header's row counts against the rows, enough rows; then the table's format, names and units. */
+static int check_motion(parse_state *P, so_error *err)
+{
+    const char *name = P->name;
+    const so_motion_read_opts *opts = P->opts;
+    int rc = SO_OK;
+    if (P->h.datarows >= 0 && P->h.datarows != P->nrow) {
+        rc = so_error_at(err, SO_EINPUT, name, P->h.datarows_line,
+                         "datarows says %ld but the file has %d data rows", P->h.datarows, P->nrow);
+        return rc;
     }
-    if (h.nrows_kv >= 0 && h.nrows_kv != nrow) {
-        rc = so_error_at(err, SO_EINPUT, name, h.nrows_line,
-                         "nRows=%ld but the file has %d data rows", h.nrows_kv, nrow);
-        goto done;
+    if (P->h.nrows_kv >= 0 && P->h.nrows_kv != P->nrow) {
+        rc = so_error_at(err, SO_EINPUT, name, P->h.nrows_line,
+                         "nRows=%ld but the file has %d data rows", P->h.nrows_kv, P->nrow);
+        return rc;
     }
-    if (nrow < MIN_ROWS) {
-        rc = so_error_at(err, SO_EINPUT, name, mo->line[nrow - 1],
-                         "only %d data row%s; at least %d are needed", nrow,
-                         nrow == 1 ? "" : "s", MIN_ROWS);
-        goto done;
+    if (P->nrow < MIN_ROWS) {
+        rc = so_error_at(err, SO_EINPUT, name, P->mo->line[P->nrow - 1],
+                         "only %d data row%s; at least %d are needed", P->nrow,
+                         P->nrow == 1 ? "" : "s", MIN_ROWS);
+        return rc;
     }
 
-    mo->format = fmt;
-    snprintf(mo->path, sizeof mo->path, "%s", name);
-    if (h.have_name && h.name[0]) snprintf(mo->name, sizeof mo->name, "%s", h.name);
-    else so_path_stem(name, mo->name, sizeof mo->name);
-    snprintf(mo->comment, sizeof mo->comment, "%s", h.comment);
-    mo->header_lines = fmt == SO_FMT_DAT ? 0 : ln[label_idx].no;
-    if (opts->units == SO_UNITS_DEG) mo->in_degrees = 1;
-    else if (opts->units == SO_UNITS_RAD) mo->in_degrees = 0;
-    else if (h.in_degrees >= 0) mo->in_degrees = h.in_degrees;
-    else if (fmt == SO_FMT_SIMM || fmt == SO_FMT_DAT) mo->in_degrees = 1; /* their convention */
-    else mo->in_degrees = guess_degrees(mo);
-    rc = check_units(name, mo, err);
+    P->mo->format = P->fmt;
+    snprintf(P->mo->path, sizeof P->mo->path, "%s", name);
+    if (P->h.have_name && P->h.name[0]) snprintf(P->mo->name, sizeof P->mo->name, "%s", P->h.name);
+    else so_path_stem(name, P->mo->name, sizeof P->mo->name);
+    snprintf(P->mo->comment, sizeof P->mo->comment, "%s", P->h.comment);
+    P->mo->header_lines = P->fmt == SO_FMT_DAT ? 0 : P->ln[P->label_idx].no;
+    if (opts->units == SO_UNITS_DEG) P->mo->in_degrees = 1;
+    else if (opts->units == SO_UNITS_RAD) P->mo->in_degrees = 0;
+    else if (P->h.in_degrees >= 0) P->mo->in_degrees = P->h.in_degrees;
+    else if (P->fmt == SO_FMT_SIMM || P->fmt == SO_FMT_DAT) P->mo->in_degrees = 1; /* their convention */
+    else P->mo->in_degrees = guess_degrees(P->mo);
+    rc = check_units(name, P->mo, err);
 
-done:
-    free(label_tok);
-    free(fields);
-    free(ln);
+    return rc;
+}
+
+int so_motion_parse(const char *text, const char *name,
+                    const so_motion_read_opts *opts, so_motion **out,
+                    so_error *err)
+{
+    static const so_motion_read_opts defaults = {0};
+    parse_state P;
+    memset(&P, 0, sizeof P);
+    P.opts = opts ? opts : &defaults;
+    P.name = name ? name : "<text>";
+    *out = NULL;
+    char *buf = strdup(text ? text : "");
+    if (!buf) return so_error_set(err, SO_ENUMERIC, "%s: out of memory", P.name);
+    int rc = split_lines(&P, buf, err);
+    if (!rc) rc = read_header(&P, err);
+    if (!rc) rc = read_labels(&P, err);
+    if (!rc) rc = read_rows(&P, err);
+    if (!rc) rc = check_motion(&P, err);
+    free(P.label_tok);
+    free(P.fields);
+    free(P.ln);
     free(buf);
-    if (rc) { so_motion_free(mo); mo = NULL; }
-    *out = mo;
+    if (rc) so_motion_free(P.mo);
+    else *out = P.mo;
     return rc;
 }
 

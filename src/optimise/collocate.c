@@ -724,28 +724,21 @@ static int check_opts(const so_model *m, const so_traj *sw, const so_colloc_opts
     return SO_OK;
 }
 
-int so_collocate(const so_model *m, const so_traj *sw, const so_colloc_opts *o,
-                 so_colloc_result *res, so_error *err)
-{
-    double wall0 = so_wall_seconds();
-    memset(res, 0, sizeof *res);
-    res->derivative_errors = -1;
-    res->point = "none";
-    int rc = check_opts(m, sw, o, err);
-    if (rc) return rc;
+/* The NLP's vectors: x and its bounds, g and its bounds. */
+typedef struct nlp_vecs {
+    double *x, *xl, *xu;         /* nv */
+    double *gl, *gu, *g;         /* ng */
+} nlp_vecs;
 
-    colloc_ctx c;
-    memset(&c, 0, sizeof c);
-    c.m = m;
-    c.o = o;
-    c.ndof = m->ndof;
-    c.scheme = o->scheme;
-    c.W = o->track_weight;
-    c.fault = o->fault_injection;
+/* Problem set-up, part 1: the free coordinates (default hip and knee) and
+ * the ligament elements at them. */
+static int setup_free(const so_model *m, const so_colloc_opts *o, colloc_ctx *c, int *freemask,
+                      so_error *err)
+{
     const int n = m->ndof;
+    int rc;
     int any = 0;
     for (int i = 0; i < n; i++) any |= o->free[i] != 0;
-    int freemask[SO_MAX_DOF] = {0};
     if (any) {
         for (int i = 0; i < n; i++) freemask[i] = o->free[i] != 0;
     } else {
@@ -756,130 +749,161 @@ int so_collocate(const so_model *m, const so_traj *sw, const so_colloc_opts *o,
         freemask[h] = freemask[k] = 1;
     }
     for (int i = 0; i < n; i++)
-        if (freemask[i]) c.fi[c.nf++] = i;
+        if (freemask[i]) c->fi[c->nf++] = i;
     if (o->ligaments && o->ligaments->n > 0) {
         if (o->ligaments->n > SO_LIGAMENT_MAX)
             return so_error_set(err, SO_EINPUT, "at most %d ligament elements", SO_LIGAMENT_MAX);
-        c.lig = o->ligaments;
-        for (int k = 0; k < c.lig->n; k++) {
-            const so_ligament *l = &c.lig->lig[k];
+        c->lig = o->ligaments;
+        for (int k = 0; k < c->lig->n; k++) {
+            const so_ligament *l = &c->lig->lig[k];
             if ((rc = so_ligament_check(m, l, err))) return rc;
-            c.lig_slot[k] = -1;
-            for (int j = 0; j < c.nf; j++)
-                if (c.fi[j] == l->dof) c.lig_slot[k] = j;
-            if (c.lig_slot[k] < 0)
+            c->lig_slot[k] = -1;
+            for (int j = 0; j < c->nf; j++)
+                if (c->fi[j] == l->dof) c->lig_slot[k] = j;
+            if (c->lig_slot[k] < 0)
                 return so_error_set(err, SO_EINPUT,
                                     "ligament at %s: that coordinate is prescribed, not free",
                                     m->dof_name[l->dof]);
         }
     }
-    c.N = o->nodes;
-    c.P = c.scheme == SO_COLLOC_HERMITE_SIMPSON ? 2 * c.N - 1 : c.N;
-    double t0 = sw->t[0], t1 = sw->t[sw->n - 1];
-    c.T = t1 - t0;
-    c.h = c.T / (c.N - 1);
-    c.nv = 4 * c.nf * c.P;
-    c.ng = c.nf * c.P + ndefect_rows(&c);
-    c.nnz_jac = count_jacobian(&c);
-    c.nnz_h = o->hessian == SO_COLLOC_HESS_EXACT ? count_hessian(&c) : 0;
+    return SO_OK;
+}
 
-    res->scheme = c.scheme;
-    res->nodes = c.N;
+/* Problem set-up, part 2: sizes, the result's header, and every array
+ * (freed by free_work and so_colloc_result_free, also after a failure). */
+static int setup_problem(const so_model *m, const so_traj *sw, const so_colloc_opts *o, colloc_ctx *c,
+                         const int *freemask, so_colloc_result *res, nlp_vecs *v, so_error *err)
+{
+    const int n = m->ndof;
+    c->N = o->nodes;
+    c->P = c->scheme == SO_COLLOC_HERMITE_SIMPSON ? 2 * c->N - 1 : c->N;
+    c->T = sw->t[sw->n - 1] - sw->t[0];
+    c->h = c->T / (c->N - 1);
+    c->nv = 4 * c->nf * c->P;
+    c->ng = c->nf * c->P + ndefect_rows(c);
+    c->nnz_jac = count_jacobian(c);
+    c->nnz_h = o->hessian == SO_COLLOC_HESS_EXACT ? count_hessian(c) : 0;
+
+    res->scheme = c->scheme;
+    res->nodes = c->N;
     for (int i = 0; i < n; i++) res->free[i] = freemask[i];
-    if (c.lig) res->ligaments = *c.lig;
+    if (c->lig) res->ligaments = *c->lig;
     res->ligaments.ndof = n;
 
-    const size_t PN = (size_t)c.P * n;
-    c.t = calloc((size_t)c.P, sizeof(double));
-    c.w = calloc((size_t)c.P, sizeof(double));
-    c.qd = calloc(PN, sizeof(double));
-    c.ud = calloc(PN, sizeof(double));
-    c.ad = calloc(PN, sizeof(double));
-    c.x_iter = calloc((size_t)c.nv, sizeof(double));
-    c.x_best = calloc((size_t)c.nv, sizeof(double));
-    c.gtmp = calloc((size_t)c.ng, sizeof(double));
-    double *x = calloc((size_t)c.nv, sizeof(double));
-    double *xl = calloc((size_t)c.nv, sizeof(double));
-    double *xu = calloc((size_t)c.nv, sizeof(double));
-    double *gl = calloc((size_t)c.ng, sizeof(double));
-    double *gu = calloc((size_t)c.ng, sizeof(double));
-    double *g = calloc((size_t)c.ng, sizeof(double));
-    c.d = so_data_create(m);
-    c.dc = so_data_cs_create(m);
-    int traj_rc = so_traj_alloc(&res->traj, c.P, n, 1);
+    const size_t PN = (size_t)c->P * n;
+    c->t = calloc((size_t)c->P, sizeof(double));
+    c->w = calloc((size_t)c->P, sizeof(double));
+    c->qd = calloc(PN, sizeof(double));
+    c->ud = calloc(PN, sizeof(double));
+    c->ad = calloc(PN, sizeof(double));
+    c->x_iter = calloc((size_t)c->nv, sizeof(double));
+    c->x_best = calloc((size_t)c->nv, sizeof(double));
+    c->gtmp = calloc((size_t)c->ng, sizeof(double));
+    v->x = calloc((size_t)c->nv, sizeof(double));
+    v->xl = calloc((size_t)c->nv, sizeof(double));
+    v->xu = calloc((size_t)c->nv, sizeof(double));
+    v->gl = calloc((size_t)c->ng, sizeof(double));
+    v->gu = calloc((size_t)c->ng, sizeof(double));
+    v->g = calloc((size_t)c->ng, sizeof(double));
+    c->d = so_data_create(m);
+    c->dc = so_data_cs_create(m);
+    int traj_rc = so_traj_alloc(&res->traj, c->P, n, 1);
     so_traj_label(&res->traj, m);
     snprintf(res->traj.source, sizeof res->traj.source, "collocation");
     res->q_data = calloc(PN, sizeof(double));
     res->tau_id = calloc(PN, sizeof(double));
-    IpoptProblem nlp = NULL;
-    int locked = 0;
-    char logpath[64] = "";
-    if (!c.t || !c.w || !c.qd || !c.ud || !c.ad || !c.x_iter || !c.x_best || !c.gtmp || !x || !xl ||
-        !xu || !gl || !gu || !g || !c.d || !c.dc || traj_rc || !res->q_data || !res->tau_id) {
-        rc = so_error_set(err, SO_ENUMERIC, "out of memory (%d collocation points)", c.P);
-        goto done;
+    if (!c->t || !c->w || !c->qd || !c->ud || !c->ad || !c->x_iter || !c->x_best || !c->gtmp || !v->x || !v->xl ||
+        !v->xu || !v->gl || !v->gu || !v->g || !c->d || !c->dc || traj_rc || !res->q_data || !res->tau_id) {
+        return so_error_set(err, SO_ENUMERIC, "out of memory (%d collocation points)", c->P);
     }
 
-    /* mesh, quadrature weights (trapezoidal or Simpson), data at the points */
-    for (int p = 0; p < c.P; p++) {
-        double frac = (double)p / (c.P - 1);
-        c.t[p] = p == c.P - 1 ? t1 : t0 + frac * c.T;
-        so_swing_eval(sw, c.t[p], c.qd + (size_t)p * n, c.ud + (size_t)p * n, c.ad + (size_t)p * n);
+    return SO_OK;
+}
+
+/* The mesh, the quadrature weights (trapezoidal or Simpson) and the data at
+ * the points. */
+static void build_mesh(colloc_ctx *c, const so_traj *sw)
+{
+    const int n = c->ndof;
+    double t0 = sw->t[0], t1 = sw->t[sw->n - 1];
+    for (int p = 0; p < c->P; p++) {
+        double frac = (double)p / (c->P - 1);
+        c->t[p] = p == c->P - 1 ? t1 : t0 + frac * c->T;
+        so_swing_eval(sw, c->t[p], c->qd + (size_t)p * n, c->ud + (size_t)p * n, c->ad + (size_t)p * n);
     }
-    if (c.scheme == SO_COLLOC_TRAPEZOIDAL) {
-        for (int k = 0; k < c.N - 1; k++) {
-            c.w[k] += 0.5 * c.h;
-            c.w[k + 1] += 0.5 * c.h;
+    if (c->scheme == SO_COLLOC_TRAPEZOIDAL) {
+        for (int k = 0; k < c->N - 1; k++) {
+            c->w[k] += 0.5 * c->h;
+            c->w[k + 1] += 0.5 * c->h;
         }
     } else {
-        for (int k = 0; k < c.N - 1; k++) {
-            c.w[2 * k] += c.h / 6.0;
-            c.w[2 * k + 1] += 4.0 * c.h / 6.0;
-            c.w[2 * k + 2] += c.h / 6.0;
+        for (int k = 0; k < c->N - 1; k++) {
+            c->w[2 * k] += c->h / 6.0;
+            c->w[2 * k + 1] += 4.0 * c->h / 6.0;
+            c->w[2 * k + 2] += c->h / 6.0;
         }
     }
 
-    /* initial guess: the data and its inverse dynamics; bounds */
+}
+
+/* The initial guess (the data and its inverse dynamics, the actuator
+ * torque the data needs: also res->tau_id) and the bounds. */
+static void initial_guess(const so_model *m, const so_colloc_opts *o, colloc_ctx *c, so_colloc_result *res,
+                          nlp_vecs *v)
+{
+    const int n = m->ndof;
     const double big = 1e20;
     const double tb = o->torque_bound > 0 ? o->torque_bound : big;
-    for (int p = 0; p < c.P; p++) {
+    for (int p = 0; p < c->P; p++) {
         double tau[SO_MAX_DOF];
-        so_inverse(m, c.d, c.qd + (size_t)p * n, c.ud + (size_t)p * n, c.ad + (size_t)p * n, tau);
+        so_inverse(m, c->d, c->qd + (size_t)p * n, c->ud + (size_t)p * n, c->ad + (size_t)p * n, tau);
         {
             /* the actuator torque the data needs on top of any ligament */
             double lig[SO_MAX_DOF];
-            ligament_moments(&c, c.qd + (size_t)p * n, c.ud + (size_t)p * n, lig, NULL, NULL, NULL);
-            for (int j = 0; j < c.nf; j++) tau[c.fi[j]] -= lig[j];
+            ligament_moments(c, c->qd + (size_t)p * n, c->ud + (size_t)p * n, lig, NULL, NULL, NULL);
+            for (int j = 0; j < c->nf; j++) tau[c->fi[j]] -= lig[j];
         }
         memcpy(res->tau_id + (size_t)p * n, tau, sizeof(double) * n);
-        for (int j = 0; j < c.nf; j++) {
-            int dj = c.fi[j];
-            x[vq(&c, p, j)] = c.qd[(size_t)p * n + dj];
-            x[vu(&c, p, j)] = c.ud[(size_t)p * n + dj];
-            x[va(&c, p, j)] = c.ad[(size_t)p * n + dj];
+        for (int j = 0; j < c->nf; j++) {
+            int dj = c->fi[j];
+            v->x[vq(c, p, j)] = c->qd[(size_t)p * n + dj];
+            v->x[vu(c, p, j)] = c->ud[(size_t)p * n + dj];
+            v->x[va(c, p, j)] = c->ad[(size_t)p * n + dj];
             double tg = tau[dj];
             if (tg > tb) tg = tb;
             if (tg < -tb) tg = -tb;
-            x[vt(&c, p, j)] = tg;
-            xl[vq(&c, p, j)] = xl[vu(&c, p, j)] = xl[va(&c, p, j)] = -big;
-            xu[vq(&c, p, j)] = xu[vu(&c, p, j)] = xu[va(&c, p, j)] = big;
-            xl[vt(&c, p, j)] = -tb;
-            xu[vt(&c, p, j)] = tb;
-            if ((p == 0 && o->fix_initial) || (p == c.P - 1 && o->fix_final)) {
-                xl[vq(&c, p, j)] = xu[vq(&c, p, j)] = x[vq(&c, p, j)];
-                xl[vu(&c, p, j)] = xu[vu(&c, p, j)] = x[vu(&c, p, j)];
+            v->x[vt(c, p, j)] = tg;
+            v->xl[vq(c, p, j)] = v->xl[vu(c, p, j)] = v->xl[va(c, p, j)] = -big;
+            v->xu[vq(c, p, j)] = v->xu[vu(c, p, j)] = v->xu[va(c, p, j)] = big;
+            v->xl[vt(c, p, j)] = -tb;
+            v->xu[vt(c, p, j)] = tb;
+            if ((p == 0 && o->fix_initial) || (p == c->P - 1 && o->fix_final)) {
+                v->xl[vq(c, p, j)] = v->xu[vq(c, p, j)] = v->x[vq(c, p, j)];
+                v->xl[vu(c, p, j)] = v->xu[vu(c, p, j)] = v->x[vu(c, p, j)];
             }
         }
     }
     /* all constraints are equalities (gl = gu = 0) */
+}
 
+/* The Ipopt solve: problem, options (scaling, derivative checker), the
+ * iterations, the checker's verdict.  Everything from CreateIpoptProblem to
+ * FreeIpoptProblem holds ipopt_mutex (see there); nothing else does. */
+static int solve_nlp(const so_colloc_opts *o, colloc_ctx *c, so_colloc_result *res, nlp_vecs *v,
+                     enum ApplicationReturnStatus *stp, so_error *err)
+{
+    const int n = c->ndof;
+    int rc = SO_OK;
+    char logpath[64] = "";
+    IpoptProblem nlp = NULL;
+    int locked = 0;
     pthread_mutex_lock(&ipopt_mutex);
     locked = 1;
-    nlp = CreateIpoptProblem(c.nv, xl, xu, c.ng, gl, gu, c.nnz_jac, c.nnz_h, 0, eval_f, eval_g,
+    nlp = CreateIpoptProblem(c->nv, v->xl, v->xu, c->ng, v->gl, v->gu, c->nnz_jac, c->nnz_h, 0, eval_f, eval_g,
                              eval_grad_f, eval_jac_g, eval_h);
     if (!nlp) {
         rc = so_error_set(err, SO_ENUMERIC, "Ipopt rejected the problem definition");
-        goto done;
+        goto out;
     }
     AddIpoptIntOption(nlp, "print_level", o->print_level);
     AddIpoptStrOption(nlp, "sb", "yes");
@@ -904,26 +928,26 @@ int so_collocate(const so_model *m, const so_traj *sw, const so_colloc_opts *o,
          * Hessian: there it changes nothing at moderate W and at W ~ 1e10
          * it lifts the scaled dual infeasibility's rounding floor above
          * tol (the torque gradients are multiplied by ~100). */
-        double *xs = malloc(sizeof(double) * (size_t)c.nv);
+        double *xs = malloc(sizeof(double) * (size_t)c->nv);
         if (!xs) {
             rc = so_error_set(err, SO_ENUMERIC, "out of memory");
-            goto done;
+            goto out;
         }
         static const double floor_[4] = {0.1, 1.0, 1.0, 1.0};
-        for (int j = 0; j < c.nf; j++) {
+        for (int j = 0; j < c->nf; j++) {
             double mx[4] = {0, 0, 0, 0};
-            for (int p = 0; p < c.P; p++) {
-                size_t k = (size_t)p * n + c.fi[j];
-                mx[0] = fmax(mx[0], fabs(c.qd[k]));
-                mx[1] = fmax(mx[1], fabs(c.ud[k]));
-                mx[2] = fmax(mx[2], fabs(c.ad[k]));
+            for (int p = 0; p < c->P; p++) {
+                size_t k = (size_t)p * n + c->fi[j];
+                mx[0] = fmax(mx[0], fabs(c->qd[k]));
+                mx[1] = fmax(mx[1], fabs(c->ud[k]));
+                mx[2] = fmax(mx[2], fabs(c->ad[k]));
                 mx[3] = fmax(mx[3], fabs(res->tau_id[k]));
             }
-            for (int p = 0; p < c.P; p++) {
-                xs[vq(&c, p, j)] = 1.0 / fmax(floor_[0], mx[0]);
-                xs[vu(&c, p, j)] = 1.0 / fmax(floor_[1], mx[1]);
-                xs[va(&c, p, j)] = 1.0 / fmax(floor_[2], mx[2]);
-                xs[vt(&c, p, j)] = 1.0 / fmax(floor_[3], mx[3]);
+            for (int p = 0; p < c->P; p++) {
+                xs[vq(c, p, j)] = 1.0 / fmax(floor_[0], mx[0]);
+                xs[vu(c, p, j)] = 1.0 / fmax(floor_[1], mx[1]);
+                xs[va(c, p, j)] = 1.0 / fmax(floor_[2], mx[2]);
+                xs[vt(c, p, j)] = 1.0 / fmax(floor_[3], mx[3]);
             }
         }
         /* user scaling of x; Ipopt's gradient-based scaling of f and g
@@ -945,7 +969,7 @@ int so_collocate(const so_model *m, const so_traj *sw, const so_colloc_opts *o,
         if (fd < 0) {
             rc = so_error_set(err, SO_ENUMERIC, "cannot create a temporary file for Ipopt's output");
             logpath[0] = '\0';
-            goto done;
+            goto out;
         }
         close(fd);
         AddIpoptStrOption(nlp, "output_file", logpath);
@@ -954,77 +978,101 @@ int so_collocate(const so_model *m, const so_traj *sw, const so_colloc_opts *o,
     SetIntermediateCallback(nlp, intermediate);
 
     double obj = 0.0;
-    enum ApplicationReturnStatus st = IpoptSolve(nlp, x, g, &obj, NULL, NULL, NULL, &c);
+    enum ApplicationReturnStatus st = IpoptSolve(nlp, v->x, v->g, &obj, NULL, NULL, NULL, c);
     res->ipopt_status = (int)st;
     snprintf(res->ipopt_message, sizeof res->ipopt_message, "%s", ipopt_status_name(st));
-    res->iterations = c.iters;
+    res->iterations = c->iters;
     FreeIpoptProblem(nlp);
     nlp = NULL;
     pthread_mutex_unlock(&ipopt_mutex);
     locked = 0;
     if (o->derivative_test) res->derivative_errors = parse_derivative_check(logpath);
 
+    *stp = st;
+out:
+    if (nlp) FreeIpoptProblem(nlp);
+    if (locked) pthread_mutex_unlock(&ipopt_mutex);
+    if (logpath[0]) unlink(logpath);
+    return rc;
+}
+
+/* Per-coordinate statistics of the point kept, with the scheme's
+ * quadrature. */
+static void point_statistics(const so_model *m, const colloc_ctx *c, so_colloc_result *res)
+{
+    const int n = m->ndof;
+    for (int i = 0; i < n; i++) {
+        double se = 0, mx = 0, pk = 0, s2 = 0, id2 = 0, dmx = 0;
+        for (int p = 0; p < c->P; p++) {
+            size_t k = (size_t)p * n + i;
+            double e = res->traj.q[k] - res->q_data[k];
+            se += c->w[p] * e * e;
+            if (fabs(e) > mx) mx = fabs(e);
+            if (fabs(res->traj.tau[k]) > pk) pk = fabs(res->traj.tau[k]);
+            s2 += c->w[p] * res->traj.tau[k] * res->traj.tau[k];
+            id2 += c->w[p] * res->tau_id[k] * res->tau_id[k];
+            double dd = fabs(res->traj.tau[k] - res->tau_id[k]);
+            if (dd > dmx) dmx = dd;
+        }
+        double deg = m->dof_kind[i] == SO_AXIS_ROT ? 180.0 / M_PI : 1.0;
+        res->rms_error_deg[i] = sqrt(se / c->T) * deg;
+        res->max_error_deg[i] = mx * deg;
+        res->peak_torque[i] = pk;
+        res->torque_rms[i] = sqrt(s2 / c->T);
+        res->id_rms[i] = sqrt(id2 / c->T);
+        res->id_max_diff[i] = dmx;
+    }
+}
+
+/* The outcome of the solve, the point kept (solution or best iterate) as
+ * the result's trajectory and torques, its statistics, and the message
+ * when it did not converge. */
+static int extract(const so_model *m, const so_colloc_opts *o, colloc_ctx *c, so_colloc_result *res,
+                   nlp_vecs *v, enum ApplicationReturnStatus st, so_error *err)
+{
+    const int n = m->ndof;
+    int rc;
     /* converged only on Ipopt's success; "acceptable level" and every
      * early stop count as failures.  Then the best iterate seen (the
      * intermediate callback tracked them) is kept, labelled. */
     int success = st == Solve_Succeeded;
     if (o->derivative_only) success = res->derivative_errors >= 0;
     res->converged = st == Solve_Succeeded;
-    res->interrupted = c.interrupted && !res->converged;
+    res->interrupted = c->interrupted && !res->converged;
     res->point = "solution";
     if (o->derivative_only) {
         res->point = "initial guess (derivative check only)";
     } else if (!res->converged) {
         res->point = "final iterate (not converged)";
-        if (c.have_best) {
-            constraints(&c, x, g);
-            double viol = max_abs(g, c.ng);
+        if (c->have_best) {
+            constraints(c, v->x, v->g);
+            double viol = max_abs(v->g, c->ng);
             double st2, sq2;
-            objective_terms(&c, x, &st2, &sq2);
-            double f = st2 + c.W * sq2;
-            if (!isfinite(f) || better(c.best_viol, c.best_obj, viol, f, o->constr_tol))
-                memcpy(x, c.x_best, sizeof(double) * (size_t)c.nv);
+            objective_terms(c, v->x, &st2, &sq2);
+            double f = st2 + c->W * sq2;
+            if (!isfinite(f) || better(c->best_viol, c->best_obj, viol, f, o->constr_tol))
+                memcpy(v->x, c->x_best, sizeof(double) * (size_t)c->nv);
             res->point = res->interrupted ? "best iterate (interrupted)" : "best iterate (not converged)";
         }
     }
     res->status = success ? SO_OK : res->interrupted ? SO_EINTERRUPT : SO_ENUMERIC;
 
     /* the point kept: trajectory, torques, statistics */
-    constraints(&c, x, g);
-    res->constraint_violation = max_abs(g, c.ng);
-    objective_terms(&c, x, &res->torque_term, &res->track_term);
-    res->objective = res->torque_term + c.W * res->track_term;
-    for (int p = 0; p < c.P; p++) {
+    constraints(c, v->x, v->g);
+    res->constraint_violation = max_abs(v->g, c->ng);
+    objective_terms(c, v->x, &res->torque_term, &res->track_term);
+    res->objective = res->torque_term + c->W * res->track_term;
+    for (int p = 0; p < c->P; p++) {
         double *q = res->traj.q + (size_t)p * n, *u = res->traj.u + (size_t)p * n, *a = res->traj.udot + (size_t)p * n;
-        res->traj.t[p] = c.t[p];
-        point_state(&c, x, p, q, u, a);
-        memcpy(res->q_data + (size_t)p * n, c.qd + (size_t)p * n, sizeof(double) * n);
+        res->traj.t[p] = c->t[p];
+        point_state(c, v->x, p, q, u, a);
+        memcpy(res->q_data + (size_t)p * n, c->qd + (size_t)p * n, sizeof(double) * n);
         double tau[SO_MAX_DOF];
-        so_inverse(m, c.d, q, u, a, tau);
-        for (int j = 0; j < c.nf; j++) tau[c.fi[j]] = x[vt(&c, p, j)];
+        so_inverse(m, c->d, q, u, a, tau);
+        for (int j = 0; j < c->nf; j++) tau[c->fi[j]] = v->x[vt(c, p, j)];
         memcpy(res->traj.tau + (size_t)p * n, tau, sizeof(double) * n);
     }
-    for (int i = 0; i < n; i++) {
-        double se = 0, mx = 0, pk = 0, s2 = 0, id2 = 0, dmx = 0;
-        for (int p = 0; p < c.P; p++) {
-            size_t k = (size_t)p * n + i;
-            double e = res->traj.q[k] - res->q_data[k];
-            se += c.w[p] * e * e;
-            if (fabs(e) > mx) mx = fabs(e);
-            if (fabs(res->traj.tau[k]) > pk) pk = fabs(res->traj.tau[k]);
-            s2 += c.w[p] * res->traj.tau[k] * res->traj.tau[k];
-            id2 += c.w[p] * res->tau_id[k] * res->tau_id[k];
-            double dd = fabs(res->traj.tau[k] - res->tau_id[k]);
-            if (dd > dmx) dmx = dd;
-        }
-        double deg = m->dof_kind[i] == SO_AXIS_ROT ? 180.0 / M_PI : 1.0;
-        res->rms_error_deg[i] = sqrt(se / c.T) * deg;
-        res->max_error_deg[i] = mx * deg;
-        res->peak_torque[i] = pk;
-        res->torque_rms[i] = sqrt(s2 / c.T);
-        res->id_rms[i] = sqrt(id2 / c.T);
-        res->id_max_diff[i] = dmx;
-    }
+    point_statistics(m, c, res);
     if (!success && res->interrupted)
         rc = so_error_set(err, SO_EINTERRUPT,
                           "collocation was interrupted by a signal after %d Ipopt iterations "
@@ -1038,27 +1086,61 @@ int so_collocate(const so_model *m, const so_traj *sw, const so_colloc_opts *o,
                           res->constraint_violation, res->objective);
     else
         rc = SO_OK;
+    return rc;
+}
 
-done:
-    if (nlp) FreeIpoptProblem(nlp);
-    if (locked) pthread_mutex_unlock(&ipopt_mutex);
-    if (logpath[0]) unlink(logpath);
-    so_data_free(c.d);
-    so_data_cs_free(c.dc);
-    free(c.t);
-    free(c.w);
-    free(c.qd);
-    free(c.ud);
-    free(c.ad);
-    free(c.x_iter);
-    free(c.x_best);
-    free(c.gtmp);
-    free(x);
-    free(xl);
-    free(xu);
-    free(gl);
-    free(gu);
-    free(g);
+/* The working arrays of so_collocate. */
+static void free_work(colloc_ctx *c, nlp_vecs *v)
+{
+    so_data_free(c->d);
+    so_data_cs_free(c->dc);
+    free(c->t);
+    free(c->w);
+    free(c->qd);
+    free(c->ud);
+    free(c->ad);
+    free(c->x_iter);
+    free(c->x_best);
+    free(c->gtmp);
+    free(v->x);
+    free(v->xl);
+    free(v->xu);
+    free(v->gl);
+    free(v->gu);
+    free(v->g);
+}
+
+int so_collocate(const so_model *m, const so_traj *sw, const so_colloc_opts *o,
+                 so_colloc_result *res, so_error *err)
+{
+    double wall0 = so_wall_seconds();
+    memset(res, 0, sizeof *res);
+    res->derivative_errors = -1;
+    res->point = "none";
+    int rc = check_opts(m, sw, o, err);
+    if (rc) return rc;
+
+    colloc_ctx c;
+    memset(&c, 0, sizeof c);
+    c.m = m;
+    c.o = o;
+    c.ndof = m->ndof;
+    c.scheme = o->scheme;
+    c.W = o->track_weight;
+    c.fault = o->fault_injection;
+    int freemask[SO_MAX_DOF] = {0};
+    if ((rc = setup_free(m, o, &c, freemask, err))) return rc;
+    nlp_vecs v;
+    memset(&v, 0, sizeof v);
+    rc = setup_problem(m, sw, o, &c, freemask, res, &v, err);
+    enum ApplicationReturnStatus st = Internal_Error;
+    if (!rc) {
+        build_mesh(&c, sw);
+        initial_guess(m, o, &c, res, &v);
+        rc = solve_nlp(o, &c, res, &v, &st, err);
+    }
+    if (!rc) rc = extract(m, o, &c, res, &v, st, err);
+    free_work(&c, &v);
     res->wall_seconds = so_wall_seconds() - wall0;
     return rc;
 }

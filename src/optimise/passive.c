@@ -831,6 +831,354 @@ static double newton_step(const pctx *c, const double *p, const double *g, const
     return s;
 }
 
+/* so_passive, stage by stage. */
+
+/* Stage 1a: f at every point of the grid (HUGE_VAL where the simulation
+ * failed), on nt threads; the grid simulations are counted in res. */
+static void grid_evaluate(const pctx *c, const int *dims, int npts, double *F, int nt, so_passive_result *res)
+{
+    /* a point no job evaluated counts as failed, never as a start */
+    for (int idx = 0; idx < npts; idx++) F[idx] = HUGE_VAL;
+    grid_job jobs[SO_PASSIVE_MAX_THREADS];
+    int njob = nt < npts ? nt : npts;
+    for (int k = 0; k < njob; k++)
+        jobs[k] = (grid_job){.c = c, .npts = npts, .first = k, .stride = njob, .dims = dims, .F = F};
+    run_parallel(grid_run, jobs, sizeof jobs[0], njob, njob);
+    for (int k = 0; k < njob; k++) res->sim_grid += jobs[k].ran ? jobs[k].sims : 0;
+    res->grid_points = npts;
+}
+
+/* Stage 1b: the starts of the local searches from the grid values (see
+ * inside), best first, into starts[0..]; returns their count, or -1 when
+ * out of memory. */
+static int grid_pick_starts(const pctx *c, const int *dims, int npts, const double *F,
+                            double (*starts)[NF_MAX + 1], so_passive_result *res)
+{
+    const so_passive_opts *o = c->o;
+    const int nf = c->nf;
+    int nstart = 0;
+    if (npts < 1) return 0;
+    /* Starts: the grid points lower than all their neighbours (diagonals
+     * included), lowest first, at most max_starts; then, up to
+     * min_starts, greedily the lowest remaining points that are not
+     * neighbours of a start already taken (basins the coarse grid cannot
+     * separate: with three free joints a 5-point grid hides some). */
+    int *order = malloc((size_t)npts * sizeof *order), nfin = 0;
+    int (*chosen)[NF_MAX] = malloc((size_t)(npts + 1) * sizeof *chosen);
+    unsigned char *isminv = calloc((size_t)npts, 1);
+    if (!order || !chosen || !isminv) {
+        free(order);
+        free(chosen);
+        free(isminv);
+        return -1;
+    }
+    for (int idx = 0; idx < npts; idx++) {
+        if (!isfinite(F[idx])) continue;
+        order[nfin++] = idx;
+        int sub[NF_MAX], r = idx, ismin = 1;
+        for (int j = nf - 1; j >= 0; j--) {
+            sub[j] = r % dims[j];
+            r /= dims[j];
+        }
+        int nnb = 1;
+        for (int j = 0; j < nf; j++) nnb *= 3;
+        for (int nb = 0; nb < nnb && ismin; nb++) {
+            int t = nb, nidx = 0, self = 1, inside = 1;
+            for (int j = 0; j < nf; j++) {
+                int d = t % 3 - 1;
+                t /= 3;
+                if (d) self = 0;
+                int sj = sub[j] + d;
+                if (sj < 0 || sj >= dims[j]) inside = 0;
+                nidx = nidx * dims[j] + sj;
+            }
+            if (self || !inside) continue;
+            if (!(F[nidx] > F[idx])) ismin = 0;
+        }
+        isminv[idx] = (unsigned char)ismin;
+        res->grid_minima += ismin;
+    }
+    /* insertion sort by F (npts is small) */
+    for (int a1 = 1; a1 < nfin; a1++)
+        for (int b1 = a1; b1 > 0 && F[order[b1]] < F[order[b1 - 1]]; b1--) {
+            int t = order[b1];
+            order[b1] = order[b1 - 1];
+            order[b1 - 1] = t;
+        }
+    int maxs = o->max_starts > 0 ? o->max_starts : 4;
+    int mins = o->min_starts > 0 ? o->min_starts : (nf <= 2 ? 2 : 4);
+    if (mins > maxs) maxs = mins;
+    for (int pass = 0; pass < 2; pass++)
+        for (int a1 = 0; a1 < nfin && nstart < (pass ? mins : maxs); a1++) {
+            int idx = order[a1], sub[NF_MAX], r = idx;
+            if (pass == 0 && !isminv[idx]) continue;
+            if (pass == 1 && isminv[idx]) continue; /* taken, or left out by max_starts */
+            for (int j = nf - 1; j >= 0; j--) {
+                sub[j] = r % dims[j];
+                r /= dims[j];
+            }
+            int near = 0;
+            for (int k = 0; k < nstart && !near && pass == 1; k++) {
+                int far = 0;
+                for (int j = 0; j < nf; j++)
+                    if (abs(sub[j] - chosen[k][j]) > 1) far = 1;
+                near = !far;
+            }
+            if (near) continue;
+            memcpy(chosen[nstart], sub, sizeof sub);
+            starts[nstart][0] = F[idx];
+            grid_point(c, dims, idx, &starts[nstart][1]);
+            nstart++;
+        }
+    /* best first */
+    for (int a1 = 1; a1 < nstart; a1++)
+        for (int b1 = a1; b1 > 0 && starts[b1][0] < starts[b1 - 1][0]; b1--) {
+            double t[NF_MAX + 1];
+            memcpy(t, starts[b1], sizeof t);
+            memcpy(starts[b1], starts[b1 - 1], sizeof t);
+            memcpy(starts[b1 - 1], t, sizeof t);
+        }
+    free(isminv);
+    free(order);
+    free(chosen);
+    return nstart;
+}
+
+/* Stage 1: the grid and the starts it gives ([f, p...], best first). */
+static int grid_stage(const pctx *c, int nt, double wall0, double (**startsp)[NF_MAX + 1], int *nstartp,
+                      so_passive_result *res, so_error *err)
+{
+    const so_passive_opts *o = c->o;
+    const int nf = c->nf;
+    int G = o->grid ? o->grid : (nf <= 3 ? 7 : 5);
+    int dims[NF_MAX], npts = 1;
+    for (int j = 0; j < nf; j++) {
+        dims[j] = G;
+        npts *= G;
+    }
+    double *F = malloc((size_t)npts * sizeof *F);
+    double (*starts)[NF_MAX + 1] = malloc((size_t)(npts + 1) * sizeof *starts);
+    if (!F || !starts) {
+        free(F);
+        free(starts);
+        return so_error_set(err, SO_ENUMERIC, "out of memory");
+    }
+    grid_evaluate(c, dims, npts, F, nt, res);
+    int nstart = grid_pick_starts(c, dims, npts, F, starts, res);
+    free(F);
+    if (nstart < 0) {
+        free(starts);
+        return so_error_set(err, SO_ENUMERIC, "out of memory");
+    }
+    if (nstart == 0 && cancelled(c)) {
+        /* interrupted before any grid point: start from the data */
+        starts[0][0] = HUGE_VAL;
+        for (int j = 0; j < nf; j++) starts[0][1 + j] = c->data_p[j];
+        nstart = 1;
+    } else if (nstart == 0) {
+        free(starts);
+        return so_error_set(err, SO_ENUMERIC, "every simulation of the %d-point grid failed", npts);
+    }
+    progress(o, "grid: %d simulations (rtol %g) in %.1f ms, %d grid minima, %d starts; best %.3f deg RMS",
+             res->sim_grid, o->rtol_grid, 1e3 * (so_wall_seconds() - wall0), res->grid_minima, nstart,
+             sqrt(starts[0][0]) * DEG);
+    *startsp = starts;
+    *nstartp = nstart;
+    return SO_OK;
+}
+
+/* Stage 3 (of a search with a grid): add a local search's result to the
+ * minima, merged with one closer than minima_merge_tol; 0 when the list
+ * is full. */
+static int add_minimum(const pctx *c, const worker *w, so_passive_result *res)
+{
+    const so_passive_opts *o = c->o;
+    const int nf = c->nf;
+    int hit = -1;
+    for (int q = 0; q < res->local_minima; q++) {
+        double d = 0;
+        for (int j = 0; j < nf; j++) d = fmax(d, fabs(res->minima[q].p[c->fd[j]] - w->result_p[j]));
+        if (d <= o->minima_merge_tol) hit = q;
+    }
+    if (hit < 0 && res->local_minima < SO_PASSIVE_MAX_MINIMA) {
+        hit = res->local_minima++;
+        res->minima[hit].objective = HUGE_VAL;
+    }
+    if (hit < 0) return 0;
+    res->minima[hit].starts++;
+    if (w->result_f < res->minima[hit].objective) {
+        res->minima[hit].objective = w->result_f;
+        for (int j = 0; j < nf; j++) res->minima[hit].p[c->fd[j]] = w->result_p[j];
+    }
+    return 1;
+}
+
+/* Stage 3: the minima best first. */
+static void sort_minima(so_passive_result *res)
+{
+    /* best first */
+    for (int a = 1; a < res->local_minima; a++)
+        for (int b = a; b > 0 && res->minima[b].objective < res->minima[b - 1].objective; b--) {
+            so_passive_minimum t = res->minima[b];
+            res->minima[b] = res->minima[b - 1];
+            res->minima[b - 1] = t;
+        }
+}
+
+/* Stage 2: a local search at the coarse tolerance from every start, on nt
+ * threads; their results become the minima (stage 3).  lfailed, lerr: the
+ * first search that failed. */
+static int local_stage(const pctx *c, int nt, double (*starts)[NF_MAX + 1], int nstart, so_passive_result *res,
+                       int *lfailed, so_error *lerr, so_error *err)
+{
+    const so_passive_opts *o = c->o;
+    const int nf = c->nf;
+    local_job *jobs = calloc((size_t)nstart, sizeof *jobs);
+    if (!jobs) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    for (int k = 0; k < nstart; k++) {
+        worker_init(&jobs[k].w, c, o->rtol_coarse, 0);
+        memcpy(jobs[k].start, &starts[k][1], (size_t)nf * sizeof(double));
+        jobs[k].step_stop = o->xtol_coarse;
+        jobs[k].xtol = 0.1 * o->xtol_coarse;
+        jobs[k].maxeval = c->maxeval;
+    }
+    run_parallel(local_run, jobs, sizeof jobs[0], nstart, nt);
+    res->local_searches = nstart;
+    for (int k = 0; k < nstart; k++) {
+        worker *w = &jobs[k].w;
+        res->sim_local += w->sims;
+        res->sim_sens += w->sens_sims;
+        if (w->failed && !*lfailed) {
+            *lfailed = 1;
+            *lerr = w->err;
+        }
+        /* only a search that ran to its end counts as a minimum */
+        int usable = jobs[k].ran && !w->failed && isfinite(w->result_f);
+        if (usable) usable = add_minimum(c, w, res);
+        worker_free(w);
+        if (usable)
+            progress(o, "local search %d/%d (%s, rtol %g): %.4f deg RMS after %d simulations, %s", k + 1, nstart,
+                     nlopt_algorithm_to_string((nlopt_algorithm)o->algorithm), o->rtol_coarse,
+                     sqrt(w->result_f) * DEG, w->sims, nlopt_result_to_string((nlopt_result)w->nlopt_result));
+    }
+    free(jobs);
+    return SO_OK;
+}
+
+/* Stage 4: the polish of the best point at the fine tolerance (pw, set up
+ * by the caller), with Gauss-Newton steps when NLopt stops short. */
+static void polish_stage(const pctx *c, worker *pw, const double *polish_start, so_passive_result *res)
+{
+    const so_passive_opts *o = c->o;
+    /* 3. polish the best at the fine tolerance */
+    local_search(pw, polish_start, c->step_tol, o->xtol, c->maxeval);
+    /* not after MAXEVAL/MAXTIME: a search that ran out of budget is
+     * reported as such */
+    if (!pw->stopped_by_step && !pw->failed && isfinite(pw->best_f) && pw->best_has_grad && !cancelled(c) &&
+        pw->nlopt_result != NLOPT_MAXEVAL_REACHED && pw->nlopt_result != NLOPT_MAXTIME_REACHED) {
+        progress(o, "polish: NLopt stopped with %s short of the step test; quasi-Newton steps on the exact "
+                    "gradient from its best point",
+                 nlopt_result_to_string((nlopt_result)pw->nlopt_result));
+        res->gn_steps = gauss_newton_refine(pw, c->step_tol, 4, 0);
+        if (!pw->stopped_by_step && !pw->failed) {
+            /* stalled: the integration noise of the gradient is above the
+             * test; it scales with the tolerance */
+            pw->rtol = 0.1 * o->rtol;
+            progress(o, "polish: the steps stalled at a Gauss-Newton step of %.2g rad/s; again at rtol %g", pw->step,
+                     pw->rtol);
+            res->gn_steps += gauss_newton_refine(pw, c->step_tol, 4, 1);
+        }
+    }
+}
+
+/* Stage 5: the result at the polished point (gradient, errors, the
+ * simulation), whether it converged, and the note saying why not. */
+static int finish(const pctx *c, worker *pw, int lfailed, const so_error *lerr, double wall0, double wall_polish,
+                  so_passive_result *res, so_error *err)
+{
+    const so_passive_opts *o = c->o;
+    const int nf = c->nf;
+    res->rtol_final = pw->rtol;
+    res->sim_polish = pw->sims;
+    res->sim_sens += pw->sens_sims;
+    res->nlopt_result = pw->nlopt_result;
+    res->nlopt_result_name = nlopt_result_to_string((nlopt_result)pw->nlopt_result);
+    if (o->global == SO_PASSIVE_GLOBAL_NONE) {
+        res->local_searches = 1;
+        res->local_minima = 1;
+        res->minima[0].starts = 1;
+        res->minima[0].objective = pw->best_f;
+        for (int j = 0; j < nf; j++) res->minima[0].p[c->fd[j]] = pw->best_p[j];
+    }
+    res->simulations = res->sim_grid + res->sim_local + res->sim_polish;
+
+    if (!isfinite(pw->best_f)) {
+        worker_free(pw);
+        res->wall_seconds = so_wall_seconds() - wall0;
+        return so_error_set(err, SO_ENUMERIC, "the polish failed: %s", pw->err.msg);
+    }
+    /* gradient and Gauss-Newton matrix at the best point (derivative-free
+     * searches did not compute them) */
+    if (!pw->best_has_grad) {
+        double f, g[NF_MAX], H[NF_MAX * NF_MAX];
+        worker tw;
+        worker_init(&tw, c, o->rtol, 0);
+        if (!evaluate(&tw, pw->best_p, o->rtol, 1, &f, g, H, NULL)) {
+            memcpy(pw->best_g, g, sizeof g);
+            memcpy(pw->best_H, H, sizeof H);
+            pw->best_has_grad = 1;
+        }
+        res->sim_polish += tw.sims;
+        res->sim_sens += tw.sens_sims;
+        res->simulations += tw.sims;
+    }
+    for (int j = 0; j < nf; j++) {
+        res->init_u[c->fd[j]] = pw->best_p[j];
+        res->gradient[c->fd[j]] = pw->best_has_grad ? pw->best_g[j] : NAN;
+    }
+    res->objective = pw->best_f;
+    res->objective_rms = sqrt(pw->best_f);
+    res->newton_step = pw->best_has_grad ? newton_step(c, pw->best_p, pw->best_g, pw->best_H, &res->at_bound) : NAN;
+    res->sim = pw->best_sim;
+    memset(&pw->best_sim, 0, sizeof pw->best_sim);
+    worker_free(pw);
+    so_sim_error(c->m, c->s, &res->sim, res->rms, res->max);
+
+    int nlopt_ok = pw->nlopt_result > 0 && pw->nlopt_result != NLOPT_MAXEVAL_REACHED &&
+                   pw->nlopt_result != NLOPT_MAXTIME_REACHED;
+    if (pw->nlopt_result == NLOPT_ROUNDOFF_LIMITED || pw->stopped_by_step) nlopt_ok = 1;
+    res->stopped_by_step = pw->stopped_by_step;
+    int step_ok = res->newton_step <= c->step_tol;
+    res->step_tol = c->step_tol;
+    res->interrupted = cancelled(c);
+    res->converged = nlopt_ok && step_ok && !pw->failed && !res->interrupted;
+    if (res->interrupted)
+        snprintf(res->note, sizeof res->note,
+                 "interrupted by a signal after %d simulations: the best point found so far",
+                 res->simulations);
+    else if (pw->failed)
+        snprintf(res->note, sizeof res->note, "a simulation failed during the polish: %.200s", pw->err.msg);
+    else if (!nlopt_ok)
+        snprintf(res->note, sizeof res->note, "NLopt stopped with %s after %d simulations",
+                 res->nlopt_result_name, pw->sims);
+    else if (!step_ok)
+        snprintf(res->note, sizeof res->note,
+                 "NLopt reported %s but the Gauss-Newton step at the best point is %.3g rad/s (> %.3g)",
+                 res->nlopt_result_name, res->newton_step, c->step_tol);
+    else if (lfailed)
+        snprintf(res->note, sizeof res->note, "a local search from the grid failed (%.150s); the others agree",
+                 lerr->msg);
+    progress(o, "polish (rtol %g): %.5f deg RMS after %d simulations in %.1f ms, %s, Gauss-Newton step %.2g rad/s",
+             o->rtol, res->objective_rms * DEG, res->sim_polish, 1e3 * (so_wall_seconds() - wall_polish),
+             res->nlopt_result_name, res->newton_step);
+    res->wall_seconds = so_wall_seconds() - wall0;
+    if (res->interrupted)
+        return so_error_set(err, SO_EINTERRUPT, "the passive search was %s", res->note);
+    if (!res->converged)
+        return so_error_set(err, SO_ENUMERIC, "the passive search did not converge: %s", res->note);
+    return SO_OK;
+}
+
 int so_passive(const so_model *m, const so_traj *swing, const so_passive_opts *o, so_passive_result *res,
                so_error *err)
 {
@@ -851,130 +1199,11 @@ int so_passive(const so_model *m, const so_traj *swing, const so_passive_opts *o
     }
     const int nt = nthreads(o);
 
-    /* 1. starts */
+    /* 1. starts: from the grid, or the one given */
     double (*starts)[NF_MAX + 1] = NULL;  /* [f, p...] */
     int nstart = 0;
     if (o->global == SO_PASSIVE_GLOBAL_GRID) {
-        int G = o->grid ? o->grid : (nf <= 3 ? 7 : 5);
-        int dims[NF_MAX], npts = 1;
-        for (int j = 0; j < nf; j++) {
-            dims[j] = G;
-            npts *= G;
-        }
-        double *F = malloc((size_t)npts * sizeof *F);
-        starts = malloc((size_t)(npts + 1) * sizeof *starts);
-        if (!F || !starts) {
-            free(F);
-            free(starts);
-            return so_error_set(err, SO_ENUMERIC, "out of memory");
-        }
-        /* a point no job evaluated counts as failed, never as a start */
-        for (int idx = 0; idx < npts; idx++) F[idx] = HUGE_VAL;
-        grid_job jobs[SO_PASSIVE_MAX_THREADS];
-        int njob = nt < npts ? nt : npts;
-        for (int k = 0; k < njob; k++)
-            jobs[k] = (grid_job){.c = &c, .npts = npts, .first = k, .stride = njob, .dims = dims, .F = F};
-        run_parallel(grid_run, jobs, sizeof jobs[0], njob, njob);
-        for (int k = 0; k < njob; k++) res->sim_grid += jobs[k].ran ? jobs[k].sims : 0;
-        res->grid_points = npts;
-        /* Starts: the grid points lower than all their neighbours (diagonals
-         * included), lowest first, at most max_starts; then, up to
-         * min_starts, greedily the lowest remaining points that are not
-         * neighbours of a start already taken (basins the coarse grid cannot
-         * separate: with three free joints a 5-point grid hides some). */
-        int *order = malloc((size_t)npts * sizeof *order), nfin = 0;
-        int (*chosen)[NF_MAX] = malloc((size_t)(npts + 1) * sizeof *chosen);
-        unsigned char *isminv = calloc((size_t)npts, 1);
-        if (!order || !chosen || !isminv) {
-            free(order);
-            free(chosen);
-            free(isminv);
-            free(F);
-            free(starts);
-            return so_error_set(err, SO_ENUMERIC, "out of memory");
-        }
-        for (int idx = 0; idx < npts; idx++) {
-            if (!isfinite(F[idx])) continue;
-            order[nfin++] = idx;
-            int sub[NF_MAX], r = idx, ismin = 1;
-            for (int j = nf - 1; j >= 0; j--) {
-                sub[j] = r % dims[j];
-                r /= dims[j];
-            }
-            int nnb = 1;
-            for (int j = 0; j < nf; j++) nnb *= 3;
-            for (int nb = 0; nb < nnb && ismin; nb++) {
-                int t = nb, nidx = 0, self = 1, inside = 1;
-                for (int j = 0; j < nf; j++) {
-                    int d = t % 3 - 1;
-                    t /= 3;
-                    if (d) self = 0;
-                    int sj = sub[j] + d;
-                    if (sj < 0 || sj >= dims[j]) inside = 0;
-                    nidx = nidx * dims[j] + sj;
-                }
-                if (self || !inside) continue;
-                if (!(F[nidx] > F[idx])) ismin = 0;
-            }
-            isminv[idx] = (unsigned char)ismin;
-            res->grid_minima += ismin;
-        }
-        /* insertion sort by F (npts is small) */
-        for (int a1 = 1; a1 < nfin; a1++)
-            for (int b1 = a1; b1 > 0 && F[order[b1]] < F[order[b1 - 1]]; b1--) {
-                int t = order[b1];
-                order[b1] = order[b1 - 1];
-                order[b1 - 1] = t;
-            }
-        int maxs = o->max_starts > 0 ? o->max_starts : 4;
-        int mins = o->min_starts > 0 ? o->min_starts : (nf <= 2 ? 2 : 4);
-        if (mins > maxs) maxs = mins;
-        for (int pass = 0; pass < 2; pass++)
-            for (int a1 = 0; a1 < nfin && nstart < (pass ? mins : maxs); a1++) {
-                int idx = order[a1], sub[NF_MAX], r = idx;
-                if (pass == 0 && !isminv[idx]) continue;
-                if (pass == 1 && isminv[idx]) continue; /* taken, or left out by max_starts */
-                for (int j = nf - 1; j >= 0; j--) {
-                    sub[j] = r % dims[j];
-                    r /= dims[j];
-                }
-                int near = 0;
-                for (int k = 0; k < nstart && !near && pass == 1; k++) {
-                    int far = 0;
-                    for (int j = 0; j < nf; j++)
-                        if (abs(sub[j] - chosen[k][j]) > 1) far = 1;
-                    near = !far;
-                }
-                if (near) continue;
-                memcpy(chosen[nstart], sub, sizeof sub);
-                starts[nstart][0] = F[idx];
-                grid_point(&c, dims, idx, &starts[nstart][1]);
-                nstart++;
-            }
-        /* best first */
-        for (int a1 = 1; a1 < nstart; a1++)
-            for (int b1 = a1; b1 > 0 && starts[b1][0] < starts[b1 - 1][0]; b1--) {
-                double t[NF_MAX + 1];
-                memcpy(t, starts[b1], sizeof t);
-                memcpy(starts[b1], starts[b1 - 1], sizeof t);
-                memcpy(starts[b1 - 1], t, sizeof t);
-            }
-        free(isminv);
-        free(order);
-        free(chosen);
-        free(F);
-        if (nstart == 0 && cancelled(&c)) {
-            /* interrupted before any grid point: start from the data */
-            starts[0][0] = HUGE_VAL;
-            for (int j = 0; j < nf; j++) starts[0][1 + j] = c.data_p[j];
-            nstart = 1;
-        } else if (nstart == 0) {
-            free(starts);
-            return so_error_set(err, SO_ENUMERIC, "every simulation of the %d-point grid failed", npts);
-        }
-        progress(o, "grid: %d simulations (rtol %g) in %.1f ms, %d grid minima, %d starts; best %.3f deg RMS",
-                 res->sim_grid, o->rtol_grid, 1e3 * (so_wall_seconds() - wall0), res->grid_minima, nstart,
-                 sqrt(starts[0][0]) * DEG);
+        if ((rc = grid_stage(&c, nt, wall0, &starts, &nstart, res, err))) return rc;
     } else {
         starts = malloc(sizeof *starts);
         if (!starts) return so_error_set(err, SO_ENUMERIC, "out of memory");
@@ -984,185 +1213,34 @@ int so_passive(const so_model *m, const so_traj *swing, const so_passive_opts *o
         nstart = 1;
     }
 
-    /* 2. local searches at the coarse tolerance (skipped without a global
-     * stage: the polish is the one local search) */
+    /* 2, 3. local searches at the coarse tolerance and their minima
+     * (skipped without a global stage: the polish is the one local
+     * search; and when cancelled: the best grid point goes straight to
+     * the polish, which stops after evaluating it) */
     double polish_start[NF_MAX];
     so_error lerr = {0};
     int lfailed = 0;
-    if (o->global == SO_PASSIVE_GLOBAL_GRID && cancelled(&c)) {
-        /* the best grid point goes straight to the polish, which stops
-         * after evaluating it */
-        for (int j = 0; j < nf; j++) polish_start[j] = starts[0][1 + j];
-    } else if (o->global == SO_PASSIVE_GLOBAL_GRID) {
-        local_job *jobs = calloc((size_t)nstart, sizeof *jobs);
-        if (!jobs) {
-            free(starts);
-            return so_error_set(err, SO_ENUMERIC, "out of memory");
-        }
-        for (int k = 0; k < nstart; k++) {
-            worker_init(&jobs[k].w, &c, o->rtol_coarse, 0);
-            memcpy(jobs[k].start, &starts[k][1], (size_t)nf * sizeof(double));
-            jobs[k].step_stop = o->xtol_coarse;
-            jobs[k].xtol = 0.1 * o->xtol_coarse;
-            jobs[k].maxeval = c.maxeval;
-        }
-        run_parallel(local_run, jobs, sizeof jobs[0], nstart, nt);
-        res->local_searches = nstart;
-        for (int k = 0; k < nstart; k++) {
-            worker *w = &jobs[k].w;
-            res->sim_local += w->sims;
-            res->sim_sens += w->sens_sims;
-            if (w->failed && !lfailed) {
-                lfailed = 1;
-                lerr = w->err;
-            }
-            /* only a search that ran to its end counts as a minimum */
-            if (!jobs[k].ran || w->failed || !isfinite(w->result_f)) {
-                worker_free(w);
-                continue;
-            }
-            /* cluster */
-            int hit = -1;
-            for (int q = 0; q < res->local_minima; q++) {
-                double d = 0;
-                for (int j = 0; j < nf; j++) d = fmax(d, fabs(res->minima[q].p[c.fd[j]] - w->result_p[j]));
-                if (d <= o->minima_merge_tol) hit = q;
-            }
-            if (hit < 0 && res->local_minima < SO_PASSIVE_MAX_MINIMA) {
-                hit = res->local_minima++;
-                res->minima[hit].objective = HUGE_VAL;
-            }
-            if (hit < 0) continue;
-            res->minima[hit].starts++;
-            if (w->result_f < res->minima[hit].objective) {
-                res->minima[hit].objective = w->result_f;
-                for (int j = 0; j < nf; j++) res->minima[hit].p[c.fd[j]] = w->result_p[j];
-            }
-            worker_free(w);
-            progress(o, "local search %d/%d (%s, rtol %g): %.4f deg RMS after %d simulations, %s", k + 1, nstart,
-                     nlopt_algorithm_to_string((nlopt_algorithm)o->algorithm), o->rtol_coarse,
-                     sqrt(w->result_f) * DEG, w->sims, nlopt_result_to_string((nlopt_result)w->nlopt_result));
-        }
-        free(jobs);
-        if (res->local_minima == 0) {
+    for (int j = 0; j < nf; j++) polish_start[j] = starts[0][1 + j];
+    if (o->global == SO_PASSIVE_GLOBAL_GRID && !cancelled(&c)) {
+        rc = local_stage(&c, nt, starts, nstart, res, &lfailed, &lerr, err);
+        if (!rc && res->local_minima == 0)
+            rc = so_error_set(err, SO_ENUMERIC, "every local search failed: %s", lerr.msg);
+        if (rc) {
             free(starts);
             res->wall_seconds = so_wall_seconds() - wall0;
-            return so_error_set(err, SO_ENUMERIC, "every local search failed: %s", lerr.msg);
+            return rc;
         }
-        /* best first */
-        for (int a = 1; a < res->local_minima; a++)
-            for (int b = a; b > 0 && res->minima[b].objective < res->minima[b - 1].objective; b--) {
-                so_passive_minimum t = res->minima[b];
-                res->minima[b] = res->minima[b - 1];
-                res->minima[b - 1] = t;
-            }
+        sort_minima(res);
         for (int j = 0; j < nf; j++) polish_start[j] = res->minima[0].p[c.fd[j]];
-    } else {
-        for (int j = 0; j < nf; j++) polish_start[j] = starts[0][1 + j];
     }
     free(starts);
 
+    /* 4. polish the best at the fine tolerance, 5. the result */
     double wall_polish = so_wall_seconds();
-    /* 3. polish the best at the fine tolerance */
     worker pw;
     worker_init(&pw, &c, o->rtol, 1);
-    local_search(&pw, polish_start, c.step_tol, o->xtol, c.maxeval);
-    /* not after MAXEVAL/MAXTIME: a search that ran out of budget is
-     * reported as such */
-    if (!pw.stopped_by_step && !pw.failed && isfinite(pw.best_f) && pw.best_has_grad && !cancelled(&c) &&
-        pw.nlopt_result != NLOPT_MAXEVAL_REACHED && pw.nlopt_result != NLOPT_MAXTIME_REACHED) {
-        progress(o, "polish: NLopt stopped with %s short of the step test; quasi-Newton steps on the exact "
-                    "gradient from its best point",
-                 nlopt_result_to_string((nlopt_result)pw.nlopt_result));
-        res->gn_steps = gauss_newton_refine(&pw, c.step_tol, 4, 0);
-        if (!pw.stopped_by_step && !pw.failed) {
-            /* stalled: the integration noise of the gradient is above the
-             * test; it scales with the tolerance */
-            pw.rtol = 0.1 * o->rtol;
-            progress(o, "polish: the steps stalled at a Gauss-Newton step of %.2g rad/s; again at rtol %g", pw.step,
-                     pw.rtol);
-            res->gn_steps += gauss_newton_refine(&pw, c.step_tol, 4, 1);
-        }
-    }
-    res->rtol_final = pw.rtol;
-    res->sim_polish = pw.sims;
-    res->sim_sens += pw.sens_sims;
-    res->nlopt_result = pw.nlopt_result;
-    res->nlopt_result_name = nlopt_result_to_string((nlopt_result)pw.nlopt_result);
-    if (o->global == SO_PASSIVE_GLOBAL_NONE) {
-        res->local_searches = 1;
-        res->local_minima = 1;
-        res->minima[0].starts = 1;
-        res->minima[0].objective = pw.best_f;
-        for (int j = 0; j < nf; j++) res->minima[0].p[c.fd[j]] = pw.best_p[j];
-    }
-    res->simulations = res->sim_grid + res->sim_local + res->sim_polish;
-
-    if (!isfinite(pw.best_f)) {
-        worker_free(&pw);
-        res->wall_seconds = so_wall_seconds() - wall0;
-        return so_error_set(err, SO_ENUMERIC, "the polish failed: %s", pw.err.msg);
-    }
-    /* gradient and Gauss-Newton matrix at the best point (derivative-free
-     * searches did not compute them) */
-    if (!pw.best_has_grad) {
-        double f, g[NF_MAX], H[NF_MAX * NF_MAX];
-        worker tw;
-        worker_init(&tw, &c, o->rtol, 0);
-        if (!evaluate(&tw, pw.best_p, o->rtol, 1, &f, g, H, NULL)) {
-            memcpy(pw.best_g, g, sizeof g);
-            memcpy(pw.best_H, H, sizeof H);
-            pw.best_has_grad = 1;
-        }
-        res->sim_polish += tw.sims;
-        res->sim_sens += tw.sens_sims;
-        res->simulations += tw.sims;
-    }
-    for (int j = 0; j < nf; j++) {
-        res->init_u[c.fd[j]] = pw.best_p[j];
-        res->gradient[c.fd[j]] = pw.best_has_grad ? pw.best_g[j] : NAN;
-    }
-    res->objective = pw.best_f;
-    res->objective_rms = sqrt(pw.best_f);
-    res->newton_step = pw.best_has_grad ? newton_step(&c, pw.best_p, pw.best_g, pw.best_H, &res->at_bound) : NAN;
-    res->sim = pw.best_sim;
-    memset(&pw.best_sim, 0, sizeof pw.best_sim);
-    worker_free(&pw);
-    so_sim_error(m, swing, &res->sim, res->rms, res->max);
-
-    int nlopt_ok = pw.nlopt_result > 0 && pw.nlopt_result != NLOPT_MAXEVAL_REACHED &&
-                   pw.nlopt_result != NLOPT_MAXTIME_REACHED;
-    if (pw.nlopt_result == NLOPT_ROUNDOFF_LIMITED || pw.stopped_by_step) nlopt_ok = 1;
-    res->stopped_by_step = pw.stopped_by_step;
-    int step_ok = res->newton_step <= c.step_tol;
-    res->step_tol = c.step_tol;
-    res->interrupted = cancelled(&c);
-    res->converged = nlopt_ok && step_ok && !pw.failed && !res->interrupted;
-    if (res->interrupted)
-        snprintf(res->note, sizeof res->note,
-                 "interrupted by a signal after %d simulations: the best point found so far",
-                 res->simulations);
-    else if (pw.failed)
-        snprintf(res->note, sizeof res->note, "a simulation failed during the polish: %.200s", pw.err.msg);
-    else if (!nlopt_ok)
-        snprintf(res->note, sizeof res->note, "NLopt stopped with %s after %d simulations",
-                 res->nlopt_result_name, pw.sims);
-    else if (!step_ok)
-        snprintf(res->note, sizeof res->note,
-                 "NLopt reported %s but the Gauss-Newton step at the best point is %.3g rad/s (> %.3g)",
-                 res->nlopt_result_name, res->newton_step, c.step_tol);
-    else if (lfailed)
-        snprintf(res->note, sizeof res->note, "a local search from the grid failed (%.150s); the others agree",
-                 lerr.msg);
-    progress(o, "polish (rtol %g): %.5f deg RMS after %d simulations in %.1f ms, %s, Gauss-Newton step %.2g rad/s",
-             o->rtol, res->objective_rms * DEG, res->sim_polish, 1e3 * (so_wall_seconds() - wall_polish),
-             res->nlopt_result_name, res->newton_step);
-    res->wall_seconds = so_wall_seconds() - wall0;
-    if (res->interrupted)
-        return so_error_set(err, SO_EINTERRUPT, "the passive search was %s", res->note);
-    if (!res->converged)
-        return so_error_set(err, SO_ENUMERIC, "the passive search did not converge: %s", res->note);
-    return SO_OK;
+    polish_stage(&c, &pw, polish_start, res);
+    return finish(&c, &pw, lfailed, &lerr, wall0, wall_polish, res, err);
 }
 
 int so_passive_objective(const so_model *m, const so_traj *swing, const so_passive_opts *o, const double *p,

@@ -220,30 +220,26 @@ static void record(sim_ctx *c, so_sim_result *r, int k, double t, const double *
     }
 }
 
-int so_simulate(const so_model *m, const so_traj *swing, const so_sim_opts *o,
-                so_sim_result *res, so_error *err)
+/* so_simulate's options against the model and the swing; fills the
+ * prescribed mask and free coordinates of c, and the state index of each
+ * sensitivity parameter. */
+static int sim_check(const so_model *m, const so_traj *swing, const so_sim_opts *o, sim_ctx *c,
+                     int *sens_state, so_error *err)
 {
-    double wall0 = so_wall_seconds();
-    memset(res, 0, sizeof *res);
-    sim_ctx c;
-    memset(&c, 0, sizeof c);
-    c.m = m;
-    c.swing = swing;
-    c.o = o;
     const int n = m->ndof;
     for (int i = 0; i < n; i++) {
-        c.pres[i] = o->prescribed[i] != 0;
-        if (!c.pres[i]) c.fi[c.nf++] = i;
+        c->pres[i] = o->prescribed[i] != 0;
+        if (!c->pres[i]) c->fi[c->nf++] = i;
     }
     if (!swing) {
         for (int i = 0; i < n; i++)
-            if (c.pres[i]) return so_error_set(err, SO_EINPUT, "prescribed coordinates need a swing");
+            if (c->pres[i]) return so_error_set(err, SO_EINPUT, "prescribed coordinates need a swing");
         if (!o->q0 || !o->u0 || !(o->t1 > o->t0) || o->nout < 2)
             return so_error_set(err, SO_EINPUT, "a simulation without a swing needs q0, u0, t0 < t1, nout >= 2");
         if (o->drive == SO_DRIVE_CONSISTENT)
             return so_error_set(err, SO_EINPUT, "consistent torques need a swing");
     }
-    if (c.nf == 0) return so_error_set(err, SO_EINPUT, "every coordinate is prescribed: nothing to integrate");
+    if (c->nf == 0) return so_error_set(err, SO_EINPUT, "every coordinate is prescribed: nothing to integrate");
     if (o->drive == SO_DRIVE_SAMPLED) {
         if (o->ntau < 2 || !o->tau || !o->tau_t)
             return so_error_set(err, SO_EINPUT, "sampled torques need at least 2 samples");
@@ -255,18 +251,24 @@ int so_simulate(const so_model *m, const so_traj *swing, const so_sim_opts *o,
         return so_error_set(err, SO_EINPUT, "tolerances must be positive (rtol %g, atol %g)", o->rtol, o->atol);
     if (o->nsens < 0 || o->nsens > SO_SIM_MAX_SENS)
         return so_error_set(err, SO_EINPUT, "at most %d sensitivities", SO_SIM_MAX_SENS);
-    int sens_state[SO_SIM_MAX_SENS];
     for (int j = 0; j < o->nsens; j++) {
         int i = o->sens_dof[j];
         sens_state[j] = -1;
-        for (int f = 0; f < c.nf; f++)
-            if (c.fi[f] == i) sens_state[j] = c.nf + f;
+        for (int f = 0; f < c->nf; f++)
+            if (c->fi[f] == i) sens_state[j] = c->nf + f;
         if (sens_state[j] < 0)
             return so_error_set(err, SO_EINPUT, "sensitivity to the initial speed of '%s': it is not free",
                                 i >= 0 && i < n ? m->dof_name[i] : "?");
     }
 
-    /* output times */
+    return SO_OK;
+}
+
+/* The output times: the swing's samples inside [t0, t1] (default: its
+ * range), or nout even steps without a swing. */
+static int sim_output_times(const so_traj *swing, const so_sim_opts *o, double *t0p, double *t1p,
+                            int *noutp, so_error *err)
+{
     double t0, t1;
     int nout;
     if (swing) {
@@ -281,6 +283,37 @@ int so_simulate(const so_model *m, const so_traj *swing, const so_sim_opts *o,
         nout = o->nout;
     }
     if (nout < 2) return so_error_set(err, SO_EINPUT, "fewer than 2 output times in [%g, %g]", t0, t1);
+
+    *t0p = t0;
+    *t1p = t1;
+    *noutp = nout;
+    return SO_OK;
+}
+
+/* Long on purpose (~140 lines): the checks and the output times are their
+ * own functions (sim_check, sim_output_times); what stays is the life of
+ * the SUNDIALS objects -- context, state vector, CVODES memory, matrix,
+ * linear solver, sensitivity vectors -- created in order, used by the
+ * output loop and destroyed under the one `done` label.  Split, each piece
+ * would take and hand back most of these handles, and a failure half-way
+ * through a piece would need its own clean-up. */
+int so_simulate(const so_model *m, const so_traj *swing, const so_sim_opts *o,
+                so_sim_result *res, so_error *err)
+{
+    double wall0 = so_wall_seconds();
+    memset(res, 0, sizeof *res);
+    sim_ctx c;
+    memset(&c, 0, sizeof c);
+    c.m = m;
+    c.swing = swing;
+    c.o = o;
+    const int n = m->ndof;
+    int sens_state[SO_SIM_MAX_SENS];
+    double t0 = 0, t1 = 0;
+    int nout = 0;
+    int rc0 = sim_check(m, swing, o, &c, sens_state, err);
+    if (!rc0) rc0 = sim_output_times(swing, o, &t0, &t1, &nout, err);
+    if (rc0) return rc0;
 
     int traj_rc = so_traj_alloc(&res->traj, nout, n, 1);
     so_traj_label(&res->traj, m);
