@@ -61,6 +61,8 @@ extern "C" {
 
 #define SO_PASSIVE_MAX_FREE 4
 #define SO_PASSIVE_MAX_MINIMA 32
+/* most threads of one search (so_passive_opts.threads) */
+#define SO_PASSIVE_MAX_THREADS 64
 
 typedef enum so_passive_global {
     SO_PASSIVE_GLOBAL_GRID = 0,  /* coarse grid, its local minima as starts */
@@ -111,12 +113,18 @@ typedef struct so_passive_opts {
     double minima_merge_tol;     /* rad/s: one minimum if closer (0.02) */
     int maxeval;                 /* simulations per local search (0: 50
                                   * for gradient algorithms, 200 else) */
-    int threads;                 /* grid and local searches (0: 2) */
+    int threads;                 /* grid and local searches, 1..SO_PASSIVE_MAX_THREADS
+                                  * (0: 2); any count gives the same result */
     /* Extra generalized force (e.g. so_ligament_extra), NULL for none. */
     so_extra_fn extra;
     void *extra_user;
     so_progress_fn progress;     /* progress lines, NULL for none */
     void *progress_user;
+    /* Polled before every simulation, from the search threads too
+     * (common.h): once it returns non-zero the search stops, keeps the
+     * best point found and returns SO_EINTERRUPT.  NULL: never. */
+    so_cancel_fn cancel;
+    void *cancel_user;
 } so_passive_opts;
 
 /* Defaults for model m (free hip_angle and knee_angle).  Returns SO_EINPUT
@@ -143,7 +151,7 @@ typedef struct so_passive_minimum {
 
 typedef struct so_passive_result {
     int converged;               /* see above */
-    int interrupted;             /* stopped by SIGINT/SIGTERM (common.h):
+    int interrupted;             /* stopped by opts.cancel (common.h):
                                   * the best point so far, not converged */
     int nlopt_result;            /* of the polish (nlopt_result) */
     int stopped_by_step;         /* the polish stopped NLopt (FORCED_STOP)
@@ -177,7 +185,7 @@ typedef struct so_passive_result {
 /* Run the search.  Returns SO_OK when converged, SO_ENUMERIC when the
  * search stopped early or a simulation failed (res holds the best point
  * found and res->note says why; res->sim is filled if any simulation
- * succeeded), SO_EINTERRUPT when so_interrupted() became true (the
+ * succeeded), SO_EINTERRUPT when o->cancel returned non-zero (the
  * remaining grid points and NLopt iterations are skipped; res holds the
  * best point so far, simulated at rtol, with interrupted = 1), SO_EINPUT
  * for bad options. */

@@ -125,10 +125,3 @@ int cli_keyval_option(const char *cmd, cli_keyvals *kv, const struct option *o, 
     return SO_OK;
 }
 
-void cli_interrupt_install(void) { so_interrupt_install(); }
-
-int cli_cancelled(void *user)
-{
-    (void)user;
-    return so_interrupted();
-}

@@ -111,14 +111,6 @@ int so_task_lig_finish(so_task_spec *t, const char *file, so_error *err)
     return so_ligament_build(t->m, &t->ligc, &t->lig, file, err);
 }
 
-/* Ipopt 3.11 with the sequential MUMPS of Debian is not thread-safe: MUMPS
- * keeps its state in Fortran globals, so two solves at once in one process
- * corrupt each other.  Only the so_collocate call is serialised (in
- * task_collocate.c); everything else of a collocation task runs in
- * parallel. */
-static pthread_mutex_t colloc_mutex = PTHREAD_MUTEX_INITIALIZER;
-void so_colloc_lock(void) { pthread_mutex_lock(&colloc_mutex); }
-void so_colloc_unlock(void) { pthread_mutex_unlock(&colloc_mutex); }
 
 /* ---- the spec ------------------------------------------------------------------- */
 

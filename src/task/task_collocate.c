@@ -74,9 +74,10 @@ static int check(so_task_spec *t, const char *file, so_error *err)
 static int run(const so_task_spec *t, so_task_result *r, so_error *err)
 {
     so_colloc_result *res = &r->col;
-    so_colloc_lock();
-    int rc = so_collocate(t->m, t->s, &t->col, res, err);
-    so_colloc_unlock();
+    so_colloc_opts o = t->col;
+    o.cancel = t->cancel;
+    o.cancel_user = t->cancel_user;
+    int rc = so_collocate(t->m, t->s, &o, res, err);
     if (rc == SO_EINPUT) return rc;
     if (!res->traj.t) {
         r->state = SO_RUN_FAILED;

@@ -85,6 +85,8 @@ static int run(const so_task_spec *t, so_task_result *r, so_error *err)
     const so_model *m = t->m;
     const so_traj *s = t->s;
     so_sim_opts o = t->sim;
+    o.cancel = t->cancel;
+    o.cancel_user = t->cancel_user;
     double *tau = NULL;
     int rc;
     if (t->fwd_drive == 1) {

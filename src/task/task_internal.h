@@ -115,9 +115,6 @@ void so_task_sim_metrics(const so_model *m, const so_traj *s, const so_sim_resul
 /* Build t->lig from t->ligc for t->m. */
 int so_task_lig_finish(so_task_spec *t, const char *file, so_error *err);
 
-/* Serialise the Ipopt calls (see so_task_collocate_def). */
-void so_colloc_lock(void);
-void so_colloc_unlock(void);
 
 /* Table rows shared by several tasks. */
 #define SO_TASK_LIG_ROWS(where, where_more)                                                   \

@@ -99,6 +99,8 @@ static int run(const so_task_spec *t, so_task_result *r, so_error *err)
     so_passive_opts o = t->pas;
     o.progress = t->progress;
     o.progress_user = t->progress_user;
+    o.cancel = t->cancel;
+    o.cancel_user = t->cancel_user;
     int rc = so_passive(t->m, t->s, &o, &r->pas, err);
     if (rc == SO_EINPUT) return rc;
     if (rc && !r->pas.sim.traj.t) {

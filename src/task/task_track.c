@@ -59,7 +59,10 @@ static int check(so_task_spec *t, const char *file, so_error *err)
 
 static int run(const so_task_spec *t, so_task_result *r, so_error *err)
 {
-    int rc = so_track(t->m, t->s, &t->trk, &r->trk, err);
+    so_track_opts o = t->trk;
+    o.cancel = t->cancel;
+    o.cancel_user = t->cancel_user;
+    int rc = so_track(t->m, t->s, &o, &r->trk, err);
     r->state = rc ? SO_RUN_FAILED : SO_RUN_OK;
     return rc;
 }
