@@ -163,6 +163,9 @@ int so_task_plot(const so_task_result *r, const char *path, so_error *err);
 /* Write the outputs set in the spec (out, plot, summary), each to a
  * temporary file first, renamed into place when all were written. */
 int so_task_write(const so_task_result *r, so_error *err);
+/* The k-th output (from 0) that swingopt TASK reports as written ("wrote
+ * PATH"), in the order they are written; NULL past the last. */
+const char *so_task_written(const so_task_result *r, int k);
 
 #ifdef __cplusplus
 }

@@ -99,13 +99,9 @@ static int build(so_task task, const so_model *m, const so_swing *s, const given
     return SO_OK;
 }
 
-static void print_written(const so_task_spec *t, so_run_state state)
+static void print_written(const so_task_result *r)
 {
-    static const char *const keys[] = {"out", "plot", "summary"};
-    for (int k = 0; k < 3; k++) {
-        const char *p = so_task_output(t, keys[k]);
-        if (p && (state != SO_RUN_FAILED || k == 2)) printf("wrote %s\n", p);
-    }
+    for (int k = 0; so_task_written(r, k); k++) printf("wrote %s\n", so_task_written(r, k));
 }
 
 int cli_task_main(so_task task, int argc, char **argv)
@@ -154,7 +150,7 @@ int cli_task_main(so_task task, int argc, char **argv)
         } else {
             if (!cli_quiet) {
                 so_task_report(r, stdout);
-                print_written(t, so_task_state(r));
+                print_written(r);
             }
             if (run_rc) {
                 fprintf(stderr, "swingopt %s: %s\n", cmd, run_err.msg);

@@ -157,10 +157,15 @@ so_task so_task_kind(const so_task_spec *t) { return t->task; }
 const so_model *so_task_model(const so_task_spec *t) { return t->m; }
 const so_swing *so_task_swing(const so_task_spec *t) { return t->s; }
 
+static int is_plot2(const so_task_spec *t, const char *key)
+{
+    return t->def->plot2_key && !strcmp(key, t->def->plot2_key);
+}
+
 static char *output_slot(so_task_spec *t, const char *key)
 {
     return !strcmp(key, "out") ? t->out : !strcmp(key, "summary") ? t->summary
-         : !strcmp(key, "plot") ? t->plot : NULL;
+         : !strcmp(key, "plot") ? t->plot : is_plot2(t, key) ? t->plot2 : NULL;
 }
 
 int so_task_set(so_task_spec *t, const char *key, const char *value, const char *file, int line,
@@ -172,9 +177,10 @@ int so_task_set(so_task_spec *t, const char *key, const char *value, const char 
     if (slot) {
         if (!strcmp(key, "plot")) t->plot_none = !strcmp(value, "none");
         snprintf(slot, SO_TASK_PATH_MAX, "%s", strcmp(value, "none") ? value : "");
-        if (!strcmp(key, "plot") && slot[0] && !so_plot_device_for(slot))
+        if (slot != t->out && slot != t->summary && slot[0] && !so_plot_device_for(slot))
             return so_error_at(err, SO_EINPUT, file, line,
-                               "plot: '%s' has no supported extension (.png, .svg, .pdf or 'none')", value);
+                               "%s '%s': cannot tell the plot format from the extension "
+                               "(use .png, .svg or .pdf)", key, value);
         return SO_OK;
     }
     if (so_ligament_is_key(key)) return so_ligament_option(&t->ligc, key, value, file, line, err);
@@ -187,7 +193,9 @@ int so_task_check(so_task_spec *t, const char *file, so_error *err) { return t->
 void so_task_default_outputs(so_task_spec *t)
 {
     if (!t->out[0] && t->def->default_out) snprintf(t->out, sizeof t->out, "%s", t->def->default_out);
-    if (!t->plot[0] && !t->plot_none && t->def->plot && t->out[0]) {
+    if (!t->plot[0] && !t->plot_none && t->def->plot && t->def->default_plot && t->def->default_plot[0]) {
+        snprintf(t->plot, sizeof t->plot, "%s", t->def->default_plot);
+    } else if (!t->plot[0] && !t->plot_none && t->def->plot && t->def->default_plot && t->out[0]) {
         char stem[SO_TASK_PATH_MAX];
         snprintf(stem, sizeof stem, "%s", t->out);
         char *dot = strrchr(stem, '.'), *slash = strrchr(stem, '/');
@@ -198,9 +206,21 @@ void so_task_default_outputs(so_task_spec *t)
 
 const char *so_task_output(const so_task_spec *t, const char *key)
 {
-    const char *v = !strcmp(key, "out") ? t->out : !strcmp(key, "summary") ? t->summary
-                  : !strcmp(key, "plot") ? t->plot : "";
-    return v[0] ? v : NULL;
+    const char *v = output_slot((so_task_spec *)t, key);
+    return v && v[0] ? v : NULL;
+}
+
+const char *so_task_written(const so_task_result *r, int k)
+{
+    const so_task_spec *t = r->spec;
+    const int ok = r->state != SO_RUN_FAILED;
+    const char *list[4];
+    int n = 0;
+    if (ok && t->out[0]) list[n++] = t->out;
+    if (ok && t->plot[0] && t->def->plot) list[n++] = t->plot;
+    if (ok && t->plot2[0] && t->def->plot2) list[n++] = t->plot2;
+    if (t->summary[0] && !t->def->silent_summary) list[n++] = t->summary;
+    return k >= 0 && k < n ? list[k] : NULL;
 }
 
 void so_task_set_cancel(so_task_spec *t, so_cancel_fn cancel, void *user)
@@ -292,11 +312,13 @@ int so_task_write(const so_task_result *r, so_error *err)
     const so_task_spec *t = r->spec;
     int rc = SO_OK;
     if (r->state != SO_RUN_FAILED && t->out[0]) {
-        so_motion *mo = so_task_motion(r, err);
+        so_motion *mo = t->def->out_motion ? t->def->out_motion(r) : so_task_motion(r, err);
+        if (!mo && t->def->out_motion) so_error_set(err, SO_ENUMERIC, "out of memory");
         rc = mo ? so_motion_write_simm(t->out, mo, err) : SO_ENUMERIC;
         so_motion_free(mo);
     }
     if (!rc && r->state != SO_RUN_FAILED && t->plot[0] && t->def->plot) rc = t->def->plot(r, t->plot, err);
+    if (!rc && r->state != SO_RUN_FAILED && t->plot2[0] && t->def->plot2) rc = t->def->plot2(r, t->plot2, err);
     if (!rc && t->summary[0]) {
         so_summary *js = so_summary_create();
         if (!js) return so_error_set(err, SO_ENUMERIC, "out of memory");
@@ -358,7 +380,7 @@ void so_task_print_help(so_task task, FILE *f)
 {
     const so_task_def *d = so_task_def_of(task);
     if (!d) return;
-    fprintf(f, "%s\n%s\n", d->usage, d->description);
+    fprintf(f, "%s\n\n%s\n", d->usage, d->description);
     const char *groups[16];
     int ng = 0;
     for (int i = 0; i < d->nopts; i++) {

@@ -46,6 +46,7 @@ struct so_task_spec {
     so_ligaments lig;
     /* outputs; "" = none */
     char out[SO_TASK_PATH_MAX], summary[SO_TASK_PATH_MAX], plot[SO_TASK_PATH_MAX];
+    char plot2[SO_TASK_PATH_MAX]; /* the def's second figure (plot2_key) */
     int plot_none;             /* plot = none given */
     /* run control */
     so_cancel_fn cancel;
@@ -66,6 +67,8 @@ struct so_task_result {
     so_track_result trk;       /* track */
     so_colloc_result col;      /* collocate */
     double verify_max_dev;     /* collocate --verify (NaN: not run) */
+    so_colloc_check chk;       /* collocate --verify: the check (valid when
+                                * verify_max_dev is not NaN) */
     so_error run_err;          /* why the solver stopped, if it did not finish */
 };
 
@@ -79,6 +82,9 @@ struct so_task_def {
     const char *description;   /* the paragraph(s) after it */
     const char *epilogue;      /* after the options (exit status, ...) */
     const char *default_out;   /* e.g. "results/for_pass_swing.mot" */
+    /* the figure when no plot is given: a path, "" for out with .png, NULL
+     * for none */
+    const char *default_plot;
     /* defaults of the spec (m, s set); SO_EINPUT if the model lacks what
      * the task needs */
     int (*defaults)(so_task_spec *t, so_error *err);
@@ -95,6 +101,14 @@ struct so_task_def {
     so_motion *(*motion)(const so_task_result *r);
     /* NULL: no figure */
     int (*plot)(const so_task_result *r, const char *path, so_error *err);
+    /* a second figure under its own output key (NULL: none) */
+    const char *plot2_key;
+    int (*plot2)(const so_task_result *r, const char *path, so_error *err);
+    /* the table written to out when it holds more than the trajectory of
+     * so_task_motion (NULL: that trajectory) */
+    so_motion *(*out_motion)(const so_task_result *r);
+    /* the command reports no 'wrote' line for the summary */
+    int silent_summary;
 };
 
 extern const so_task_def so_task_inverse_def, so_task_forward_def, so_task_passive_def,
@@ -136,9 +150,10 @@ void so_colloc_unlock(void);
      "hyperextension limit (deg of knee_angle, extension > 0)"},                              \
     {"ligament-damping", "NMS_PER_RAD", where_more, NULL, "knee ligament", "knee damping (N m s/rad)"}
 
-#define SO_TASK_OUTPUT_ROWS(what, plot_what)                                                  \
+#define SO_TASK_OUTPUT_ROWS3(what, plot_what, summary_what)                                   \
     {"out", "FILE.mot", SO_OPT_BOTH, NULL, "input and output", what},                         \
     {"plot", "FILE", SO_OPT_BOTH, NULL, "input and output", plot_what},                       \
-    {"summary", "FILE.json", SO_OPT_BOTH, NULL, "input and output", "JSON summary"}
+    {"summary", "FILE.json", SO_OPT_BOTH, NULL, "input and output", summary_what}
+#define SO_TASK_OUTPUT_ROWS(what, plot_what) SO_TASK_OUTPUT_ROWS3(what, plot_what, "JSON summary")
 
 #endif

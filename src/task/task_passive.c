@@ -388,6 +388,7 @@ const so_task_def so_task_passive_def = {
                 "the best point so far is written, labelled interrupted (a second signal stops\n"
                 "at once, writing nothing)\n",
     .default_out = "results/for_pass_swing.mot",
+    .default_plot = "",
     .defaults = defaults,
     .set = set,
     .check = check,
