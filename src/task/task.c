@@ -384,6 +384,7 @@ void so_task_print_help(so_task task, FILE *f)
     const char *groups[16];
     int ng = 0;
     for (int i = 0; i < d->nopts; i++) {
+        if (!(d->opts[i].where & SO_OPT_CLI)) continue; /* groups of flags only */
         int seen = 0;
         for (int g = 0; g < ng; g++) seen |= !strcmp(groups[g], d->opts[i].group);
         if (!seen && ng < 16) groups[ng++] = d->opts[i].group;

@@ -2,29 +2,41 @@
  * as swingopt forward. */
 #include "task_internal.h"
 
+#include "swingopt/plot.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 static const so_task_option opts[] = {
-    {"torques", "sampled|consistent|FILE.mot", SO_OPT_BOTH, NULL, "options",
-     "generalized forces of the free coordinates: inverse dynamics at the samples, "
-     "interpolated (default sampled), at every step (consistent), or a file's <q>_torque columns"},
-    {"prescribe", "LIST", SO_OPT_BOTH, NULL, "options",
-     "coordinates that follow the data (default none)"},
-    {"passive", "LIST", SO_OPT_BOTH, NULL, "options",
-     "free coordinates with zero torque, e.g. hip,knee"},
-    {"init-vel", "NAME=DEG_S,...", SO_OPT_BOTH, NULL, "options",
-     "initial speed overrides, deg/s (m/s for tx, ty)"},
-    {"rtol", "X", SO_OPT_BOTH, NULL, "options",
-     "CVODES relative tolerance (default 1e-8)"},
-    {"atol", "X", SO_OPT_BOTH, NULL, "options",
-     "CVODES absolute tolerance (default 1e-10)"},
-    {"max-steps", "N", SO_OPT_BOTH, NULL, "options",
-     "CVODES step limit (default 200000)"},
+    {"torques", "SRC", SO_OPT_BOTH, NULL, "problem",
+     "generalized forces at the free coordinates:\n"
+     "  sampled     inverse dynamics at the data samples, linearly\n"
+     "              interpolated between them (the lab's main.c;\n"
+     "              default)\n"
+     "  FILE.mot    the <q>_torque columns of a file such as\n"
+     "              results/inv_swing.mot, linearly interpolated\n"
+     "  consistent  inverse dynamics evaluated at every integrator\n"
+     "              step from the smooth interpolant of the data\n"
+     "              (Risher et al. 1997)"},
+    {"prescribe", "LIST", SO_OPT_BOTH, NULL, "problem",
+     "coordinates that follow the data (q, u, udot), e.g.\n"
+     "pelvis_tx,pelvis_ty,pelvis_rotation,ankle_angle (default none)"},
+    {"passive", "LIST", SO_OPT_BOTH, NULL, "problem",
+     "free coordinates with zero torque, e.g. hip_angle,knee_angle"},
+    {"init-vel", "LIST", SO_OPT_BOTH, NULL, "problem",
+     "initial speed overrides, NAME=VALUE in deg/s (m/s for tx, ty)"},
+    {"rtol", "X", SO_OPT_BOTH, NULL, "integrator", "CVODES relative tolerance (default 1e-8)"},
+    {"atol", "X", SO_OPT_BOTH, NULL, "integrator", "CVODES absolute tolerance (default 1e-10)"},
+    {"max-steps", "N", SO_OPT_BOTH, NULL, "integrator",
+     "integrator steps allowed per output interval (200000)"},
     SO_TASK_LIG_ROWS(SO_OPT_INI, SO_OPT_INI),
-    SO_TASK_OUTPUT_ROWS("the simulated q, u, udot and <q>_torque", "joint angles against the data"),
+    SO_TASK_OUTPUT_ROWS3("output (default results/for_swing.mot): the simulated q, u,\n"
+                         "udot and <q>_torque",
+                         "hip/knee/ankle angles, data against simulation (PNG/SVG)",
+                         "JSON: status, rms_error_deg, max_error_deg, rhs_evaluations,\n"
+                         "steps, wall_seconds"),
 };
 
 static const char *const metrics[] = {
@@ -118,11 +130,67 @@ static void metrics_of(const so_task_result *r, double *x)
     x[8] = (double)r->sim.rhs_evals;
 }
 
-static so_motion *motion(const so_task_result *r)
+static so_motion *motion(const so_task_result *r) { return so_sim_motion(r->spec->m, &r->sim, "for_swing"); }
+
+/* The torques as given: "consistent", "sampled" or the file. */
+static const char *torques_name(const so_task_spec *t)
 {
-    char name[256] = "for_swing";
-    if (r->spec->out[0]) so_path_stem(r->spec->out, name, sizeof name);
-    return so_sim_motion(r->spec->m, &r->sim, name);
+    return t->fwd_drive == 1 ? "consistent" : t->fwd_drive == 2 ? t->fwd_tau_file : "sampled";
+}
+
+static void errors3(const so_task_result *r, double rms3[3], double max3[3])
+{
+    double all;
+    so_task_sim_metrics(r->spec->m, r->spec->s, &r->sim, r->spec->sim.prescribed, &all, rms3, max3);
+}
+
+static int summary(const so_task_result *r, so_summary *js, so_error *err)
+{
+    const so_task_spec *t = r->spec;
+    double jr[3], jm[3];
+    errors3(r, jr, jm);
+    int rc = 0;
+    rc |= so_summary_set_string(js, "status", so_run_state_name(r->state), err);
+    rc |= so_summary_set_string(js, "command", "forward", err);
+    rc |= so_summary_set_string(js, "torques", torques_name(t), err);
+    rc |= so_summary_set_joints(js, "rms_error_deg", jr, err);
+    rc |= so_summary_set_joints(js, "max_error_deg", jm, err);
+    rc |= so_summary_set_int(js, "rhs_evaluations", r->sim.rhs_evals, err);
+    rc |= so_summary_set_int(js, "steps", r->sim.steps, err);
+    rc |= so_summary_set_number(js, "rtol", t->sim.rtol, err);
+    rc |= so_summary_set_number(js, "atol", t->sim.atol, err);
+    rc |= so_summary_set_number(js, "wall_seconds", r->sim.wall_seconds, err);
+    return rc ? (err && err->code ? err->code : SO_ENUMERIC) : SO_OK;
+}
+
+static void report(const so_task_result *r, FILE *f)
+{
+    const so_task_spec *t = r->spec;
+    static const char *const jn[3] = {"hip_angle", "knee_angle", "ankle_angle"};
+    double jr[3], jm[3];
+    errors3(r, jr, jm);
+    fprintf(f, "forward dynamics (CVODES, rtol %g, atol %g), torques: %s\n", t->sim.rtol, t->sim.atol,
+            t->fwd_drive == 1 ? "consistent inverse dynamics at every step" : torques_name(t));
+    fprintf(f, "  %ld steps, %ld right-hand-side evaluations, %.3f s\n", r->sim.steps, r->sim.rhs_evals,
+            r->sim.wall_seconds);
+    fprintf(f, "  angle error against the data   RMS (deg)   max (deg)\n");
+    for (int j = 0; j < 3; j++) fprintf(f, "    %-28s %9.4f %11.4f\n", jn[j], jr[j], jm[j]);
+}
+
+static int plot(const so_task_result *r, const char *path, so_error *err)
+{
+    so_motion *mo = motion(r), *dmo = so_swing_to_motion(r->spec->m, r->spec->s, 0, 0, NULL);
+    int rc;
+    if (!mo || !dmo) {
+        rc = so_error_set(err, SO_ENUMERIC, "out of memory");
+    } else {
+        const so_motion *list[2] = {dmo, mo};
+        const char *labels[2] = {"data", r->spec->out[0] ? r->spec->out : "forward"};
+        rc = so_plot_angles(path, list, labels, 2, NULL, err);
+    }
+    so_motion_free(mo);
+    so_motion_free(dmo);
+    return rc;
 }
 
 const so_task_def so_task_forward_def = {
@@ -131,15 +199,25 @@ const so_task_def so_task_forward_def = {
     .nopts = (int)(sizeof opts / sizeof *opts),
     .metrics = metrics,
     .nmetrics = (int)(sizeof metrics / sizeof *metrics),
-    .usage = "usage: swingopt forward [--data FILE] [--model FILE.sd] [--out FILE.mot] [options]",
-    .description = "Forward dynamics (CVODES) from the data's initial state.",
-    .epilogue = "",
+    .usage = "usage: swingopt forward [--data FILE] [--model FILE.sd]\n"
+             "                        [--torques sampled|consistent|FILE.mot]\n"
+             "                        [--prescribe LIST] [--passive LIST] [--init-vel NAME=DEG_S,...]\n"
+             "                        [--rtol X] [--atol X] [--out FILE.mot] [--plot FILE]\n"
+             "                        [--summary FILE.json]",
+    .description = "Forward dynamics with SUNDIALS CVODES from the data's initial state, and the joint\n"
+                   "angle error against the data.",
+    .epilogue = "exit status 1 if the integrator fails (the message says when and what was tried),\n"
+                "2 on bad input\n",
     .default_out = "results/for_swing.mot",
+    .silent_summary = 1,
     .defaults = defaults,
     .set = set,
     .check = check,
     .run = run,
     .free_result = free_result,
+    .summary = summary,
+    .report = report,
     .metrics_of = metrics_of,
     .motion = motion,
+    .plot = plot,
 };
