@@ -106,6 +106,17 @@ void so_task_sim_metrics(const so_model *m, const so_swing *s, const so_sim_resu
     *err_rms_deg = nf ? sqrt(ss / nf) * deg : NAN;
 }
 
+int so_task_flag_message(const char *file, int rc, so_error *err)
+{
+    if (rc && !file && err) {
+        char msg[sizeof err->msg];
+        msg[0] = msg[1] = '-';
+        snprintf(msg + 2, sizeof msg - 2, "%.*s", (int)sizeof msg - 3, err->msg);
+        memcpy(err->msg, msg, sizeof msg);
+    }
+    return rc;
+}
+
 int so_task_lig_finish(so_task_spec *t, const char *file, so_error *err)
 {
     return so_ligament_build(t->m, &t->ligc, &t->lig, file, err);

@@ -82,7 +82,7 @@ static int set(so_task_spec *t, const char *key, const char *v, const char *file
 static int check(so_task_spec *t, const char *file, so_error *err)
 {
     so_sim_opts *o = &t->sim;
-    if (so_sim_check_options(o, t->m, file, err)) return SO_EINPUT;
+    if (so_task_flag_message(file, so_sim_check_options(o, t->m, file, err), err)) return SO_EINPUT;
     int rc = so_task_lig_finish(t, file, err);
     if (rc) return rc;
     if (t->lig.n) {

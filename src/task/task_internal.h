@@ -126,6 +126,11 @@ void so_task_sim_metrics(const so_model *m, const so_swing *s, const so_sim_resu
                          const int *prescribed, double *err_rms_deg, double rms3[3],
                          double max3[3]);
 
+/* A library check's message starts with the key (as problem files name
+ * it); on the command line (file NULL) it names the flag: "--KEY ...".
+ * Returns rc. */
+int so_task_flag_message(const char *file, int rc, so_error *err);
+
 /* Build t->lig from t->ligc for t->m. */
 int so_task_lig_finish(so_task_spec *t, const char *file, so_error *err);
 
