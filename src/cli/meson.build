@@ -1,6 +1,6 @@
 cli_sources = files('main.c', 'cli_util.c', 'cli_task.c',
   'cmd_model.c', 'cmd_prepare.c',
-  'cmd_plot.c', 'cmd_synth.c', 'cmd_collocate.c',
+  'cmd_plot.c', 'cmd_synth.c',
   'cmd_run.c', 'cmd_sweep.c', 'cmd_merge.c', 'cmd_lab.c')
 
 swingopt_exe = executable('swingopt', cli_sources,
