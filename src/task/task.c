@@ -117,6 +117,23 @@ int so_task_flag_message(const char *file, int rc, so_error *err)
     return rc;
 }
 
+int so_task_plot_angles(const so_task_result *r, so_motion *mo, const char *label, const char *path,
+                        so_error *err)
+{
+    so_motion *dmo = so_swing_to_motion(r->spec->m, r->spec->s, 0, 0, NULL);
+    int rc;
+    if (!mo || !dmo) {
+        rc = so_error_set(err, SO_ENUMERIC, "out of memory");
+    } else {
+        const so_motion *list[2] = {dmo, mo};
+        const char *labels[2] = {"data", label};
+        rc = so_plot_angles(path, list, labels, 2, NULL, err);
+    }
+    so_motion_free(mo);
+    so_motion_free(dmo);
+    return rc;
+}
+
 int so_task_lig_finish(so_task_spec *t, const char *file, so_error *err)
 {
     return so_ligament_build(t->m, &t->ligc, &t->lig, file, err);

@@ -131,6 +131,11 @@ void so_task_sim_metrics(const so_model *m, const so_swing *s, const so_sim_resu
  * Returns rc. */
 int so_task_flag_message(const char *file, int rc, so_error *err);
 
+/* Joint angles of mo (freed here; NULL: out of memory) against the data,
+ * labelled label, into path. */
+int so_task_plot_angles(const so_task_result *r, so_motion *mo, const char *label, const char *path,
+                        so_error *err);
+
 /* Build t->lig from t->ligc for t->m. */
 int so_task_lig_finish(so_task_spec *t, const char *file, so_error *err);
 

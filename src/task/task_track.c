@@ -205,18 +205,7 @@ static void report(const so_task_result *r, FILE *f)
 
 static int plot(const so_task_result *r, const char *path, so_error *err)
 {
-    so_motion *mo = out_motion(r), *dmo = so_swing_to_motion(r->spec->m, r->spec->s, 0, 0, NULL);
-    int rc;
-    if (!mo || !dmo) {
-        rc = so_error_set(err, SO_ENUMERIC, "out of memory");
-    } else {
-        const so_motion *list[2] = {dmo, mo};
-        const char *labels[2] = {"data", "tracked"};
-        rc = so_plot_angles(path, list, labels, 2, NULL, err);
-    }
-    so_motion_free(mo);
-    so_motion_free(dmo);
-    return rc;
+    return so_task_plot_angles(r, out_motion(r), "tracked", path, err);
 }
 
 /* Total and feedback torques of hip, knee and ankle. */
