@@ -15,13 +15,9 @@ typedef int (*cli_cmd_fn)(int argc, char **argv);
 
 int cmd_model(int argc, char **argv);
 int cmd_prepare(int argc, char **argv);
-int cmd_inverse(int argc, char **argv);
-int cmd_forward(int argc, char **argv);
-int cmd_track(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
 int cmd_synth(int argc, char **argv);
 
-int cmd_collocate(int argc, char **argv);
 int cmd_lab(int argc, char **argv);
 int cmd_run(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
