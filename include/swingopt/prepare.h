@@ -63,6 +63,41 @@ void so_spline_free(so_spline *s);   /* frees the arrays, not s */
 int so_filtfilt_lowpass(const double *x, int n, double fs, double fc,
                         double *y, so_error *err);
 
+/* ---- OpenSim 4's coordinate processing ------------------------------- */
+
+/* OpenSim's Signal::LowpassIIR as its Inverse Dynamics tool uses it: a
+ * 3rd-order Butterworth (bilinear transform, prewarped so that one pass is
+ * -3 dB at fc: |H(f)|^2 = 1/(1 + (tan(pi f/fs)/tan(pi fc/fs))^6)) run
+ * forward and backward (-6 dB at fc, zero phase); each pass starts from the
+ * first three raw samples.  No padding here.  y may be x; 0 < fc < fs/2,
+ * n >= 4. */
+int so_lowpass_iir3(const double *x, int n, double fs, double fc, double *y,
+                    so_error *err);
+
+/* Natural quintic interpolating spline (s''' = s'''' = 0 at both ends, C4),
+ * held as knot values y, second derivatives g and fourth derivatives w. */
+typedef struct so_spline5 {
+    int n;
+    double *t, *y, *g, *w;   /* n each, malloc'd */
+} so_spline5;
+/* n >= 6, t strictly increasing. */
+int so_spline5_interp(so_spline5 *s, int n, const double *t, const double *y,
+                      so_error *err);
+/* Value, first and second derivative at t (any may be NULL); outside the
+ * knots the end polynomials are extended. */
+void so_spline5_eval(const so_spline5 *s, double t, double *y, double *dy,
+                     double *d2y);
+void so_spline5_free(so_spline5 *s);
+
+/* One coordinate processed as OpenSim 4's Inverse Dynamics tool processes
+ * it before differentiating (filter.c says what is matched): pad n/2
+ * samples each end by odd reflection, resample at the smallest interval if
+ * the sampling is not uniform to the double epsilon, so_lowpass_iir3 at fc,
+ * then the interpolating natural quintic spline *out (to free).  fc <= 0:
+ * no padding and no filter (OpenSim's -1).  n >= 6. */
+int so_opensim_coordinate(const double *t, const double *x, int n, double fc,
+                          so_spline5 *out, so_error *err);
+
 /* ---- gait events ------------------------------------------------------ */
 
 #define SO_MAX_SWINGS 64
@@ -92,7 +127,9 @@ int so_find_swings(const so_motion *grf, int col, double threshold,
 
 typedef enum so_smoother {
     SO_SMOOTH_BUTTERWORTH = 0, /* filtfilt, then interpolating spline */
-    SO_SMOOTH_SPLINE = 1       /* smoothing spline, lambda from cutoff */
+    SO_SMOOTH_SPLINE = 1,      /* smoothing spline, lambda from cutoff */
+    SO_SMOOTH_OPENSIM = 2      /* so_opensim_coordinate; the cutoff is
+                                * OpenSim's lowpass_cutoff_frequency */
 } so_smoother;
 
 typedef struct so_prepare_opts {

@@ -36,7 +36,20 @@ static const char *prepare_help =
     "  --smoother NAME    butterworth: 2nd-order Butterworth forward and backward\n"
     "                     (4th order, zero lag; per-pass cutoff HZ/0.802), then an\n"
     "                     interpolating cubic spline; spline: cubic smoothing\n"
-    "                     spline with the same response (default butterworth)\n"
+    "                     spline with the same response; opensim: what OpenSim 4's\n"
+    "                     Inverse Dynamics tool does to coordinates: pad half the\n"
+    "                     record at each end (odd reflection), resample at the\n"
+    "                     smallest interval if the times are not uniform, 3rd-order\n"
+    "                     Butterworth forward and backward (HZ is OpenSim's\n"
+    "                     lowpass_cutoff_frequency_for_coordinates: -3 dB per pass,\n"
+    "                     -6 dB in all), then an interpolating natural quintic\n"
+    "                     spline (GCVSPL degree 5 with error variance 0, as the tool\n"
+    "                     uses it: no cross-validated smoothing) differentiated\n"
+    "                     analytically.  Not matched: OpenSim's spline is fitted by\n"
+    "                     GCVSPL's iterative solver, ours by a direct banded solve\n"
+    "                     (same spline to rounding); OpenSim lowers a cutoff above\n"
+    "                     0.49 x the sample rate, swingopt refuses it\n"
+    "                     (default butterworth)\n"
     "  --threshold N      vertical force threshold in newtons (20)\n"
     "  --grf-column NAME  vertical force column of that foot (default: for r\n"
     "                     r_ground_force_vy or ground_force_vy, for l\n"
@@ -72,8 +85,8 @@ static int write_summary(const char *path, const so_prepare_opts *o, const so_pr
     char side[2] = {o->map.side ? o->map.side : 'r', 0};
     cJSON_AddStringToObject(root, "side", side);
     cJSON_AddNumberToObject(root, "cutoff_hz", o->cutoff_hz);
-    cJSON_AddStringToObject(root, "smoother",
-                            o->smoother == SO_SMOOTH_SPLINE ? "spline" : "butterworth");
+    cJSON_AddStringToObject(root, "smoother", o->smoother == SO_SMOOTH_SPLINE ? "spline"
+                            : o->smoother == SO_SMOOTH_OPENSIM ? "opensim" : "butterworth");
     cJSON_AddNumberToObject(root, "sample_rate_hz", r->fs);
     cJSON_AddStringToObject(root, "kinematics", kin);
     if (o->explicit_events) {
@@ -180,7 +193,8 @@ int cmd_prepare(int argc, char **argv)
         } else if (!strcmp(a, "--smoother")) {
             if (!strcmp(v, "butterworth")) o.smoother = SO_SMOOTH_BUTTERWORTH;
             else if (!strcmp(v, "spline")) o.smoother = SO_SMOOTH_SPLINE;
-            else return cli_usage(cmd, "--smoother '%s': butterworth or spline", v);
+            else if (!strcmp(v, "opensim")) o.smoother = SO_SMOOTH_OPENSIM;
+            else return cli_usage(cmd, "--smoother '%s': butterworth, spline or opensim", v);
         }
         if (rc) return rc;
     }
@@ -237,7 +251,9 @@ int cmd_prepare(int argc, char **argv)
                        k + 1 == res.swing_used ? "  <- used" : "");
         }
         printf("wrote %s and %s: %d rows, %s smoothing at %g Hz (trial at %.4g Hz)\n", out, dat,
-               res.swing->n, o.smoother == SO_SMOOTH_SPLINE ? "spline" : "Butterworth",
+               res.swing->n, o.smoother == SO_SMOOTH_SPLINE ? "spline"
+               : o.smoother == SO_SMOOTH_OPENSIM ? "OpenSim (3rd-order IIR, quintic)"
+               : "Butterworth",
                o.cutoff_hz, res.fs);
         if (summary) printf("wrote %s\n", summary);
     }

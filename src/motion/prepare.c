@@ -101,7 +101,8 @@ int so_prepare(const so_model *m, const so_motion *kin, const so_motion *grf,
     int n = kin->nrow, nd = m->ndof;
     double *t = malloc((size_t)n * sizeof *t), *x = malloc((size_t)n * sizeof *x);
     so_spline *sp = calloc((size_t)nd, sizeof *sp);
-    if (!t || !x || !sp) { rc = so_error_set(err, SO_ENUMERIC, "out of memory"); goto done; }
+    so_spline5 *sp5 = calloc((size_t)nd, sizeof *sp5);
+    if (!t || !x || !sp || !sp5) { rc = so_error_set(err, SO_ENUMERIC, "out of memory"); goto done; }
     for (int r = 0; r < n; r++) t[r] = so_motion_get(kin, r, 0);
     double h = (t[n - 1] - t[0]) / (n - 1);
     res->fs = 1.0 / h;
@@ -133,6 +134,8 @@ int so_prepare(const so_model *m, const so_motion *kin, const so_motion *grf,
         if (o->smoother == SO_SMOOTH_BUTTERWORTH) {
             rc = so_filtfilt_lowpass(x, n, res->fs, o->cutoff_hz, x, err);
             if (!rc) rc = so_spline_interp(&sp[i], n, t, x, err);
+        } else if (o->smoother == SO_SMOOTH_OPENSIM) {
+            rc = so_opensim_coordinate(t, x, n, o->cutoff_hz, &sp5[i], err);
         } else {
             rc = so_spline_smooth(&sp[i], n, t, x, so_spline_lambda_for_cutoff(h, o->cutoff_hz),
                                   err);
@@ -159,15 +162,22 @@ int so_prepare(const so_model *m, const so_motion *kin, const so_motion *grf,
                   : r == rows - 1 ? res->t1
                   : res->t0 + (res->t1 - res->t0) * r / (rows - 1);
         res->swing->t[r] = tr;
-        for (int i = 0; i < nd; i++)
-            so_spline_eval(&sp[i], tr, &res->swing->q[(size_t)r * nd + i],
-                           &res->swing->u[(size_t)r * nd + i],
-                           &res->swing->udot[(size_t)r * nd + i]);
+        for (int i = 0; i < nd; i++) {
+            size_t k = (size_t)r * nd + i;
+            if (o->smoother == SO_SMOOTH_OPENSIM)
+                so_spline5_eval(&sp5[i], tr, &res->swing->q[k], &res->swing->u[k],
+                                &res->swing->udot[k]);
+            else
+                so_spline_eval(&sp[i], tr, &res->swing->q[k], &res->swing->u[k],
+                               &res->swing->udot[k]);
+        }
     }
 
 done:
     if (sp) for (int i = 0; i < nd; i++) so_spline_free(&sp[i]);
+    if (sp5) for (int i = 0; i < nd; i++) so_spline5_free(&sp5[i]);
     free(sp);
+    free(sp5);
     free(t);
     free(x);
     if (rc) so_prepare_result_free(res);
