@@ -68,10 +68,32 @@ static inline double so_motion_get(const so_motion *mo, int row, int col)
 static inline void so_motion_set(so_motion *mo, int row, int col, double x)
 { mo->v[(size_t)row * (size_t)mo->ncol + (size_t)col] = x; }
 
-/* Write a SIMM motion file (SIMM and OpenSim both load it): header
- * name/datacolumns/datarows/range/endheader, a label line, rows.  Written to
- * a temporary file and renamed into place. */
+/* How a motion table is written. */
+typedef struct so_write_opts {
+    /* SO_FMT_SIMM, SO_FMT_OPENSIM, or SO_FMT_AUTO: OpenSim for a path
+     * ending in .sto, SIMM otherwise. */
+    so_motion_format format;
+    char side;   /* OpenSim names for this side, 'r' or 'l' (0: 'r') */
+} so_write_opts;
+
+/* Write a motion table (temporary file renamed into place).
+ * SIMM: header name/datacolumns/datarows/range/endheader, a label line,
+ * rows; labels as in the table.
+ * OpenSim: the storage v1 header of OpenSim's Storage::print (name line,
+ * version=1, nRows, nColumns, inDegrees=yes|no, endheader), tab-separated
+ * labels and rows; labels renamed to OpenSim's for the side
+ * (so_opensim_label: hip_angle -> hip_flexion_r, hip_angle_torque ->
+ * hip_flexion_r_moment, pelvis_tx_torque -> pelvis_tx_force, ...); two
+ * columns that would get the same name are an error.  o may be NULL
+ * (automatic format, right side). */
+int so_motion_write(const char *path, const so_motion *mo, const so_write_opts *o,
+                    so_error *err);
+/* so_motion_write with the automatic format: a SIMM motion file (SIMM and
+ * OpenSim both load it), or OpenSim's storage format when path ends in
+ * .sto. */
 int so_motion_write_simm(const char *path, const so_motion *mo, so_error *err);
+/* The format so_motion_write uses for path and o (never SO_FMT_AUTO). */
+so_motion_format so_write_format(const char *path, const so_write_opts *o);
 /* Headerless .dat (same columns, no header). */
 int so_motion_write_dat(const char *path, const so_motion *mo, so_error *err);
 

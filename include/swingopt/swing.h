@@ -50,6 +50,36 @@ typedef struct so_column_map {
 int so_motion_map(const so_model *m, const so_motion *mo,
                   const so_map_opts *opts, so_column_map *map, so_error *err);
 
+/* What a column holds, by its name. */
+typedef enum so_label_kind {
+    SO_LABEL_VALUE = 0,   /* a coordinate (no suffix, or Moco .../value) */
+    SO_LABEL_SPEED,       /* _vel, _u, _speed, Moco .../speed */
+    SO_LABEL_ACCEL,       /* _acc, _accel, _udot, Moco .../accel */
+    SO_LABEL_FORCE,       /* _torque, _moment, _force: a generalized force */
+    SO_LABEL_OTHER        /* another Moco label (.../activation, ...) */
+} so_label_kind;
+
+/* The matching key of a column: its coordinate under our planar name
+ * (hip_flexion_<side> -> hip_angle, knee_angle_<side> -> knee_angle,
+ * ankle_angle_<side> -> ankle_angle, pelvis_tilt -> pelvis_rotation; Moco
+ * labels by their coordinate; a pelvis_rotation in a table with 3D names
+ * (names3d) never matches the planar one) and what it holds.  Two columns
+ * of two tables hold the same quantity when key and kind agree, e.g.
+ * hip_angle_torque and hip_flexion_r_moment. */
+so_label_kind so_label_key(const char *label, char side, int names3d, char *key,
+                           size_t n);
+/* The table uses OpenSim/3D coordinate names (the pelvis_rotation rule of
+ * columns.c). */
+int so_motion_uses_3d_names(const so_motion *mo);
+/* A column's name as OpenSim writes it for that side: our planar names
+ * become OpenSim's (hip_angle -> hip_flexion_<side>, knee_angle ->
+ * knee_angle_<side>, ankle_angle -> ankle_angle_<side>, pelvis_rotation ->
+ * pelvis_tilt unless names3d), other names are kept; generalized forces
+ * are named as OpenSim's Inverse Dynamics tool names them: <coordinate>_moment
+ * for rotations, <coordinate>_force for translations.  -1 if it does not
+ * fit in n. */
+int so_opensim_label(const char *label, char side, int names3d, char *out, size_t n);
+
 /* Map the table's columns to the model's coordinates (SIMM names first,
  * then OpenSim names: pelvis_tilt -> pelvis_rotation, hip_flexion_r ->
  * hip_angle, ...; OpenSim's pelvis_rotation is never used as the planar

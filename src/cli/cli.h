@@ -8,6 +8,7 @@
 #include <getopt.h>
 #include "swingopt/model.h"
 #include "swingopt/options.h"
+#include "swingopt/motion.h"
 #include "swingopt/swing.h"
 
 typedef int (*cli_cmd_fn)(int argc, char **argv);
@@ -77,6 +78,10 @@ typedef struct cli_inputs {
 /* 1 if getopt code c is one of those (then *rc is 0 or a usage error), 0 if
  * not. */
 int cli_input_option(const char *cmd, int c, const char *arg, cli_inputs *in, int *rc);
+
+/* --format simm|opensim into w->format (usage error otherwise).  Without
+ * --format the writer chooses by extension: .sto is OpenSim's format. */
+int cli_parse_format(const char *cmd, const char *arg, so_write_opts *w);
 
 extern int cli_quiet;  /* --quiet: no progress on stderr */
 

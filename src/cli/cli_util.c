@@ -108,3 +108,11 @@ int cli_keyval_option(const char *cmd, cli_keyvals *kv, const struct option *o, 
     kv->value[kv->n++] = o->has_arg == no_argument ? "yes" : value;
     return SO_OK;
 }
+
+int cli_parse_format(const char *cmd, const char *arg, so_write_opts *w)
+{
+    if (!strcmp(arg, "simm")) w->format = SO_FMT_SIMM;
+    else if (!strcmp(arg, "opensim")) w->format = SO_FMT_OPENSIM;
+    else return cli_usage(cmd, "--format '%s': simm or opensim", arg);
+    return SO_OK;
+}

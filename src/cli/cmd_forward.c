@@ -39,6 +39,8 @@ static void help(void)
         "  --max-steps N      integrator steps allowed per output interval (200000)\n"
         "  --data, --side, --map, --model   as for swingopt inverse\n"
         "  --out FILE.mot     output (default results/for_swing.mot)\n"
+        "  --format F         simm or opensim (default: opensim for FILE.sto, else\n"
+        "                     simm); opensim: OpenSim's storage header and names\n"
         "  --plot FILE        hip/knee/ankle angles, data against simulation (PNG/SVG)\n"
         "  --summary FILE     JSON: status, rms_error_deg, max_error_deg, rhs_evaluations,\n"
         "                     steps, wall_seconds\n"
@@ -65,12 +67,13 @@ int cmd_forward(int argc, char **argv)
         {"torques", required_argument, 0, 't'},  {"prescribe", required_argument, 0, CLI_KEY},
         {"passive", required_argument, 0, CLI_KEY},  {"init-vel", required_argument, 0, CLI_KEY},
         {"rtol", required_argument, 0, CLI_KEY},     {"atol", required_argument, 0, CLI_KEY},
-        {"out", required_argument, 0, 'o'},      {"plot", required_argument, 0, 'p'},
+        {"out", required_argument, 0, 'o'}, {"format", required_argument, 0, 'F'},      {"plot", required_argument, 0, 'p'},
         {"summary", required_argument, 0, 's'},  {"side", required_argument, 0, 'S'},
         {"map", required_argument, 0, 'M'},      {"quiet", no_argument, 0, 'q'},
         {"max-steps", required_argument, 0, CLI_KEY}, {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0}};
     cli_inputs in = {0};
+    so_write_opts wfmt = {0};
     const char *out = "results/for_swing.mot", *plot = NULL, *summary = NULL, *torques = "sampled";
     /* the simulation's own options: the library's keys (so_sim_option, as
      * in a problem file), applied once the model is loaded */
@@ -88,6 +91,9 @@ int cmd_forward(int argc, char **argv)
             break;
         case 't': torques = optarg; break;
         case 'o': out = optarg; break;
+        case 'F':
+            if ((rc = cli_parse_format("forward", optarg, &wfmt))) return rc;
+            break;
         case 'p': plot = optarg; break;
         case 's': summary = optarg; break;
         case 'h': help(); return 0;
@@ -140,7 +146,8 @@ int cmd_forward(int argc, char **argv)
     o.tau = tau;
     if ((rc = so_simulate(m, s, &o, &r, &err))) goto fail;
     if (!(mo = so_sim_motion(m, &r, "for_swing"))) { rc = so_error_set(&err, SO_ENUMERIC, "out of memory"); goto fail; }
-    if ((rc = so_motion_write_simm(out, mo, &err))) goto fail;
+    wfmt.side = in.map.side;
+    if ((rc = so_motion_write(out, mo, &wfmt, &err))) goto fail;
     double rms[SO_MAX_DOF], mx[SO_MAX_DOF];
     so_sim_error(m, s, &r, rms, mx);
     if (plot) {

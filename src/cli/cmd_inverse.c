@@ -26,6 +26,10 @@ static void help(void)
            "  --map Q=COL,...   column overrides, e.g. hip_angle=hip_flexion_l\n"
            "  --model FILE.sd   model (default: built-in problems/leg_model.sd)\n"
            "  --out FILE.mot    output SIMM motion file (default results/inv_swing.mot)\n"
+           "  --format F        simm or opensim (default: opensim for FILE.sto, else\n"
+           "                    simm); opensim writes OpenSim's storage header (version=1,\n"
+           "                    nRows, nColumns, inDegrees, endheader) and OpenSim's names\n"
+           "                    for --side: hip_flexion_r_moment, pelvis_tx_force, ...\n"
            "  --plot FILE       joint torque plot (PNG or SVG by extension)\n"
            "  --summary FILE    JSON summary (peak and RMS torques per joint)\n"
            "  --quiet           no messages on stdout\n");
@@ -35,11 +39,12 @@ int cmd_inverse(int argc, char **argv)
 {
     static const struct option opts[] = {
         {"data", required_argument, 0, 'd'},  {"model", required_argument, 0, 'm'},
-        {"out", required_argument, 0, 'o'},   {"plot", required_argument, 0, 'p'},
+        {"out", required_argument, 0, 'o'}, {"format", required_argument, 0, 'F'},   {"plot", required_argument, 0, 'p'},
         {"summary", required_argument, 0, 's'}, {"side", required_argument, 0, 'S'},
         {"map", required_argument, 0, 'M'},   {"quiet", no_argument, 0, 'q'},
         {"help", no_argument, 0, 'h'},        {0, 0, 0, 0}};
     cli_inputs in = {0};
+    so_write_opts wfmt = {0};
     const char *out = "results/inv_swing.mot", *plot = NULL,
                *summary = NULL;
     int c, rc;
@@ -48,6 +53,9 @@ int cmd_inverse(int argc, char **argv)
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
         switch (c) {
         case 'o': out = optarg; break;
+        case 'F':
+            if ((rc = cli_parse_format("inverse", optarg, &wfmt))) return rc;
+            break;
         case 'p': plot = optarg; break;
         case 's': summary = optarg; break;
         case 'h': help(); return 0;
@@ -82,7 +90,8 @@ int cmd_inverse(int argc, char **argv)
     }
     if (!rc) {
         snprintf(mo->name, sizeof mo->name, "inv_swing");
-        rc = so_motion_write_simm(out, mo, &err);
+        wfmt.side = in.map.side;
+        rc = so_motion_write(out, mo, &wfmt, &err);
     }
     if (!rc && plot) rc = so_plot_torques(plot, mo, NULL, &err);
     double peak[SO_MAX_DOF] = {0}, rms[SO_MAX_DOF] = {0};

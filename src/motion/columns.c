@@ -22,7 +22,16 @@
  *     fall-back to pelvis_rotation;
  *   - otherwise the table uses SIMM's planar names and pelvis_rotation is the
  *     planar rotation.
- * Only an explicit override (pelvis_rotation=COLUMN) bypasses the rule. */
+ * Only an explicit override (pelvis_rotation=COLUMN) bypasses the rule.
+ *
+ * Moco / OpenSim state labels.  A column "/jointset/<joint>/<coordinate>/value"
+ * is the coordinate's position, ".../speed" its speed and ".../accel" its
+ * acceleration (the state and derivative names of OpenSim 4 and Moco
+ * trajectories); they are found under the coordinate's name without a
+ * column map, and count as that coordinate name for the 3D-naming rule.
+ *
+ * Output names (so_opensim_label) and the matching key of so_label_key
+ * (swingopt compare) follow the same tables. */
 #include "motion_internal.h"
 #include "swingopt/swing.h"
 
@@ -38,6 +47,47 @@ static int has_prefix(const char *s, const char *p)
     return !strncmp(s, p, strlen(p));
 }
 
+static int has_suffix(const char *s, const char *x)
+{
+    size_t a = strlen(s), b = strlen(x);
+    return a >= b && !strcmp(s + a - b, x);
+}
+
+#define MOCO_PREFIX "/jointset/"
+
+/* The coordinate and the last element of a Moco state label
+ * /jointset/<joint>/<coordinate>/<what>; 0 if the label is not one. */
+static int moco_parts(const char *label, char *coord, size_t n, const char **what)
+{
+    if (!has_prefix(label, MOCO_PREFIX)) return 0;
+    const char *j = label + strlen(MOCO_PREFIX);
+    const char *c = strchr(j, '/');
+    if (!c || c == j) return 0;
+    c++;
+    const char *w = strchr(c, '/');
+    if (!w || w == c || strchr(w + 1, '/') || !w[1]) return 0;
+    if ((size_t)(w - c) >= n) return 0;
+    memcpy(coord, c, (size_t)(w - c));
+    coord[w - c] = '\0';
+    *what = w + 1;
+    return 1;
+}
+
+/* Column holding coordinate q's position: "q" or "/jointset/<any>/q/value". */
+static int coord_column(const so_motion *mo, const char *q)
+{
+    int c = so_motion_column(mo, q);
+    if (c >= 0) return c;
+    for (int k = 1; k < mo->ncol; k++) {
+        char co[SO_NAME_LEN + 64];
+        const char *what;
+        if (moco_parts(mo->label[k], co, sizeof co, &what) && !strcmp(what, "value") &&
+            !strcmp(co, q))
+            return k;
+    }
+    return -1;
+}
+
 /* Does the table name its coordinates the OpenSim / 3D way? */
 static int uses_3d_names(const so_motion *mo, const char **evidence)
 {
@@ -48,10 +98,13 @@ static int uses_3d_names(const so_motion *mo, const char **evidence)
         "hip_flexion_", "hip_adduction_", "hip_rotation_", "lumbar_",
         "subtalar_angle_", "mtp_angle_"};
     for (int c = 1; c < mo->ncol; c++) {
+        char co[SO_NAME_LEN + 64];
+        const char *what, *name = mo->label[c];
+        if (moco_parts(name, co, sizeof co, &what)) name = co;
         for (size_t i = 0; i < sizeof exact / sizeof exact[0]; i++)
-            if (!strcmp(mo->label[c], exact[i])) { *evidence = mo->label[c]; return 1; }
+            if (!strcmp(name, exact[i])) { *evidence = mo->label[c]; return 1; }
         for (size_t i = 0; i < sizeof prefix / sizeof prefix[0]; i++)
-            if (has_prefix(mo->label[c], prefix[i])) { *evidence = mo->label[c]; return 1; }
+            if (has_prefix(name, prefix[i])) { *evidence = mo->label[c]; return 1; }
     }
     return 0;
 }
@@ -78,6 +131,14 @@ static int find_derivative(const so_motion *mo, const char *col, const char *con
                            int nsuffix)
 {
     char buf[SO_NAME_LEN + 512];
+    if (has_prefix(col, MOCO_PREFIX) && has_suffix(col, "/value")) {
+        /* Moco: .../value -> .../speed, .../accel */
+        size_t stem = strlen(col) - strlen("value");
+        if (stem >= sizeof buf - 8) return -1;
+        snprintf(buf, sizeof buf, "%.*s%s", (int)stem, col,
+                 suffix[0][1] == 'v' ? "speed" : "accel");
+        return so_motion_column(mo, buf);
+    }
     for (int i = 0; i < nsuffix; i++) {
         snprintf(buf, sizeof buf, "%s%s", col, suffix[i]);
         int k = so_motion_column(mo, buf);
@@ -164,7 +225,7 @@ int so_motion_map(const so_model *m, const so_motion *mo, const so_map_opts *opt
             opensim_name(q, side, alt, sizeof alt);
             if (!strcmp(q, PLANAR_ROT) && names3d) {
                 /* 3D naming: only pelvis_tilt is the planar rotation */
-                c = so_motion_column(mo, "pelvis_tilt");
+                c = coord_column(mo, "pelvis_tilt");
                 if (c < 0)
                     return so_error_set(err, SO_EINPUT,
                         "%s: the columns use OpenSim/3D coordinate names (e.g. '%s'), in "
@@ -173,15 +234,15 @@ int so_motion_map(const so_model *m, const so_motion *mo, const so_map_opts *opt
                         "name the column to use with pelvis_rotation=COLUMN in the column "
                         "map", mo->path, evidence);
             } else {
-                c = so_motion_column(mo, q);
-                if (c < 0) c = so_motion_column(mo, alt);
+                c = coord_column(mo, q);
+                if (c < 0) c = coord_column(mo, alt);
             }
         }
         if (c <= 0) {
             char other[SO_NAME_LEN + 8], cols[1024];
             opensim_name(q, side == 'r' ? 'l' : 'r', other, sizeof other);
             column_list(mo, cols, sizeof cols);
-            int other_side = strcmp(other, alt) && so_motion_column(mo, other) >= 0;
+            int other_side = strcmp(other, alt) && coord_column(mo, other) >= 0;
             return so_error_at(err, SO_EINPUT, mo->path, mo->header_lines,
                                 "no column for coordinate '%s' (looked for %s%s%s)%s%s; "
                                 "columns: %s", q, q, strcmp(alt, q) ? ", " : "",
@@ -213,9 +274,17 @@ int so_motion_torques(const so_model *m, const so_motion *mo, const char *name, 
         char c[SO_NAME_LEN + 8];
         snprintf(c, sizeof c, "%s_torque", m->dof_name[i]);
         col[i] = so_motion_column(mo, c);
+        if (col[i] < 0) {
+            /* the same column in OpenSim's naming (--format opensim) */
+            char os[SO_NAME_LEN + 80];
+            for (int s = 0; s < 2 && col[i] < 0; s++)
+                if (!so_opensim_label(c, s ? 'l' : 'r', 0, os,
+                                      sizeof os))
+                    col[i] = so_motion_column(mo, os);
+        }
         if (col[i] < 0)
             return so_error_set(err, SO_EINPUT, "%s: no column '%s' (expected the <q>_torque "
-                                "columns of swingopt inverse)", name, c);
+                                "columns of swingopt inverse, or their OpenSim names)", name, c);
     }
     double *tt = malloc((size_t)mo->nrow * sizeof *tt);
     double *ta = malloc((size_t)mo->nrow * (size_t)m->ndof * sizeof *ta);
@@ -232,4 +301,90 @@ int so_motion_torques(const so_model *m, const so_motion *mo, const char *name, 
     *tau = ta;
     *n = mo->nrow;
     return SO_OK;
+}
+
+/* ---- names for output and for matching -------------------------------- */
+
+static const char *const gf_sfx[] = {"_torque", "_moment", "_force"};
+static const char *const vel_names[] = {"_vel", "_u", "_speed"};
+static const char *const acc_names[] = {"_acc", "_accel", "_udot"};
+
+/* Split a label into its coordinate part and kind. */
+static so_label_kind split_label(const char *label, char *base, size_t n)
+{
+    char co[SO_NAME_LEN + 64];
+    const char *what;
+    if (moco_parts(label, co, sizeof co, &what)) {
+        snprintf(base, n, "%s", co);
+        if (!strcmp(what, "value")) return SO_LABEL_VALUE;
+        if (!strcmp(what, "speed")) return SO_LABEL_SPEED;
+        if (!strcmp(what, "accel")) return SO_LABEL_ACCEL;
+        snprintf(base, n, "%s", label);
+        return SO_LABEL_OTHER;
+    }
+    static const char *const *const groups[3] = {gf_sfx, vel_names, acc_names};
+    static const so_label_kind kinds[3] = {SO_LABEL_FORCE, SO_LABEL_SPEED, SO_LABEL_ACCEL};
+    for (int g = 0; g < 3; g++)
+        for (int i = 0; i < 3; i++)
+            if (has_suffix(label, groups[g][i]) && strlen(label) > strlen(groups[g][i])) {
+                snprintf(base, n, "%.*s", (int)(strlen(label) - strlen(groups[g][i])), label);
+                return kinds[g];
+            }
+    snprintf(base, n, "%s", label);
+    return SO_LABEL_VALUE;
+}
+
+/* Our planar name of an OpenSim coordinate name of side s, or NULL. */
+static const char *planar_name(const char *b, char side)
+{
+    char want[64];
+    static const char *const ours[] = {"hip_angle", "knee_angle", "ankle_angle"};
+    static const char *const theirs[] = {"hip_flexion_%c", "knee_angle_%c", "ankle_angle_%c"};
+    for (int i = 0; i < 3; i++) {
+        snprintf(want, sizeof want, theirs[i], side);
+        if (!strcmp(b, want)) return ours[i];
+    }
+    return NULL;
+}
+
+int so_opensim_label(const char *label, char side, int names3d, char *out, size_t n)
+{
+    if (side != 'l') side = 'r';
+    char base[SO_NAME_LEN + 64], name[SO_NAME_LEN + 72];
+    if (!strcmp(label, "time")) return snprintf(out, n, "time") >= (int)n ? -1 : 0;
+    so_label_kind k = split_label(label, base, sizeof base);
+    if (k == SO_LABEL_OTHER || has_prefix(label, MOCO_PREFIX))
+        return snprintf(out, n, "%s", label) >= (int)n ? -1 : 0;
+    if (!strcmp(base, PLANAR_ROT) && !names3d) snprintf(name, sizeof name, "pelvis_tilt");
+    else if (!strcmp(base, "hip_angle") || !strcmp(base, "knee_angle") ||
+             !strcmp(base, "ankle_angle"))
+        opensim_name(base, side, name, sizeof name);
+    else snprintf(name, sizeof name, "%s", base);
+    const char *sfx = k == SO_LABEL_SPEED ? "_vel" : k == SO_LABEL_ACCEL ? "_acc"
+                    : k == SO_LABEL_FORCE ? (so_label_is_angle(name) ? "_moment" : "_force")
+                    : "";
+    /* keep a speed or acceleration suffix as written (_u, _speed, ...) */
+    if (k == SO_LABEL_SPEED || k == SO_LABEL_ACCEL)
+        sfx = label + strlen(base);
+    return snprintf(out, n, "%s%s", name, sfx) >= (int)n ? -1 : 0;
+}
+
+int so_motion_uses_3d_names(const so_motion *mo)
+{
+    const char *ev;
+    return uses_3d_names(mo, &ev);
+}
+
+so_label_kind so_label_key(const char *label, char side, int names3d, char *key, size_t n)
+{
+    if (side != 'l') side = 'r';
+    char base[SO_NAME_LEN + 64];
+    so_label_kind k = split_label(label, base, sizeof base);
+    const char *p = planar_name(base, side);
+    if (p) snprintf(key, n, "%s", p);
+    else if (!strcmp(base, "pelvis_tilt")) snprintf(key, n, PLANAR_ROT);
+    else if (!strcmp(base, PLANAR_ROT) && names3d)
+        snprintf(key, n, "pelvis_rotation(vertical axis)");
+    else snprintf(key, n, "%s", base);
+    return k;
 }

@@ -1,13 +1,17 @@
-/* Writing motion files: SIMM motion file and headerless .dat.
+/* Writing motion files: SIMM motion file, OpenSim storage (.sto) and
+ * headerless .dat.
  *
  * Both are written through so_file_open/so_file_commit (temporary file,
  * then rename), so a failed write never leaves a partial file behind.
  * SIMM wants angles in degrees: a table held in radians has its angle
- * columns (so_label_is_angle) converted on the way out.  Numbers use %.10g,
+ * columns (so_label_is_angle) converted on the way out.  OpenSim's header
+ * says the unit (inDegrees), so there the values are written as stored.  Numbers use %.10g,
  * ten significant digits, enough that a round trip changes a value by at
  * most 5e-10 relative. */
 #include "swingopt/motion.h"
+#include "swingopt/swing.h"
 
+#include <stdlib.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -19,11 +23,11 @@ static double out_scale(const so_motion *mo, int c)
     return (!mo->in_degrees && c > 0 && so_label_is_angle(mo->label[c])) ? 180.0 / M_PI : 1.0;
 }
 
-static void write_rows(FILE *fp, const so_motion *mo)
+static void write_rows(FILE *fp, const so_motion *mo, int to_degrees)
 {
     for (int r = 0; r < mo->nrow; r++) {
         for (int c = 0; c < mo->ncol; c++) {
-            double x = so_motion_get(mo, r, c) * out_scale(mo, c);
+            double x = so_motion_get(mo, r, c) * (to_degrees ? out_scale(mo, c) : 1.0);
             if (x == 0.0) x = 0.0; /* no "-0" */
             fprintf(fp, c ? "\t" NUM_FMT : NUM_FMT, x);
         }
@@ -47,25 +51,92 @@ static int check_table(const char *path, const so_motion *mo, so_error *err)
     return SO_OK;
 }
 
-int so_motion_write_simm(const char *path, const so_motion *mo, so_error *err)
+so_motion_format so_write_format(const char *path, const so_write_opts *o)
 {
-    int rc = check_table(path, mo, err);
-    if (rc) return rc;
-    so_outfile of;
-    rc = so_file_open(&of, path, err);
-    if (rc) return rc;
-    FILE *fp = of.fp;
-    char name[256];
+    if (o && o->format != SO_FMT_AUTO) return o->format;
+    size_t n = strlen(path);
+    return n > 4 && !strcmp(path + n - 4, ".sto") ? SO_FMT_OPENSIM : SO_FMT_SIMM;
+}
+
+static void table_name(const char *path, const so_motion *mo, char *name, size_t n)
+{
     if (mo->name[0]) {
-        snprintf(name, sizeof name, "%s", mo->name);
+        snprintf(name, n, "%s", mo->name);
     } else {
         const char *b = strrchr(path, '/');
-        snprintf(name, sizeof name, "%s", b ? b + 1 : path);
+        snprintf(name, n, "%s", b ? b + 1 : path);
         char *dot = strrchr(name, '.');
         if (dot && dot != name) *dot = '\0';
     }
     for (char *p = name; *p; p++)
         if (*p == '\n' || *p == '\r') *p = ' ';
+}
+
+/* OpenSim's storage v1 (Storage::writeHeader, writeDescription,
+ * writeColumnLabels in opensim-core OpenSim/Common/Storage.cpp): the name
+ * on the first line, version=1, nRows, nColumns (time included),
+ * inDegrees, endheader, then tab-separated labels and rows.  A name that
+ * is empty or looks like a header keyword would be misread; it is written
+ * as it is otherwise. */
+static int write_opensim(const char *path, const so_motion *mo, char side, so_error *err)
+{
+    int names3d = so_motion_uses_3d_names(mo);
+    char (*lab)[SO_NAME_LEN + 80] = calloc((size_t)mo->ncol, sizeof *lab);
+    if (!lab) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    for (int c = 0; c < mo->ncol; c++) {
+        if (so_opensim_label(mo->label[c], side, names3d, lab[c], sizeof lab[c])) {
+            free(lab);
+            return so_error_set(err, SO_EINPUT, "%s: column label '%.60s...' too long", path,
+                                mo->label[c]);
+        }
+        for (int k = 0; k < c; k++)
+            if (!strcmp(lab[k], lab[c])) {
+                int rc = so_error_set(err, SO_EINPUT, "%s: columns '%s' and '%s' would both "
+                                      "be named '%s' in OpenSim's naming", path,
+                                      mo->label[k], mo->label[c], lab[c]);
+                free(lab);
+                return rc;
+            }
+    }
+    so_outfile of;
+    int rc = so_file_open(&of, path, err);
+    if (rc) { free(lab); return rc; }
+    FILE *fp = of.fp;
+    char name[256];
+    table_name(path, mo, name, sizeof name);
+    if (!name[0] || strchr(name, '=') || !strncmp(name, "endheader", 9))
+        snprintf(name, sizeof name, "swingopt results");
+    fprintf(fp, "%s\nversion=1\nnRows=%d\nnColumns=%d\ninDegrees=%s\nendheader\n", name,
+            mo->nrow, mo->ncol, mo->in_degrees ? "yes" : "no");
+    for (int c = 0; c < mo->ncol; c++) fprintf(fp, c ? "\t%s" : "%s", lab[c]);
+    fputc('\n', fp);
+    free(lab);
+    write_rows(fp, mo, 0); /* as stored: the header says the unit */
+    return so_file_commit(&of, err);
+}
+
+int so_motion_write_simm(const char *path, const so_motion *mo, so_error *err)
+{
+    return so_motion_write(path, mo, NULL, err);
+}
+
+int so_motion_write(const char *path, const so_motion *mo, const so_write_opts *o,
+                    so_error *err)
+{
+    int rc = check_table(path, mo, err);
+    if (rc) return rc;
+    so_motion_format f = so_write_format(path, o);
+    char side = o && o->side ? o->side : 'r';
+    if (f == SO_FMT_OPENSIM) return write_opensim(path, mo, side, err);
+    if (f != SO_FMT_SIMM)
+        return so_error_set(err, SO_EINPUT, "%s: can write SIMM or OpenSim motion files only",
+                            path);
+    so_outfile of;
+    rc = so_file_open(&of, path, err);
+    if (rc) return rc;
+    FILE *fp = of.fp;
+    char name[256];
+    table_name(path, mo, name, sizeof name);
     fprintf(fp, "name %s\n", name);
     fprintf(fp, "datacolumns %d\n", mo->ncol);
     fprintf(fp, "datarows %d\n", mo->nrow);
@@ -75,7 +146,7 @@ int so_motion_write_simm(const char *path, const so_motion *mo, so_error *err)
     for (int c = 0; c < mo->ncol; c++)
         fprintf(fp, c ? "\t%s" : "%s", mo->label[c]);
     fputc('\n', fp);
-    write_rows(fp, mo);
+    write_rows(fp, mo, 1);
     return so_file_commit(&of, err);
 }
 
@@ -86,6 +157,6 @@ int so_motion_write_dat(const char *path, const so_motion *mo, so_error *err)
     so_outfile of;
     rc = so_file_open(&of, path, err);
     if (rc) return rc;
-    write_rows(of.fp, mo);
+    write_rows(of.fp, mo, 1);
     return so_file_commit(&of, err);
 }
