@@ -26,6 +26,7 @@ int cmd_lab(int argc, char **argv);
 int cmd_run(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
 int cmd_merge(int argc, char **argv);
+int cmd_compare(int argc, char **argv);
 
 /* Print "swingopt CMD: message" to stderr and return err->code. */
 int cli_fail(const char *cmd, const so_error *err);

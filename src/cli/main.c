@@ -16,6 +16,7 @@ static const struct {
     {"forward", cmd_forward, "forward dynamics (CVODES) with sampled or consistent torques"},
     {"track", cmd_track, "forward dynamics that tracks the data (computed-torque feedback)"},
     {"prepare", cmd_prepare, "filter an IK trial, find a swing from the GRF, write .mot/.dat"},
+    {"compare", cmd_compare, "compare two motion files column by column (RMS, max, r, plot)"},
     {"plot", cmd_plot, "plot torques or joint angles from motion files (PNG/SVG)"},
     {"model", cmd_model, "write a model scaled to another subject (--mass, --height)"},
     {"synth", cmd_synth, "regenerate the built-in synthetic reference swing"},

@@ -1,7 +1,8 @@
 cli_sources = files('main.c', 'cli_util.c',
   'cmd_model.c', 'cmd_prepare.c', 'cmd_inverse.c', 'cmd_forward.c',
   'cmd_plot.c', 'cmd_synth.c', 'cmd_passive.c', 'cmd_collocate.c',
-  'cmd_track.c', 'cmd_run.c', 'cmd_sweep.c', 'cmd_merge.c', 'cmd_lab.c')
+  'cmd_track.c', 'cmd_run.c', 'cmd_sweep.c', 'cmd_merge.c', 'cmd_lab.c',
+  'cmd_compare.c')
 
 swingopt_exe = executable('swingopt', cli_sources,
   include_directories : inc,

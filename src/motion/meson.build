@@ -8,4 +8,5 @@ default_swing_c = custom_target('default_swing.c',
 so_sources += [files('synth.c'), default_swing_c]
 # motion tables, column mapping, the reference swing, data preparation
 so_sources += files('motion.c', 'motion_read.c', 'motion_write.c', 'columns.c',
-  'swing.c', 'swing_default.c', 'spline.c', 'filter.c', 'events.c', 'prepare.c')
+  'swing.c', 'swing_default.c', 'spline.c', 'filter.c', 'events.c', 'prepare.c',
+  'compare.c')
