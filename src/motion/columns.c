@@ -128,15 +128,14 @@ static void column_list(const so_motion *mo, char *out, size_t n)
 }
 
 static int find_derivative(const so_motion *mo, const char *col, const char *const *suffix,
-                           int nsuffix)
+                           int nsuffix, const char *moco_end)
 {
     char buf[SO_NAME_LEN + 512];
     if (has_prefix(col, MOCO_PREFIX) && has_suffix(col, "/value")) {
         /* Moco: .../value -> .../speed, .../accel */
         size_t stem = strlen(col) - strlen("value");
         if (stem >= sizeof buf - 8) return -1;
-        snprintf(buf, sizeof buf, "%.*s%s", (int)stem, col,
-                 suffix[0][1] == 'v' ? "speed" : "accel");
+        snprintf(buf, sizeof buf, "%.*s%s", (int)stem, col, moco_end);
         return so_motion_column(mo, buf);
     }
     for (int i = 0; i < nsuffix; i++) {
@@ -258,8 +257,8 @@ int so_motion_map(const so_model *m, const so_motion *mo, const so_map_opts *opt
                 return so_error_set(err, SO_EINPUT, "%s: column '%s' mapped to both '%s' "
                                     "and '%s'", mo->path, mo->label[c], m->dof_name[j], q);
         map->q[i] = c;
-        map->u[i] = find_derivative(mo, mo->label[c], vel_sfx, 3);
-        map->udot[i] = find_derivative(mo, mo->label[c], acc_sfx, 3);
+        map->u[i] = find_derivative(mo, mo->label[c], vel_sfx, 3, "speed");
+        map->udot[i] = find_derivative(mo, mo->label[c], acc_sfx, 3, "accel");
     }
     return SO_OK;
 }

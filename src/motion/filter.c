@@ -7,10 +7,13 @@
  *   a2 = (1 - sqrt2 K + K^2) / (1 + sqrt2 K + K^2),
  * so |H(f)|^2 = 1 / (1 + (tan(pi f/fs) / K)^4) exactly.  Running it forward
  * then backward squares the amplitude response and cancels the phase. */
+#include "motion_internal.h"
 #include "swingopt/prepare.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 static void biquad(const double *x, double *y, int n, const double b[3], const double a[3])
 {
@@ -92,8 +95,6 @@ int so_filtfilt_lowpass(const double *x, int n, double fs, double fc, double *y,
  *      record (GCVSPL with error variance 0 interpolates), differentiated
  *      analytically. */
 
-#include <float.h>
-#include <string.h>
 
 /* 3rd-order Butterworth prototype 1/((s + 1)(s^2 + s + 1)) through the
  * bilinear transform s = (1/wa)(1 - z^-1)/(1 + z^-1), wa = tan(pi fc T):
@@ -287,14 +288,7 @@ int so_spline5_interp(so_spline5 *s, int n, const double *t, const double *y, so
 
 void so_spline5_eval(const so_spline5 *s, double t, double *y, double *dy, double *d2y)
 {
-    int n = s->n, lo = 0, hi = n - 1;
-    if (t <= s->t[0]) hi = 1;
-    else if (t >= s->t[n - 1]) lo = n - 2;
-    while (hi - lo > 1) {
-        int mid = (lo + hi) / 2;
-        if (s->t[mid] <= t) lo = mid; else hi = mid;
-    }
-    int i = lo < n - 1 ? lo : n - 2;
+    int i = so__knot_interval(s->t, s->n, t);
     double h = s->t[i + 1] - s->t[i];
     double A = (s->t[i + 1] - t) / h, B = (t - s->t[i]) / h;
     double A2 = A * A, B2 = B * B, h2 = h * h;

@@ -8,4 +8,8 @@
 /* Label carries a derivative suffix (_vel, _acc, _u, _speed, ...). */
 int so__label_is_derivative(const char *label);
 
+/* Index i of the knot interval [t_i, t_i+1] holding t (n >= 2 knots,
+ * increasing); the end intervals outside the knots. */
+int so__knot_interval(const double *knots, int n, double t);
+
 #endif

@@ -5,6 +5,7 @@
  *   s   = A y_i + B y_i+1 + ((A^3 - A) M_i + (B^3 - B) M_i+1) h^2 / 6
  *   s'  = (y_i+1 - y_i)/h - (3A^2 - 1) h M_i / 6 + (3B^2 - 1) h M_i+1 / 6
  *   s'' = A M_i + B M_i+1. */
+#include "motion_internal.h"
 #include "swingopt/prepare.h"
 
 #include <math.h>
@@ -184,17 +185,21 @@ double so_spline_lambda_for_cutoff(double h, double fc)
     return 1.0 / (h * w1 * w1 * w1 * w1);
 }
 
-void so_spline_eval(const so_spline *s, double t, double *y, double *dy, double *d2y)
+int so__knot_interval(const double *knots, int n, double t)
 {
-    int n = s->n;
     int lo = 0, hi = n - 1;
-    if (t <= s->t[0]) hi = 1;
-    else if (t >= s->t[n - 1]) lo = n - 2;
+    if (t <= knots[0]) hi = 1;
+    else if (t >= knots[n - 1]) lo = n - 2;
     while (hi - lo > 1) {
         int mid = (lo + hi) / 2;
-        if (s->t[mid] <= t) lo = mid; else hi = mid;
+        if (knots[mid] <= t) lo = mid; else hi = mid;
     }
-    int i = lo < n - 1 ? lo : n - 2;
+    return lo < n - 1 ? lo : n - 2;
+}
+
+void so_spline_eval(const so_spline *s, double t, double *y, double *dy, double *d2y)
+{
+    int i = so__knot_interval(s->t, s->n, t);
     double h = s->t[i + 1] - s->t[i];
     double A = (s->t[i + 1] - t) / h, B = (t - s->t[i]) / h;
     double mi = s->m[i], mj = s->m[i + 1], yi = s->y[i], yj = s->y[i + 1];

@@ -4,6 +4,7 @@
  * resample, filter, spline) on a sine whose derivatives are known. */
 #include "../tap.h"
 #include "swingopt/prepare.h"
+#include "fit_sine.h"
 
 #include <complex.h>
 #include <math.h>
@@ -16,21 +17,6 @@ static double iir3_gain2(double f, double fs, double fc)
 {
     double r = tan(M_PI * f / fs) / tan(M_PI * fc / fs);
     return 1.0 / (1.0 + r * r * r * r * r * r);
-}
-
-static void fit_sine(const double *t, const double *y, int i0, int i1, double w, double *gain,
-                     double *phase)
-{
-    double ss = 0, cc = 0, sc = 0, ys = 0, yc = 0;
-    for (int i = i0; i < i1; i++) {
-        double s = sin(w * t[i]), c = cos(w * t[i]);
-        ss += s * s; cc += c * c; sc += s * c;
-        ys += y[i] * s; yc += y[i] * c;
-    }
-    double det = ss * cc - sc * sc;
-    double A = (ys * cc - yc * sc) / det, B = (yc * ss - ys * sc) / det;
-    *gain = hypot(A, B);
-    *phase = atan2(B, A);
 }
 
 static void test_iir3(void)
