@@ -133,6 +133,8 @@ void so_task_set_cancel(so_task_spec *t, so_cancel_fn cancel, void *user);
 /* Progress lines of long runs (NULL: none). */
 void so_task_set_progress(so_task_spec *t, void (*progress)(const char *line, void *user),
                           void *user);
+/* The leg whose OpenSim column names --format opensim writes ('r', 'l'). */
+void so_task_set_side(so_task_spec *t, char side);
 /* Threads of one run when the option was not given (sweeps: 1). */
 void so_task_set_default_threads(so_task_spec *t, int threads);
 

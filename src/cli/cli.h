@@ -9,6 +9,7 @@
 #include <getopt.h>
 #include "swingopt/model.h"
 #include "swingopt/options.h"
+#include "swingopt/motion.h"
 #include "swingopt/swing.h"
 
 typedef int (*cli_cmd_fn)(int argc, char **argv);
@@ -22,6 +23,7 @@ int cmd_lab(int argc, char **argv);
 int cmd_run(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
 int cmd_merge(int argc, char **argv);
+int cmd_compare(int argc, char **argv);
 
 /* Interrupts (interrupt.c).  After cli_interrupt_install, SIGINT or
  * SIGTERM sets a process-wide flag and prints message (NULL: "stopping at
@@ -91,6 +93,9 @@ typedef struct cli_inputs {
 /* 1 if getopt code c is one of those (then *rc is 0 or a usage error), 0 if
  * not. */
 int cli_input_option(const char *cmd, int c, const char *arg, cli_inputs *in, int *rc);
+
+/* --format simm|opensim into w->format (usage error otherwise).  Without
+ * --format the writer chooses by extension: .sto is OpenSim's format. */
 
 extern int cli_quiet;  /* --quiet: no progress on stderr */
 

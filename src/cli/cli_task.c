@@ -129,6 +129,7 @@ int cli_task_main(so_task task, int argc, char **argv)
     }
     if (!cli_quiet) so_task_set_progress(t, progress_line, (void *)cmd);
     so_task_set_cancel(t, cli_cancelled, NULL);
+    so_task_set_side(t, in.map.side);
     cli_interrupt_install(NULL);
 
     /* The plotter's start-up (~20 ms: the cairo driver, fonts) runs on the

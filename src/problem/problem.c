@@ -242,6 +242,7 @@ int so_problem_build(const so_ptext *t, const so_vars *v, so_resources *res, int
         rc = err && err->code ? err->code : SO_EINPUT;
         goto fail;
     }
+    so_task_set_side(p->spec, side);
     for (int i = 0; i < t->n; i++) {
         const so_entry *e = &t->e[i];
         if (strcmp(e->section, so_task_name(task))) continue;

@@ -203,6 +203,12 @@ int so_task_set(so_task_spec *t, const char *key, const char *value, const char 
                                "(use .png, .svg or .pdf)", key, value);
         return SO_OK;
     }
+    if (!strcmp(key, "format")) {
+        if (!strcmp(value, "simm")) t->wfmt.format = SO_FMT_SIMM;
+        else if (!strcmp(value, "opensim")) t->wfmt.format = SO_FMT_OPENSIM;
+        else return so_error_at(err, SO_EINPUT, file, line, "format: '%s' is not simm or opensim", value);
+        return SO_OK;
+    }
     if (so_ligament_is_key(key)) return so_ligament_option(&t->ligc, key, value, file, line, err);
     if (!strcmp(key, "threads")) t->threads_set = 1;
     return t->def->set(t, key, value, file, line, err);
@@ -254,6 +260,8 @@ void so_task_set_progress(so_task_spec *t, void (*progress)(const char *line, vo
     t->progress = progress;
     t->progress_user = user;
 }
+
+void so_task_set_side(so_task_spec *t, char side) { t->wfmt.side = side; }
 
 void so_task_set_default_threads(so_task_spec *t, int threads)
 {
@@ -334,7 +342,7 @@ int so_task_write(const so_task_result *r, so_error *err)
     if (r->state != SO_RUN_FAILED && t->out[0]) {
         so_motion *mo = t->def->out_motion ? t->def->out_motion(r) : so_task_motion(r, err);
         if (!mo && t->def->out_motion) so_error_set(err, SO_ENUMERIC, "out of memory");
-        rc = mo ? so_motion_write_simm(t->out, mo, err) : SO_ENUMERIC;
+        rc = mo ? so_motion_write(t->out, mo, &t->wfmt, err) : SO_ENUMERIC;
         so_motion_free(mo);
     }
     if (!rc && r->state != SO_RUN_FAILED && t->plot[0] && t->def->plot) rc = t->def->plot(r, t->plot, err);

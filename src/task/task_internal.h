@@ -48,6 +48,7 @@ struct so_task_spec {
     char out[SO_TASK_PATH_MAX], summary[SO_TASK_PATH_MAX], plot[SO_TASK_PATH_MAX];
     char plot2[SO_TASK_PATH_MAX]; /* the def's second figure (plot2_key) */
     int plot_none;             /* plot = none given */
+    so_write_opts wfmt;        /* format of out (side: the data's) */
     /* run control */
     so_cancel_fn cancel;
     void *cancel_user;
@@ -160,7 +161,11 @@ int so_task_lig_finish(so_task_spec *t, const char *file, so_error *err);
 #define SO_TASK_OUTPUT_ROWS3(what, plot_what, summary_what)                                   \
     {"out", "FILE.mot", SO_OPT_BOTH, NULL, "input and output", what},                         \
     {"plot", "FILE", SO_OPT_BOTH, NULL, "input and output", plot_what},                       \
-    {"summary", "FILE.json", SO_OPT_BOTH, NULL, "input and output", summary_what}
+    {"summary", "FILE.json", SO_OPT_BOTH, NULL, "input and output", summary_what},           \
+    {"format", "simm|opensim", SO_OPT_BOTH, NULL, "input and output",                         \
+     "format of --out: SIMM motion file, or OpenSim storage v1 with\n"                        \
+     "OpenSim's column names for --side (default: opensim for FILE.sto,\n"                     \
+     "else simm)"}
 #define SO_TASK_OUTPUT_ROWS(what, plot_what) SO_TASK_OUTPUT_ROWS3(what, plot_what, "JSON summary")
 
 #endif
