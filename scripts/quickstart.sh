@@ -19,7 +19,7 @@ build=${BUILD_DIR:-build}
 packages=(gcc pkg-config meson ninja-build python3
           libsundials-dev libnlopt-dev coinor-libipopt-dev libcjson-dev
           libplplot-dev plplot-driver-cairo libcairo2-dev libpng-dev
-          libinih-dev)
+          libinih-dev libxml2-dev)
 if [ "$mode" = test ]; then
     packages+=(valgrind parallel clang libclang-rt-14-dev)
 fi
