@@ -145,7 +145,8 @@ so_model *so_model_default(so_error *err);
 const char *so_model_default_text(void);
 void so_model_free(so_model *m);
 
-/* Coordinate index by SIMM name, or -1. */
+/* Coordinate index by SIMM name, or by the canonical name of its role
+ * (hip_angle finds an imported model's hip_flexion_r), or -1. */
 int so_model_dof(const so_model *m, const char *name);
 /* The coordinate with role r, or -1. */
 int so_model_role_dof(const so_model *m, so_role r);

@@ -37,7 +37,9 @@ int so_model_dof(const so_model *m, const char *name)
 {
     for (int i = 0; i < m->ndof; i++)
         if (!strcmp(m->dof_name[i], name)) return i;
-    return -1;
+    /* an imported model keeps its own names (hip_flexion_r): the canonical
+     * name of a role then finds the coordinate with that role */
+    return so_model_role_dof(m, so_role_from_name(name));
 }
 
 int so_model_body(const so_model *m, const char *name)
