@@ -136,7 +136,9 @@ typedef struct so_model {
 } so_model;
 
 /* Parse an .sd file.  Returns a new model or NULL with err set
- * ("file:line: problem", code SO_EINPUT). */
+ * ("file:line: problem", code SO_EINPUT).  A name ending in .osim is
+ * imported as an OpenSim model's right leg (so_model_load chooses the
+ * side). */
 so_model *so_model_read(const char *path, so_error *err);
 /* Parse .sd text held in memory; `name` is used in messages. */
 so_model *so_model_parse(const char *text, const char *name, so_error *err);

@@ -1,14 +1,20 @@
 /* Reading, writing and looking things up in a model. */
 #include "model_internal.h"
+#include "swingopt/osim.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 extern const char so_embedded_model[];
 
 so_model *so_model_read(const char *path, so_error *err)
 {
+    /* a caller that knows only .sd files still reads an OpenSim model (its
+     * right leg; so_model_load chooses the side) */
+    size_t len = strlen(path);
+    if (len > 5 && !strcasecmp(path + len - 5, ".osim")) return so_model_read_osim(path, 'r', err);
     char *text = NULL;
     size_t n = 0;
     if (so_read_file(path, (size_t)64 << 20, &text, &n, err)) return NULL;

@@ -2,6 +2,7 @@
  * figures from motion tables. */
 #include "swingopt/plot.h"
 #include "plot_priv.h"
+#include "swingopt/swing.h"
 
 #include <plplot.h>
 
@@ -342,6 +343,26 @@ static int missing_column(const so_motion *mo, const char *col, const char *what
                         table_name(mo), col, what, have);
 }
 
+/* The column of a table holding coordinate column `col` (hip_angle,
+ * hip_angle_torque): that label, else the one with the same matching key
+ * under OpenSim's names for the right side, then the left (so_label_key:
+ * hip_flexion_r, hip_flexion_r_moment of an imported model or an OpenSim
+ * file), or -1. */
+static int coord_column(const so_motion *mo, const char *col)
+{
+    int j = so_motion_column(mo, col);
+    for (int s = 0; s < 2 && j < 0; s++) {
+        const char side = s ? 'l' : 'r';
+        const int names3d = so_motion_uses_3d_names(mo);
+        char want[300], key[300];
+        const so_label_kind kind = so_label_key(col, side, names3d, want, sizeof want);
+        for (int c = 0; c < mo->ncol && j < 0; c++)
+            if (so_label_key(mo->label[c], side, names3d, key, sizeof key) == kind && !strcmp(key, want))
+                j = c;
+    }
+    return j;
+}
+
 int so_plot_motions(const char *path, so_plot_kind kind, const so_motion *const *mo,
                     const char *const *labels, int n, const so_plot_opts *opts,
                     so_error *err)
@@ -376,7 +397,7 @@ int so_plot_motions(const char *path, so_plot_kind kind, const so_motion *const 
         for (int k = 0; k < nc && !rc; k++) {
             char col[300];
             snprintf(col, sizeof col, "%s%s", coords[k], torques ? "_torque" : "");
-            ycol[i * nc + k] = so_motion_column(mo[i], col);
+            ycol[i * nc + k] = coord_column(mo[i], col);
             if (ycol[i * nc + k] < 0) rc = missing_column(mo[i], col, what, err);
         }
     }

@@ -31,9 +31,14 @@ void so_stick_defaults(so_stick_opts *o)
 int so_stick_geometry(const so_model *m, so_stick_geom *g, so_error *err)
 {
     static const char *const names[4] = {"pelvis", "femur", "tibia", "calcn"};
+    /* an imported model's bodies keep their names (femur_r, ..., the foot
+     * welded onto talus_r): the body moved by the coordinate of each role */
+    static const so_role roles[4] = {SO_ROLE_PELVIS_TILT, SO_ROLE_HIP, SO_ROLE_KNEE, SO_ROLE_ANKLE};
     int idx[4];
     for (int k = 0; k < 4; k++) {
         idx[k] = so_model_body(m, names[k]);
+        const int dof = so_model_role_dof(m, roles[k]);
+        if (idx[k] < 0 && dof >= 0) idx[k] = m->dof_body[dof];
         if (idx[k] < 0)
             return so_error_set(err, SO_EINPUT,
                                 "%s: no body '%s' for the stick figure (it needs pelvis, femur, "

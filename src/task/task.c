@@ -82,17 +82,6 @@ void so_task_hka(const so_model *m, int hka[3])
     hka[2] = so_model_role_dof(m, SO_ROLE_ANKLE);
 }
 
-so_plot_opts *so_task_plot_coords(const so_model *m, so_plot_opts *o, const char *names[3])
-{
-    int hka[3], n = 0;
-    so_task_hka(m, hka);
-    for (int k = 0; k < 3; k++)
-        if (hka[k] >= 0) names[n++] = m->dof_name[hka[k]];
-    o->coords = n ? names : NULL;
-    o->ncoords = n;
-    return o;
-}
-
 void so_task_sim_metrics(const so_model *m, const so_traj *s, const so_sim_result *res,
                          const int *prescribed, double *err_rms_deg, double rms3[3], double max3[3])
 {
@@ -138,9 +127,7 @@ int so_task_plot_angles(const so_task_result *r, so_motion *mo, const char *labe
     } else {
         const so_motion *list[2] = {dmo, mo};
         const char *labels[2] = {"data", label};
-        so_plot_opts popt = {0};
-        const char *names[3];
-        rc = so_plot_angles(path, list, labels, 2, so_task_plot_coords(r->spec->m, &popt, names), err);
+        rc = so_plot_angles(path, list, labels, 2, NULL, err);
     }
     so_motion_free(mo);
     so_motion_free(dmo);

@@ -8,7 +8,6 @@
 #include "swingopt/ligament.h"
 #include "swingopt/options.h"
 #include "swingopt/passive.h"
-#include "swingopt/plot.h"
 #include "swingopt/simulate.h"
 #include "swingopt/summary.h"
 #include "swingopt/task.h"
@@ -121,10 +120,6 @@ const so_task_def *so_task_def_of(so_task t);
 double so_task_unit(const so_model *m, int i);
 /* hip, knee, ankle coordinate indices (by role; -1 where absent). */
 void so_task_hka(const so_model *m, int hka[3]);
-/* Plot options naming the model's own hip, knee and ankle coordinates (an
- * imported model's hip_flexion_r, ...) as the panels of so_plot_motions;
- * names holds the pointers.  Returns o. */
-so_plot_opts *so_task_plot_coords(const so_model *m, so_plot_opts *o, const char *names[3]);
 
 /* Angle errors of a simulation against the swing (deg): hip, knee, ankle
  * RMS and max, and the RMS over the free (not prescribed) rotations. */

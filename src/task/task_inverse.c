@@ -138,9 +138,7 @@ static int plot(const so_task_result *r, const char *path, so_error *err)
 {
     so_motion *mo = motion(r);
     if (!mo) return so_error_set(err, SO_ENUMERIC, "out of memory");
-    so_plot_opts popt = {0};
-    const char *names[3];
-    int rc = so_plot_torques(path, mo, so_task_plot_coords(r->spec->m, &popt, names), err);
+    int rc = so_plot_torques(path, mo, NULL, err);
     so_motion_free(mo);
     return rc;
 }

@@ -180,8 +180,7 @@ static int plot(const so_task_result *r, const char *path, so_error *err)
                  ankle >= 0 && r->spec->pas.free[ankle] ? ", free ankle," : "", r->spec->lig.n ? ", knee ligament," : "");
         so_plot_opts popt = {0};
         popt.title = title;
-        const char *names[3];
-        rc = so_plot_angles(path, tabs, labels, 2, so_task_plot_coords(m, &popt, names), err);
+        rc = so_plot_angles(path, tabs, labels, 2, &popt, err);
     }
     so_motion_free(mo);
     so_motion_free(md);
