@@ -49,6 +49,18 @@ for s in 1 2; do
     lt 0.998 "$(json c$s.json columns.hip_flexion_r_moment.correlation)"
     ok $? "swing $s: hip correlation > 0.998"
 
+    # on OpenSim's own sample times (60 Hz; swingopt's 101 rows interpolated
+    # to them) the agreement is tighter: most of the difference above is the
+    # cubic interpolation of OpenSim's samples across the corner of the
+    # moments near heel strike (hip 0.4 % / 0.2 % measured)
+    "$exe" compare --quiet "$data/subject01_walk_ID.sto" inv$s.sto --from "$t0" --to "$t1" \
+        --columns $cols --summary r$s.json
+    py_lt() { python3 -c 'import json,sys
+c=json.load(open(sys.argv[1]))["columns"]
+sys.exit(0 if max(c[k]["rms_diff_percent_of_b"] for k in ("hip_flexion_r_moment","knee_angle_r_moment")) < 1
+         and c["ankle_angle_r_moment"]["rms_diff"] < 0.01 else 1)' "$1"; }
+    py_lt r$s.json; ok $? "swing $s: at OpenSim's sample times hip, knee < 1 %, ankle < 0.01 N m"
+
     # the same pipeline with the generic built-in leg must fail the bounds
     "$exe" inverse --quiet --data s$s.mot --out gen$s.sto
     "$exe" compare --quiet gen$s.sto "$data/subject01_walk_ID.sto" --from "$t0" --to "$t1" \
