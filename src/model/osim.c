@@ -743,6 +743,28 @@ static int check_constraints(osim *o, const xmlNode *model, const int *onleg)
         if (!strcmp(flag, "false")) { note_add(o, "ignored: constraint %s (%s), not enforced", nm, (const char *)c->name); continue; }
         text_of(child(c, "isDisabled"), flag, sizeof flag);
         if (!strcmp(flag, "true")) { note_add(o, "ignored: constraint %s (%s), disabled", nm, (const char *)c->name); continue; }
+        /* a coupler that drives a coordinate we hold at zero (or one of an
+         * ignored body), e.g. the patella's knee_angle_r_beta driven by
+         * knee_angle_r in the Rajagopal family, only moves what the planar
+         * leg leaves fixed: dropped, and said so */
+        if (!strcmp((const char *)c->name, "CoordinateCouplerConstraint")) {
+            char dep[NL], kept[6][NL];
+            text_of(child(c, "dependent_coordinate_name"), dep, sizeof dep);
+            snprintf(kept[0], NL, "pelvis_tx");
+            snprintf(kept[1], NL, "pelvis_ty");
+            snprintf(kept[2], NL, "pelvis_tilt");
+            snprintf(kept[3], NL, "hip_flexion_%c", o->side);
+            snprintf(kept[4], NL, "knee_angle_%c", o->side);
+            snprintf(kept[5], NL, "ankle_angle_%c", o->side);
+            int drives_leg = !dep[0];
+            for (int k = 0; k < 6; k++) drives_leg |= !strcmp(dep, kept[k]);
+            if (!drives_leg) {
+                note_add(o, "ignored: constraint %s (CoordinateCouplerConstraint, line %d): its "
+                         "dependent coordinate %s is not one of the planar leg's (held at zero "
+                         "or on an ignored body)", nm, line_of(c), dep);
+                continue;
+            }
+        }
         /* does it name a leg body or a coordinate of a leg joint? */
         xmlChar *s = xmlNodeGetContent(c);
         char *txt = s ? strdup((const char *)s) : NULL;

@@ -16,7 +16,7 @@
 #include <string.h>
 #include <unistd.h>
 
-static char path_gait[4096], path_3d[4096];
+static char path_gait[4096], path_3d[4096], path_pat[4096];
 
 /* ---- the reference spline ------------------------------------------------
  * From the documented algorithm (SIMM's spline: a cubic spline with
@@ -472,7 +472,7 @@ static int line_of_text(const char *s, const char *needle)
 static void hostile(const char *base, const char *from, const char *to, const char *at,
                     const char *msg, const char *what)
 {
-    char *s = slurp(path_3d);
+    char *s = slurp(base);
     char *p = s ? strstr(s, from) : NULL;
     if (!p) { tap_ok(0, "%s: fixture text not found", what); free(s); return; }
     char path[] = "/tmp/so_osim_bad_XXXXXX.osim";
@@ -494,7 +494,6 @@ static void hostile(const char *base, const char *from, const char *to, const ch
     unlink(path);
     free(s);
     free(t);
-    (void)base;
 }
 
 static void test_hostile(void)
@@ -521,11 +520,39 @@ static void test_hostile(void)
     tap_ok(!m && strstr(err.msg, "no coordinate knee_angle_l"), "a side the model lacks is refused (%s)", err.msg);
 }
 
+/* the Rajagopal family's patella: a body on the femur whose coordinate a
+ * CoordinateCouplerConstraint drives from the knee angle; markers, wrap
+ * objects and contact geometry ignored */
+static void test_patella(void)
+{
+    so_error err = {0};
+    so_model *m = so_model_read_osim(path_pat, 'r', &err);
+    if (!tap_ok(m != NULL, "leg with a coupled patella imports (%s)", m ? "ok" : err.msg)) return;
+    /* pelvis 10.5 + femur 8.2 + patella 0.0975 + tibia 3.4 + talus 0.1 +
+     * calcn 1.2 + toes 0.2 kg */
+    tap_ok(fabs(m->total_mass - 23.6975) < 1e-12, "leg mass %.15g kg includes the patella (23.6975)",
+           m->total_mass);
+    int fem = so_model_body(m, "femur_r");
+    tap_ok(fem >= 0 && fabs(m->body[fem].mass - 8.2975) < 1e-12, "the patella is welded to femur_r (8.2975 kg)");
+    tap_ok(strstr(m->note, "ignored: constraint patellofemoral_knee_angle_r_con (CoordinateCouplerConstraint, "
+                           "line 399): its dependent coordinate knee_angle_r_beta") != NULL,
+           "the note names the dropped coupler, its line and its dependent coordinate");
+    tap_ok(strstr(m->note, "held at zero: coordinate knee_angle_r_beta of joint patellofemoral_r") != NULL,
+           "the note holds the patella's coordinate at zero");
+    tap_ok(m->ndof == 6 && m->nmoving == 1, "6 coordinates, the moving knee kept");
+    so_model_free(m);
+    hostile(path_pat, "<dependent_coordinate_name>knee_angle_r_beta</dependent_coordinate_name>",
+            "<dependent_coordinate_name>knee_angle_r</dependent_coordinate_name>", "<CoordinateCouplerConstraint",
+            "constraint patellofemoral_knee_angle_r_con (CoordinateCouplerConstraint) acts on the r leg",
+            "a coupler that drives the knee angle");
+}
+
 int main(void)
 {
     const char *root = tap_env("SWINGOPT_SOURCE_ROOT", ".");
     snprintf(path_gait, sizeof path_gait, "%s/data/opensim-gait10dof/subject01.osim", root);
     snprintf(path_3d, sizeof path_3d, "%s/tests/core/files/leg3d.osim", root);
+    snprintf(path_pat, sizeof path_pat, "%s/tests/core/files/leg3d_patella.osim", root);
     test_spline();
     so_error err = {0};
     so_model *m = so_model_load(path_gait, 'r', &err);
@@ -540,5 +567,6 @@ int main(void)
     }
     test_3d();
     test_hostile();
+    test_patella();
     return tap_done();
 }
