@@ -136,7 +136,9 @@ typedef struct so_model {
 } so_model;
 
 /* Parse an .sd file.  Returns a new model or NULL with err set
- * ("file:line: problem", code SO_EINPUT). */
+ * ("file:line: problem", code SO_EINPUT).  A name ending in .osim is
+ * imported as an OpenSim model's right leg (so_model_load chooses the
+ * side). */
 so_model *so_model_read(const char *path, so_error *err);
 /* Parse .sd text held in memory; `name` is used in messages. */
 so_model *so_model_parse(const char *text, const char *name, so_error *err);
@@ -145,7 +147,8 @@ so_model *so_model_default(so_error *err);
 const char *so_model_default_text(void);
 void so_model_free(so_model *m);
 
-/* Coordinate index by SIMM name, or -1. */
+/* Coordinate index by SIMM name, or by the canonical name of its role
+ * (hip_angle finds an imported model's hip_flexion_r), or -1. */
 int so_model_dof(const so_model *m, const char *name);
 /* The coordinate with role r, or -1. */
 int so_model_role_dof(const so_model *m, so_role r);
