@@ -105,16 +105,7 @@ static int is_number(const char *s, double *x)
     return 1;
 }
 
-static const char *const keywords[] = {
-    "gravity", "body", "inb", "joint", "mass", "inertia", "bodytojoint",
-    "inbtojoint", "pin", "prescribed", "language", "names", "translation", NULL};
-
-static int is_keyword(const char *s)
-{
-    for (int i = 0; keywords[i]; i++)
-        if (!strcmp(s, keywords[i])) return 1;
-    return 0;
-}
+static int is_keyword(const char *s); /* the keyword table is below the handlers */
 
 typedef struct parser {
     lexer lx;
@@ -125,7 +116,7 @@ typedef struct parser {
     /* per-body bookkeeping for completeness checks */
     int have_mass[SO_MAX_BODIES], have_inertia[SO_MAX_BODIES];
     int have_btj[SO_MAX_BODIES], have_itj[SO_MAX_BODIES];
-    /* line of the first statement of each kind (index in `keywords`) per
+    /* line of the first statement of each kind (index in `kwtab`) per
      * body, and of gravity: a second one is an error, not an override */
     int seen[SO_MAX_BODIES][16];
     int gravity_line;
@@ -203,11 +194,265 @@ static int cur_body(parser *ps, const tok *key)
     return ps->m->nbody - 1;
 }
 
+/* ---- One handler per keyword.  Each is called with the key and its '='
+ * consumed; `bi` is the body the statement belongs to (the last 'body =')
+ * or -1 for the model-level keywords. ---- */
+
+static int kw_gravity(parser *ps, int line, int bi)
+{
+    (void)bi;
+    if (ps->gravity_line)
+        return so_error_at(ps->err, SO_EINPUT, ps->file, line,
+                           "gravity given twice (first at line %d)", ps->gravity_line);
+    ps->gravity_line = line;
+    return expect_n(ps, "gravity", line, ps->m->gravity, 3);
+}
+
+static int kw_language(parser *ps, int line, int bi)
+{
+    (void)bi;
+    const tok *v = peek(ps);
+    if (!v || is_keyword(v->text))
+        return so_error_at(ps->err, SO_EINPUT, ps->file, line, "language needs a value");
+    ps->pos++;
+    return SO_OK;
+}
+
+static int kw_body(parser *ps, int line, int bi)
+{
+    (void)bi;
+    so_model *m = ps->m;
+    const tok *v = peek(ps);
+    if (!v || is_keyword(v->text) || !strcmp(v->text, "="))
+        return so_error_at(ps->err, SO_EINPUT, ps->file, line, "body needs a name");
+    if (m->nbody == SO_MAX_BODIES)
+        return so_error_at(ps->err, SO_EINPUT, ps->file, line,
+                           "too many bodies (at most %d)", SO_MAX_BODIES);
+    if (!strcmp(v->text, "ground"))
+        return so_error_at(ps->err, SO_EINPUT, ps->file, line, "'ground' is reserved");
+    for (int i = 0; i < m->nbody; i++)
+        if (!strcmp(m->body[i].name, v->text))
+            return so_error_at(ps->err, SO_EINPUT, ps->file, line,
+                               "body '%s' defined twice (first at line %d)", v->text,
+                               m->body[i].line);
+    if (strlen(v->text) >= SO_NAME_LEN)
+        return so_error_at(ps->err, SO_EINPUT, ps->file, line, "body name too long");
+    so_body *b = &m->body[m->nbody++];
+    memset(b, 0, sizeof *b);
+    strcpy(b->name, v->text);
+    b->inboard = -2; /* not given yet */
+    b->joint = SO_JOINT_NTYPES;
+    b->line = line;
+    ps->pos++;
+    return SO_OK;
+}
+
+static int kw_inb(parser *ps, int line, int bi)
+{
+    so_model *m = ps->m;
+    so_body *b = &m->body[bi];
+    const tok *v = peek(ps);
+    if (!v || is_keyword(v->text))
+        return so_error_at(ps->err, SO_EINPUT, ps->file, line, "inb needs a body name");
+    ps->pos++;
+    if (!strcmp(v->text, "ground") || !strcmp(v->text, "$ground")) {
+        b->inboard = -1;
+        return SO_OK;
+    }
+    if (!strcmp(v->text, b->name))
+        return so_error_at(ps->err, SO_EINPUT, ps->file, v->line,
+                           "body '%s' cannot be its own inboard body", b->name);
+    for (int i = 0; i < bi; i++)
+        if (!strcmp(m->body[i].name, v->text)) {
+            b->inboard = i;
+            return SO_OK;
+        }
+    for (int k = ps->pos; k + 2 < ps->lx.n; k++)
+        if (!strcmp(ps->lx.t[k].text, "body") && !strcmp(ps->lx.t[k + 1].text, "=") &&
+            !strcmp(ps->lx.t[k + 2].text, v->text))
+            return so_error_at(ps->err, SO_EINPUT, ps->file, v->line,
+                               "inboard body '%s' of body '%s' is defined later (line %d): "
+                               "every body must come after its inboard body, which also "
+                               "rules out cycles", v->text, b->name, ps->lx.t[k].line);
+    return so_error_at(ps->err, SO_EINPUT, ps->file, v->line,
+                       "unknown inboard body '%s' (inboard bodies must be defined earlier, "
+                       "or be 'ground')", v->text);
+}
+
+static int kw_joint(parser *ps, int line, int bi)
+{
+    const tok *v = peek(ps);
+    if (!v || !strcmp(v->text, "=") || v->line != line)
+        return so_error_at(ps->err, SO_EINPUT, ps->file, line, "joint needs a type");
+    ps->pos++;
+    return parse_joint_type(ps, v, &ps->m->body[bi]);
+}
+
+static int kw_mass(parser *ps, int line, int bi)
+{
+    so_body *b = &ps->m->body[bi];
+    int rc = expect_n(ps, "mass", line, &b->mass, 1);
+    if (rc) return rc;
+    if (!(b->mass > 0.0))
+        return so_error_at(ps->err, SO_EINPUT, ps->file, line,
+                           "mass of body '%s' must be positive (got %g)", b->name, b->mass);
+    ps->have_mass[bi] = 1;
+    return SO_OK;
+}
+
+static int kw_inertia(parser *ps, int line, int bi)
+{
+    so_body *b = &ps->m->body[bi];
+    double v[9];
+    int n = 0;
+    int rc = numbers(ps, "inertia", line, v, 9, &n);
+    if (rc) return rc;
+    if (n == 3) {
+        memset(b->inertia, 0, sizeof b->inertia);
+        b->inertia[0] = v[0];
+        b->inertia[4] = v[1];
+        b->inertia[8] = v[2];
+    } else if (n == 9) {
+        memcpy(b->inertia, v, sizeof v);
+    } else {
+        return so_error_at(ps->err, SO_EINPUT, ps->file, line,
+                           "inertia needs 3 (principal) or 9 numbers, found %d", n);
+    }
+    rc = so_inertia_check(b->inertia, b->name, ps->file, line, ps->err);
+    if (rc) return rc;
+    ps->have_inertia[bi] = 1;
+    return SO_OK;
+}
+
+static int kw_bodytojoint(parser *ps, int line, int bi)
+{
+    ps->have_btj[bi] = 1;
+    return expect_n(ps, "bodytojoint", line, ps->m->body[bi].btj, 3);
+}
+
+static int kw_inbtojoint(parser *ps, int line, int bi)
+{
+    ps->have_itj[bi] = 1;
+    return expect_n(ps, "inbtojoint", line, ps->m->body[bi].itj, 3);
+}
+
+static int kw_pin(parser *ps, int line, int bi)
+{
+    so_body *b = &ps->m->body[bi];
+    if (b->naxes == 6)
+        return so_error_at(ps->err, SO_EINPUT, ps->file, line, "too many pin lines for body '%s'",
+                           b->name);
+    double a[3];
+    int rc = expect_n(ps, "pin", line, a, 3);
+    if (rc) return rc;
+    double nrm = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    if (!(nrm > 1e-12))
+        return so_error_at(ps->err, SO_EINPUT, ps->file, line, "pin axis is the zero vector");
+    for (int i = 0; i < 3; i++) b->axis[b->naxes][i] = a[i] / nrm;
+    b->naxes++;
+    return SO_OK;
+}
+
+static int kw_prescribed(parser *ps, int line, int bi)
+{
+    int n = 0;
+    ps->pres_line[bi] = line;
+    while (peek(ps) && !is_keyword(peek(ps)->text)) {
+        const tok *v = peek(ps);
+        int flag;
+        if (!strcmp(v->text, "0")) flag = SO_PRES_NO;
+        else if (!strcmp(v->text, "1")) flag = SO_PRES_YES;
+        else if (!strcmp(v->text, "?")) flag = SO_PRES_SWITCH;
+        else
+            return so_error_at(ps->err, SO_EINPUT, ps->file, v->line,
+                               "prescribed: '%s' is not 0, 1 or ?", v->text);
+        if (n == 6)
+            return so_error_at(ps->err, SO_EINPUT, ps->file, line, "prescribed: too many values");
+        ps->pres[bi][n++] = flag;
+        ps->pos++;
+    }
+    ps->npres[bi] = n;
+    return SO_OK;
+}
+
+static int kw_names(parser *ps, int line, int bi)
+{
+    int n = 0;
+    ps->names_line[bi] = line;
+    while (peek(ps) && !is_keyword(peek(ps)->text)) {
+        const tok *v = peek(ps);
+        if (n == 6)
+            return so_error_at(ps->err, SO_EINPUT, ps->file, line, "names: too many values");
+        if (strlen(v->text) >= SO_NAME_LEN)
+            return so_error_at(ps->err, SO_EINPUT, ps->file, line, "names: name too long");
+        strcpy(ps->names[bi][n++], v->text);
+        ps->pos++;
+    }
+    ps->nnames[bi] = n;
+    return SO_OK;
+}
+
+static int kw_translation(parser *ps, int line, int bi)
+{   /* moving.c reads the values of this line */
+    const char *vals[2 * SO_FN_MAX + 8];
+    int n = 0;
+    while (peek(ps) && peek(ps)->line == line && !is_keyword(peek(ps)->text)) {
+        if (n == (int)(sizeof vals / sizeof vals[0]))
+            return so_error_at(ps->err, SO_EINPUT, ps->file, line, "translation: too many values");
+        vals[n++] = peek(ps)->text;
+        ps->pos++;
+    }
+    return so_moving_parse(ps->m, bi, vals, n, ps->file, line, ps->err);
+}
+
+/* The keyword table.  KW_MODEL: a model-level statement (no current body);
+ * KW_REPEAT: may appear more than once per body (one pin line per axis, one
+ * translation per component; everything else once); KW_ANNOT: a swingopt
+ * annotation, only valid as '#@ key = ...'.  The index of an entry is its
+ * slot in parser.seen. */
+enum { KW_MODEL = 1, KW_REPEAT = 2, KW_ANNOT = 4 };
+typedef struct kw_entry {
+    const char *name;
+    int (*fn)(parser *ps, int line, int bi);
+    int flags;
+} kw_entry;
+static const kw_entry kwtab[] = {
+    {"gravity", kw_gravity, KW_MODEL},
+    {"body", kw_body, KW_MODEL},
+    {"inb", kw_inb, 0},
+    {"joint", kw_joint, 0},
+    {"mass", kw_mass, 0},
+    {"inertia", kw_inertia, 0},
+    {"bodytojoint", kw_bodytojoint, 0},
+    {"inbtojoint", kw_inbtojoint, 0},
+    {"pin", kw_pin, KW_REPEAT},
+    {"prescribed", kw_prescribed, 0},
+    {"language", kw_language, KW_MODEL},
+    {"names", kw_names, KW_ANNOT},
+    {"translation", kw_translation, KW_REPEAT | KW_ANNOT},
+};
+enum { KW_N = (int)(sizeof kwtab / sizeof kwtab[0]) };
+_Static_assert(KW_N <= (int)(sizeof ((parser *)0)->seen[0] / sizeof(int)),
+               "parser.seen needs one slot per keyword");
+
+static const kw_entry *find_keyword(const char *s)
+{
+    for (int i = 0; i < KW_N; i++)
+        if (!strcmp(s, kwtab[i].name)) return &kwtab[i];
+    return NULL;
+}
+
+static int is_keyword(const char *s) { return find_keyword(s) != NULL; }
+
+/* One statement: the keyword, its '=', then the keyword's handler.  The
+ * checks common to all keywords (annotation-only keys, the '=', a current
+ * body, the once-per-body rule) are made here, in this order. */
 static int parse_statement(parser *ps)
 {
     const tok *key = peek(ps);
     ps->pos++;
-    if (!is_keyword(key->text)) {
+    const kw_entry *kw = find_keyword(key->text);
+    if (!kw) {
         if (is_number(key->text, NULL))
             return so_error_at(ps->err, SO_EINPUT, ps->file, key->line,
                                "unexpected number '%s' (too many values for the previous keyword?)",
@@ -215,209 +460,28 @@ static int parse_statement(parser *ps)
         return so_error_at(ps->err, SO_EINPUT, ps->file, key->line,
                            "unknown keyword '%s'", key->text);
     }
-    if (!strcmp(key->text, "translation") && !key->annot)
+    if ((kw->flags & KW_ANNOT) && !key->annot)
         return so_error_at(ps->err, SO_EINPUT, ps->file, key->line,
-                           "'translation' is a swingopt annotation: write it as "
-                           "'#@ translation = ...'");
-    if (!strcmp(key->text, "names") && !key->annot)
-        return so_error_at(ps->err, SO_EINPUT, ps->file, key->line,
-                           "'names' is a swingopt annotation: write it as '#@ names = ...'");
+                           "'%s' is a swingopt annotation: write it as '#@ %s = ...'", kw->name,
+                           kw->name);
     const tok *eq = peek(ps);
     if (!eq || strcmp(eq->text, "="))
         return so_error_at(ps->err, SO_EINPUT, ps->file, key->line,
                            "expected '=' after '%s'", key->text);
     ps->pos++;
-    so_model *m = ps->m;
     int line = key->line;
-    const char *k = key->text;
-
-    if (!strcmp(k, "gravity")) {
-        if (ps->gravity_line)
-            return so_error_at(ps->err, SO_EINPUT, ps->file, line,
-                               "gravity given twice (first at line %d)", ps->gravity_line);
-        ps->gravity_line = line;
-        return expect_n(ps, "gravity", line, m->gravity, 3);
-    }
-    if (!strcmp(k, "language")) {
-        const tok *v = peek(ps);
-        if (!v || is_keyword(v->text))
-            return so_error_at(ps->err, SO_EINPUT, ps->file, line, "language needs a value");
-        ps->pos++;
-        return SO_OK;
-    }
-    if (!strcmp(k, "body")) {
-        const tok *v = peek(ps);
-        if (!v || is_keyword(v->text) || !strcmp(v->text, "="))
-            return so_error_at(ps->err, SO_EINPUT, ps->file, line, "body needs a name");
-        if (m->nbody == SO_MAX_BODIES)
-            return so_error_at(ps->err, SO_EINPUT, ps->file, line,
-                               "too many bodies (at most %d)", SO_MAX_BODIES);
-        if (!strcmp(v->text, "ground"))
-            return so_error_at(ps->err, SO_EINPUT, ps->file, line, "'ground' is reserved");
-        for (int i = 0; i < m->nbody; i++)
-            if (!strcmp(m->body[i].name, v->text))
-                return so_error_at(ps->err, SO_EINPUT, ps->file, line,
-                                   "body '%s' defined twice (first at line %d)", v->text,
-                                   m->body[i].line);
-        if (strlen(v->text) >= SO_NAME_LEN)
-            return so_error_at(ps->err, SO_EINPUT, ps->file, line, "body name too long");
-        so_body *b = &m->body[m->nbody++];
-        memset(b, 0, sizeof *b);
-        strcpy(b->name, v->text);
-        b->inboard = -2; /* not given yet */
-        b->joint = SO_JOINT_NTYPES;
-        b->line = line;
-        ps->pos++;
-        return SO_OK;
-    }
+    if (kw->flags & KW_MODEL) return kw->fn(ps, line, -1);
     int bi = cur_body(ps, key);
     if (bi < 0) return SO_EINPUT;
-    so_body *b = &m->body[bi];
-    if (strcmp(k, "pin") && strcmp(k, "translation")) { /* one pin line per axis, one
-                                                         * translation per component;
-                                                         * everything else once */
-        int kw = 0;
-        while (strcmp(keywords[kw], k)) kw++;
-        if (ps->seen[bi][kw])
+    if (!(kw->flags & KW_REPEAT)) {
+        int slot = (int)(kw - kwtab);
+        if (ps->seen[bi][slot])
             return so_error_at(ps->err, SO_EINPUT, ps->file, line,
-                               "'%s' given twice for body '%s' (first at line %d)", k, b->name,
-                               ps->seen[bi][kw]);
-        ps->seen[bi][kw] = line;
+                               "'%s' given twice for body '%s' (first at line %d)", kw->name,
+                               ps->m->body[bi].name, ps->seen[bi][slot]);
+        ps->seen[bi][slot] = line;
     }
-    if (!strcmp(k, "inb")) {
-        const tok *v = peek(ps);
-        if (!v || is_keyword(v->text))
-            return so_error_at(ps->err, SO_EINPUT, ps->file, line, "inb needs a body name");
-        ps->pos++;
-        if (!strcmp(v->text, "ground") || !strcmp(v->text, "$ground")) {
-            b->inboard = -1;
-            return SO_OK;
-        }
-        if (!strcmp(v->text, b->name))
-            return so_error_at(ps->err, SO_EINPUT, ps->file, v->line,
-                               "body '%s' cannot be its own inboard body", b->name);
-        for (int i = 0; i < bi; i++)
-            if (!strcmp(m->body[i].name, v->text)) {
-                b->inboard = i;
-                return SO_OK;
-            }
-        for (int k = ps->pos; k + 2 < ps->lx.n; k++)
-            if (!strcmp(ps->lx.t[k].text, "body") && !strcmp(ps->lx.t[k + 1].text, "=") &&
-                !strcmp(ps->lx.t[k + 2].text, v->text))
-                return so_error_at(ps->err, SO_EINPUT, ps->file, v->line,
-                                   "inboard body '%s' of body '%s' is defined later (line %d): "
-                                   "every body must come after its inboard body, which also "
-                                   "rules out cycles", v->text, b->name, ps->lx.t[k].line);
-        return so_error_at(ps->err, SO_EINPUT, ps->file, v->line,
-                           "unknown inboard body '%s' (inboard bodies must be defined earlier, "
-                           "or be 'ground')", v->text);
-    }
-    if (!strcmp(k, "joint")) {
-        const tok *v = peek(ps);
-        if (!v || !strcmp(v->text, "=") || v->line != line)
-            return so_error_at(ps->err, SO_EINPUT, ps->file, line, "joint needs a type");
-        ps->pos++;
-        return parse_joint_type(ps, v, b);
-    }
-    if (!strcmp(k, "mass")) {
-        int rc = expect_n(ps, "mass", line, &b->mass, 1);
-        if (rc) return rc;
-        if (!(b->mass > 0.0))
-            return so_error_at(ps->err, SO_EINPUT, ps->file, line,
-                               "mass of body '%s' must be positive (got %g)", b->name, b->mass);
-        ps->have_mass[bi] = 1;
-        return SO_OK;
-    }
-    if (!strcmp(k, "inertia")) {
-        double v[9];
-        int n = 0;
-        int rc = numbers(ps, "inertia", line, v, 9, &n);
-        if (rc) return rc;
-        if (n == 3) {
-            memset(b->inertia, 0, sizeof b->inertia);
-            b->inertia[0] = v[0];
-            b->inertia[4] = v[1];
-            b->inertia[8] = v[2];
-        } else if (n == 9) {
-            memcpy(b->inertia, v, sizeof v);
-        } else {
-            return so_error_at(ps->err, SO_EINPUT, ps->file, line,
-                               "inertia needs 3 (principal) or 9 numbers, found %d", n);
-        }
-        rc = so_inertia_check(b->inertia, b->name, ps->file, line, ps->err);
-        if (rc) return rc;
-        ps->have_inertia[bi] = 1;
-        return SO_OK;
-    }
-    if (!strcmp(k, "bodytojoint")) {
-        ps->have_btj[bi] = 1;
-        return expect_n(ps, "bodytojoint", line, b->btj, 3);
-    }
-    if (!strcmp(k, "inbtojoint")) {
-        ps->have_itj[bi] = 1;
-        return expect_n(ps, "inbtojoint", line, b->itj, 3);
-    }
-    if (!strcmp(k, "pin")) {
-        if (b->naxes == 6)
-            return so_error_at(ps->err, SO_EINPUT, ps->file, line, "too many pin lines for body '%s'",
-                               b->name);
-        double a[3];
-        int rc = expect_n(ps, "pin", line, a, 3);
-        if (rc) return rc;
-        double nrm = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-        if (!(nrm > 1e-12))
-            return so_error_at(ps->err, SO_EINPUT, ps->file, line, "pin axis is the zero vector");
-        for (int i = 0; i < 3; i++) b->axis[b->naxes][i] = a[i] / nrm;
-        b->naxes++;
-        return SO_OK;
-    }
-    if (!strcmp(k, "prescribed")) {
-        int n = 0;
-        ps->pres_line[bi] = line;
-        while (peek(ps) && !is_keyword(peek(ps)->text)) {
-            const tok *v = peek(ps);
-            int flag;
-            if (!strcmp(v->text, "0")) flag = SO_PRES_NO;
-            else if (!strcmp(v->text, "1")) flag = SO_PRES_YES;
-            else if (!strcmp(v->text, "?")) flag = SO_PRES_SWITCH;
-            else
-                return so_error_at(ps->err, SO_EINPUT, ps->file, v->line,
-                                   "prescribed: '%s' is not 0, 1 or ?", v->text);
-            if (n == 6)
-                return so_error_at(ps->err, SO_EINPUT, ps->file, line, "prescribed: too many values");
-            ps->pres[bi][n++] = flag;
-            ps->pos++;
-        }
-        ps->npres[bi] = n;
-        return SO_OK;
-    }
-    if (!strcmp(k, "names")) {
-        int n = 0;
-        ps->names_line[bi] = line;
-        while (peek(ps) && !is_keyword(peek(ps)->text)) {
-            const tok *v = peek(ps);
-            if (n == 6)
-                return so_error_at(ps->err, SO_EINPUT, ps->file, line, "names: too many values");
-            if (strlen(v->text) >= SO_NAME_LEN)
-                return so_error_at(ps->err, SO_EINPUT, ps->file, line, "names: name too long");
-            strcpy(ps->names[bi][n++], v->text);
-            ps->pos++;
-        }
-        ps->nnames[bi] = n;
-        return SO_OK;
-    }
-    if (!strcmp(k, "translation")) { /* moving.c reads the values of this line */
-        const char *vals[2 * SO_FN_MAX + 8];
-        int n = 0;
-        while (peek(ps) && peek(ps)->line == line && !is_keyword(peek(ps)->text)) {
-            if (n == (int)(sizeof vals / sizeof vals[0]))
-                return so_error_at(ps->err, SO_EINPUT, ps->file, line, "translation: too many values");
-            vals[n++] = peek(ps)->text;
-            ps->pos++;
-        }
-        return so_moving_parse(m, bi, vals, n, ps->file, line, ps->err);
-    }
-    return so_error_at(ps->err, SO_EINPUT, ps->file, line, "unknown keyword '%s'", k);
+    return kw->fn(ps, line, bi);
 }
 
 so_model *so_model_parse(const char *text, const char *name, so_error *err)
