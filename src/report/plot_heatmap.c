@@ -96,16 +96,23 @@ static void draw_mark(double x, double y, so_mark_symbol s, double size)
     plwidth(1.0);
 }
 
-int so_plot_heatmap(const char *path, const so_heatmap *h, const so_plot_opts *opts, so_error *err)
+/* Where the parts of a heat map go, in page fractions, and its colour range. */
+typedef struct hm_layout {
+    double cx, cy;             /* character height, page fractions */
+    double left, right, bottom, top; /* the map's viewport */
+    double legend_h;           /* height of the marks' legend, 0 if none */
+    int nleg;                  /* marks with a label */
+    double lo, hi;             /* the coloured range (of cval) */
+} hm_layout;
+
+/* The colour range: the finite values' span, or the caller's zmin..zmax;
+ * widened when flat. */
+static int colour_range(const so_heatmap *h, const char *where, double *plo, double *phi,
+                        so_error *err)
 {
-    const char *where = path ? path : "(plot)";
-    int rc = check(where, h, err);
-    if (rc) return rc;
-    const int nx = h->nx, ny = h->ny;
-    /* colour range */
     double lo = 0, hi = 0;
     int any = 0;
-    for (int k = 0; k < nx * ny; k++) {
+    for (int k = 0; k < h->nx * h->ny; k++) {
         double v = cval(h, h->z[k]);
         if (!isfinite(v)) continue;
         if (!any || v < lo) lo = v;
@@ -126,6 +133,215 @@ int so_plot_heatmap(const char *path, const so_heatmap *h, const so_plot_opts *o
         lo -= d;
         hi += d;
     }
+    *plo = lo;
+    *phi = hi;
+    return SO_OK;
+}
+
+static void layout(const so_heatmap *h, const so_plot_ctx *c, int has_title, hm_layout *L)
+{
+    L->cx = c->ch_x;
+    L->cy = c->ch_y;
+    L->nleg = 0;
+    for (int m = 0; m < h->nmarks; m++) L->nleg += h->marks[m].label && *h->marks[m].label;
+    L->left = 9.0 * L->cx;
+    L->right = 1.0 - 16.0 * L->cx;
+    L->legend_h = L->nleg ? L->nleg * 1.9 * L->cy + 0.5 * L->cy : 0.0;
+    L->bottom = 4.8 * L->cy + L->legend_h;
+    L->top = 1.0 - (has_title ? 4.0 : 1.5) * L->cy;
+}
+
+/* colour map 1: the scale's anchors */
+static void set_colour_map(void)
+{
+    PLFLT pos[NANCHOR], r[NANCHOR], g[NANCHOR], b[NANCHOR];
+    for (int k = 0; k < NANCHOR; k++) {
+        pos[k] = (double)k / (NANCHOR - 1);
+        r[k] = anchor[k][0] / 255.0;
+        g[k] = anchor[k][1] / 255.0;
+        b[k] = anchor[k][2] / 255.0;
+    }
+    plscmap1n(256);
+    plscmap1l(1, NANCHOR, pos, r, g, b, NULL);
+}
+
+static void draw_cells(const so_heatmap *h, const double *ex, const double *ey, const hm_layout *L)
+{
+    const int nx = h->nx, ny = h->ny;
+    const double lo = L->lo, hi = L->hi;
+    for (int j = 0; j < ny; j++)
+        for (int i = 0; i < nx; i++) {
+            double v = cval(h, h->z[j * nx + i]);
+            /* a sliver of overlap hides anti-aliasing seams between cells */
+            double ox = 0.004 * (ex[i + 1] - ex[i]), oy = 0.004 * (ey[j + 1] - ey[j]);
+            PLFLT xs[4] = {ex[i] - ox, ex[i + 1] + ox, ex[i + 1] + ox, ex[i] - ox};
+            PLFLT ys[4] = {ey[j] - oy, ey[j] - oy, ey[j + 1] + oy, ey[j + 1] + oy};
+            if (isfinite(v)) {
+                double t = (v - lo) / (hi - lo);
+                plcol1(t < 0 ? 0 : t > 1 ? 1 : t);
+            } else {
+                plcol0(SO_PLOT_COL_GRID);
+            }
+            plfill(4, xs, ys);
+        }
+}
+
+/* contours through the grid values */
+static void draw_contours(const so_heatmap *h, const hm_layout *L)
+{
+    const int nx = h->nx, ny = h->ny;
+    const double lo = L->lo, hi = L->hi;
+    if (!(h->contours > 0 && nx >= 2 && ny >= 2)) return;
+    PLFLT **f = malloc(sizeof *f * (size_t)nx);
+    PLFLT *fz = malloc(sizeof *fz * (size_t)nx * (size_t)ny);
+    PLFLT *xg = malloc(sizeof *xg * (size_t)nx), *yg = malloc(sizeof *yg * (size_t)ny);
+    int nl = h->contours > 64 ? 64 : h->contours;
+    PLFLT lev[64];
+    if (f && fz && xg && yg) {
+        for (int i = 0; i < nx; i++) {
+            f[i] = fz + (size_t)i * ny;
+            xg[i] = h->x[i];
+            for (int j = 0; j < ny; j++) {
+                double v = cval(h, h->z[j * nx + i]);
+                /* missing values: above every level, so no line runs there */
+                f[i][j] = isfinite(v) ? v : hi + 10 * (hi - lo);
+            }
+        }
+        for (int j = 0; j < ny; j++) yg[j] = h->y[j];
+        for (int k = 0; k < nl; k++) lev[k] = lo + (hi - lo) * (k + 0.5) / nl;
+        PLcGrid cg;
+        cg.xg = xg;
+        cg.yg = yg;
+        cg.zg = NULL;
+        cg.nx = nx;
+        cg.ny = ny;
+        plcol0(SO_PLOT_COL_BG);
+        plwidth(1.0);
+        pllsty(1);
+        plcont((PLFLT_MATRIX)f, nx, ny, 1, nx, 1, ny, lev, nl, pltr1, &cg);
+    }
+    free(f);
+    free(fz);
+    free(xg);
+    free(yg);
+}
+
+/* the frame and the x and y labels of the map */
+static void draw_axes(const so_heatmap *h)
+{
+    char buf[1024];
+    plcol0(SO_PLOT_COL_FG);
+    plwidth(1.0);
+    pllsty(1);
+    plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
+    if (h->xlabel) {
+        so_plot_text(buf, sizeof buf, h->xlabel);
+        plmtex("b", 3.2, 0.5, 0.5, buf);
+    }
+    if (h->ylabel) {
+        so_plot_text(buf, sizeof buf, h->ylabel);
+        plmtex("l", 5.6, 0.5, 0.5, buf);
+    }
+}
+
+/* PLplot's log axis labels only whole decades: label 1, 2, 5 (and 3 when
+ * the range is short) times powers of ten instead */
+static void log_ticks(double lo, double hi)
+{
+    plbox("bc", 0.0, 0, "bc", 0.0, 0);
+    static const double mant_short[4] = {1, 2, 3, 5}, mant_long[3] = {1, 2, 5};
+    const int shortr = hi - lo < 1.2;
+    const double *mant = shortr ? mant_short : mant_long;
+    const int nm = hi - lo > 3.5 ? 1 : shortr ? 4 : 3;
+    const double tick = 0.35;
+    for (int e = (int)floor(lo) - 1; e <= (int)ceil(hi); e++)
+        for (int k = 0; k < nm; k++) {
+            double v = mant[k] * pow(10.0, e), lv = log10(v);
+            if (lv < lo - 1e-9 || lv > hi + 1e-9) continue;
+            PLFLT tx[2] = {1.0 - tick, 1.0}, ty[2] = {lv, lv};
+            plline(2, tx, ty);
+            char lab[32];
+            snprintf(lab, sizeof lab, "%g", v);
+            /* plmtex, unlike plptex, is not clipped at the viewport */
+            plmtex("rv", 0.6, (lv - lo) / (hi - lo), 0.0, lab);
+        }
+}
+
+static void draw_colour_bar(const so_heatmap *h, const hm_layout *L)
+{
+    const double lo = L->lo, hi = L->hi;
+    const double cb0 = L->right + 2.5 * L->cx, cb1 = cb0 + 2.2 * L->cx;
+    plvpor(cb0, cb1, L->bottom, L->top);
+    plwind(0.0, 1.0, lo, hi);
+    const int nstrip = 128;
+    for (int k = 0; k < nstrip; k++) {
+        double a = lo + (hi - lo) * k / nstrip, bb = lo + (hi - lo) * (k + 1) / nstrip;
+        PLFLT xs[4] = {0, 1, 1, 0}, ys[4] = {a, a, bb + 0.002 * (hi - lo), bb + 0.002 * (hi - lo)};
+        if (k == nstrip - 1) ys[2] = ys[3] = hi;
+        plcol1((k + 0.5) / nstrip);
+        plfill(4, xs, ys);
+    }
+    plcol0(SO_PLOT_COL_FG);
+    double label_off = 6.0;
+    if (h->zlog) {
+        log_ticks(lo, hi);
+        label_off = 5.0;
+    } else {
+        plbox("bc", 0.0, 0, "cmstv", 0.0, 0);
+    }
+    if (h->zlabel) {
+        char buf[1024];
+        so_plot_text(buf, sizeof buf, h->zlabel);
+        plmtex("r", label_off, 0.5, 0.5, buf);
+    }
+}
+
+/* legend of the marks, below the x label */
+static void draw_legend(const so_heatmap *h, const hm_layout *L)
+{
+    if (!L->nleg) return;
+    const double cx = L->cx, left = L->left;
+    char buf[1024];
+    /* the whole page width: PLplot clips text at the viewport */
+    plvpor(left, 1.0 - 1.0 * cx, 0.0, L->legend_h + 0.6 * L->cy);
+    plwind(0.0, 1.0, 0.0, 1.0);
+    int row = 0;
+    for (int m = 0; m < h->nmarks; m++) {
+        if (!(h->marks[m].label && *h->marks[m].label)) continue;
+        double y = 1.0 - (row + 0.8) / (L->nleg + 0.6);
+        const double w = 1.0 - 1.0 * cx - left;
+        draw_mark(1.2 * cx / w, y, h->marks[m].symbol, 1.1);
+        plcol0(SO_PLOT_COL_FG);
+        so_plot_text(buf, sizeof buf, h->marks[m].label);
+        plptex(3.0 * cx / w, y, 1.0, 0.0, 0.0, buf);
+        row++;
+    }
+}
+
+static void draw_title(const char *title, const hm_layout *L, double fs)
+{
+    char buf[1024];
+    plvpor(0.0, 1.0, 0.0, 1.0);
+    plwind(0, 1, 0, 1);
+    plschr(0.0, 1.25 * fs);
+    so_plot_text(buf, sizeof buf, title);
+    plcol0(SO_PLOT_COL_FG);
+    plptex(0.5 * (L->left + L->right), 1.0 - 2.0 * L->cy, 1.0, 0.0, 0.5, buf);
+    plschr(0.0, fs);
+}
+
+/* Stages: check, colour range, cell edges, layout, then the map (cells,
+ * contours, marks, axes), the colour bar, the legend and the title. */
+int so_plot_heatmap(const char *path, const so_heatmap *h, const so_plot_opts *opts, so_error *err)
+{
+    const char *where = path ? path : "(plot)";
+    int rc = check(where, h, err);
+    if (rc) return rc;
+    const int nx = h->nx, ny = h->ny;
+    hm_layout L;
+    memset(&L, 0, sizeof L);
+    rc = colour_range(h, where, &L.lo, &L.hi, err);
+    if (rc) return rc;
     double *ex = malloc(sizeof *ex * (size_t)(nx + 1)), *ey = malloc(sizeof *ey * (size_t)(ny + 1));
     if (!ex || !ey) {
         free(ex);
@@ -146,161 +362,17 @@ int so_plot_heatmap(const char *path, const so_heatmap *h, const so_plot_opts *o
         free(ey);
         return rc;
     }
-    const double cx = c.ch_x, cy = c.ch_y;
-    int nleg = 0;
-    for (int m = 0; m < h->nmarks; m++) nleg += h->marks[m].label && *h->marks[m].label;
-    const double left = 9.0 * cx, right = 1.0 - 16.0 * cx;
-    const double legend_h = nleg ? nleg * 1.9 * cy + 0.5 * cy : 0.0;
-    const double bottom = 4.8 * cy + legend_h;
-    const double top = 1.0 - (title ? 4.0 : 1.5) * cy;
-    char buf[1024];
-
-    /* colour map 1: the scale's anchors */
-    PLFLT pos[NANCHOR], r[NANCHOR], g[NANCHOR], b[NANCHOR];
-    for (int k = 0; k < NANCHOR; k++) {
-        pos[k] = (double)k / (NANCHOR - 1);
-        r[k] = anchor[k][0] / 255.0;
-        g[k] = anchor[k][1] / 255.0;
-        b[k] = anchor[k][2] / 255.0;
-    }
-    plscmap1n(256);
-    plscmap1l(1, NANCHOR, pos, r, g, b, NULL);
-
-    plvpor(left, right, bottom, top);
+    layout(h, &c, title != NULL, &L);
+    set_colour_map();
+    plvpor(L.left, L.right, L.bottom, L.top);
     plwind(ex[0], ex[nx], ey[0], ey[ny]);
-    for (int j = 0; j < ny; j++)
-        for (int i = 0; i < nx; i++) {
-            double v = cval(h, h->z[j * nx + i]);
-            /* a sliver of overlap hides anti-aliasing seams between cells */
-            double ox = 0.004 * (ex[i + 1] - ex[i]), oy = 0.004 * (ey[j + 1] - ey[j]);
-            PLFLT xs[4] = {ex[i] - ox, ex[i + 1] + ox, ex[i + 1] + ox, ex[i] - ox};
-            PLFLT ys[4] = {ey[j] - oy, ey[j] - oy, ey[j + 1] + oy, ey[j + 1] + oy};
-            if (isfinite(v)) {
-                double t = (v - lo) / (hi - lo);
-                plcol1(t < 0 ? 0 : t > 1 ? 1 : t);
-            } else {
-                plcol0(SO_PLOT_COL_GRID);
-            }
-            plfill(4, xs, ys);
-        }
-    /* contours through the grid values */
-    if (h->contours > 0 && nx >= 2 && ny >= 2) {
-        PLFLT **f = malloc(sizeof *f * (size_t)nx);
-        PLFLT *fz = malloc(sizeof *fz * (size_t)nx * (size_t)ny);
-        PLFLT *xg = malloc(sizeof *xg * (size_t)nx), *yg = malloc(sizeof *yg * (size_t)ny);
-        int nl = h->contours > 64 ? 64 : h->contours;
-        PLFLT lev[64];
-        if (f && fz && xg && yg) {
-            for (int i = 0; i < nx; i++) {
-                f[i] = fz + (size_t)i * ny;
-                xg[i] = h->x[i];
-                for (int j = 0; j < ny; j++) {
-                    double v = cval(h, h->z[j * nx + i]);
-                    /* missing values: above every level, so no line runs there */
-                    f[i][j] = isfinite(v) ? v : hi + 10 * (hi - lo);
-                }
-            }
-            for (int j = 0; j < ny; j++) yg[j] = h->y[j];
-            for (int k = 0; k < nl; k++) lev[k] = lo + (hi - lo) * (k + 0.5) / nl;
-            PLcGrid cg;
-            cg.xg = xg;
-            cg.yg = yg;
-            cg.zg = NULL;
-            cg.nx = nx;
-            cg.ny = ny;
-            plcol0(SO_PLOT_COL_BG);
-            plwidth(1.0);
-            pllsty(1);
-            plcont((PLFLT_MATRIX)f, nx, ny, 1, nx, 1, ny, lev, nl, pltr1, &cg);
-        }
-        free(f);
-        free(fz);
-        free(xg);
-        free(yg);
-    }
+    draw_cells(h, ex, ey, &L);
+    draw_contours(h, &L);
     for (int m = 0; m < h->nmarks; m++) draw_mark(h->marks[m].x, h->marks[m].y, h->marks[m].symbol, 1.3);
-    plcol0(SO_PLOT_COL_FG);
-    plwidth(1.0);
-    pllsty(1);
-    plbox("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
-    if (h->xlabel) {
-        so_plot_text(buf, sizeof buf, h->xlabel);
-        plmtex("b", 3.2, 0.5, 0.5, buf);
-    }
-    if (h->ylabel) {
-        so_plot_text(buf, sizeof buf, h->ylabel);
-        plmtex("l", 5.6, 0.5, 0.5, buf);
-    }
-
-    /* colour bar */
-    const double cb0 = right + 2.5 * cx, cb1 = cb0 + 2.2 * cx;
-    plvpor(cb0, cb1, bottom, top);
-    plwind(0.0, 1.0, lo, hi);
-    const int nstrip = 128;
-    for (int k = 0; k < nstrip; k++) {
-        double a = lo + (hi - lo) * k / nstrip, bb = lo + (hi - lo) * (k + 1) / nstrip;
-        PLFLT xs[4] = {0, 1, 1, 0}, ys[4] = {a, a, bb + 0.002 * (hi - lo), bb + 0.002 * (hi - lo)};
-        if (k == nstrip - 1) ys[2] = ys[3] = hi;
-        plcol1((k + 0.5) / nstrip);
-        plfill(4, xs, ys);
-    }
-    plcol0(SO_PLOT_COL_FG);
-    double label_off = 6.0;
-    if (h->zlog) {
-        /* PLplot's log axis labels only whole decades: label 1, 2, 5 (and
-         * 3 when the range is short) times powers of ten instead */
-        plbox("bc", 0.0, 0, "bc", 0.0, 0);
-        static const double mant_short[4] = {1, 2, 3, 5}, mant_long[3] = {1, 2, 5};
-        const int shortr = hi - lo < 1.2;
-        const double *mant = shortr ? mant_short : mant_long;
-        const int nm = hi - lo > 3.5 ? 1 : shortr ? 4 : 3;
-        const double tick = 0.35;
-        for (int e = (int)floor(lo) - 1; e <= (int)ceil(hi); e++)
-            for (int k = 0; k < nm; k++) {
-                double v = mant[k] * pow(10.0, e), lv = log10(v);
-                if (lv < lo - 1e-9 || lv > hi + 1e-9) continue;
-                PLFLT tx[2] = {1.0 - tick, 1.0}, ty[2] = {lv, lv};
-                plline(2, tx, ty);
-                char lab[32];
-                snprintf(lab, sizeof lab, "%g", v);
-                /* plmtex, unlike plptex, is not clipped at the viewport */
-                plmtex("rv", 0.6, (lv - lo) / (hi - lo), 0.0, lab);
-            }
-        label_off = 5.0;
-    } else {
-        plbox("bc", 0.0, 0, "cmstv", 0.0, 0);
-    }
-    if (h->zlabel) {
-        so_plot_text(buf, sizeof buf, h->zlabel);
-        plmtex("r", label_off, 0.5, 0.5, buf);
-    }
-
-    /* legend of the marks, below the x label */
-    if (nleg) {
-        /* the whole page width: PLplot clips text at the viewport */
-        plvpor(left, 1.0 - 1.0 * cx, 0.0, legend_h + 0.6 * cy);
-        plwind(0.0, 1.0, 0.0, 1.0);
-        int row = 0;
-        for (int m = 0; m < h->nmarks; m++) {
-            if (!(h->marks[m].label && *h->marks[m].label)) continue;
-            double y = 1.0 - (row + 0.8) / (nleg + 0.6);
-            const double w = 1.0 - 1.0 * cx - left;
-            draw_mark(1.2 * cx / w, y, h->marks[m].symbol, 1.1);
-            plcol0(SO_PLOT_COL_FG);
-            so_plot_text(buf, sizeof buf, h->marks[m].label);
-            plptex(3.0 * cx / w, y, 1.0, 0.0, 0.0, buf);
-            row++;
-        }
-    }
-    if (title) {
-        plvpor(0.0, 1.0, 0.0, 1.0);
-        plwind(0, 1, 0, 1);
-        plschr(0.0, 1.25 * fs);
-        so_plot_text(buf, sizeof buf, title);
-        plcol0(SO_PLOT_COL_FG);
-        plptex(0.5 * (left + right), 1.0 - 2.0 * cy, 1.0, 0.0, 0.5, buf);
-        plschr(0.0, fs);
-    }
+    draw_axes(h);
+    draw_colour_bar(h, &L);
+    draw_legend(h, &L);
+    if (title) draw_title(title, &L, fs);
     free(ex);
     free(ey);
     return so_plot_end(&c, 1, err);
