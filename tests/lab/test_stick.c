@@ -199,8 +199,15 @@ int main(void)
         so_model *m2 = at ? so_model_parse(t2, "renamed.sd", &err) : NULL;
         so_stick_geom g2;
         so_error e2 = {0};
-        tap_ok(m2 && so_stick_geometry(m2, &g2, &e2) == SO_EINPUT && strstr(e2.msg, "'calcn'"),
-               "a model without calcn: %s", e2.msg);
+        /* a foot under another name is the body the ankle coordinate moves
+         * (how an imported model's talus_r is found) */
+        tap_ok(m2 && so_stick_geometry(m2, &g2, &e2) == SO_OK && g2.foot == so_model_body(m2, "footx"),
+               "a model without calcn: the ankle's body footx is the foot");
+        /* with no ankle coordinate to go by, refused by name */
+        int ankle = m2 ? so_model_role_dof(m2, SO_ROLE_ANKLE) : -1;
+        if (ankle >= 0) m2->dof_role[ankle] = SO_ROLE_NONE;
+        tap_ok(m2 && ankle >= 0 && so_stick_geometry(m2, &g2, &e2) == SO_EINPUT && strstr(e2.msg, "'calcn'"),
+               "a model without calcn or an ankle coordinate: %s", e2.msg);
         so_model_free(m2);
         free(t2);
     }

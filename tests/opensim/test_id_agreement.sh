@@ -9,15 +9,7 @@
 # the issue was filed), which shows the checks can fail.  The .sto written
 # must parse by OpenSim's storage rules (check_sto.py) and name the
 # subject's coordinates.
-set -u
-. "${SWINGOPT_SOURCE_ROOT:?}/tests/cli/tap.sh"
-exe=${SWINGOPT_EXE:?}
-here=$SWINGOPT_SOURCE_ROOT/tests/opensim
-data=${SWINGOPT_SHARED_DATA:?}/opensim-gait10dof
-osim=$data/subject01.osim
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp"
+. "${SWINGOPT_SOURCE_ROOT:?}/tests/opensim/common.sh"
 
 # window: the swing's events from prepare's summary, less 30 ms each end
 window() { python3 -c 'import json,sys

@@ -2,15 +2,7 @@
 # Every command with the subject's own OpenSim model (subject01.osim, right
 # leg, the knee's moving centre) on the real right swing 1 of the shipped
 # trial, prepared with --smoother opensim.
-set -u
-. "${SWINGOPT_SOURCE_ROOT:?}/tests/cli/tap.sh"
-exe=${SWINGOPT_EXE:?}
-here=$SWINGOPT_SOURCE_ROOT/tests/opensim
-data=${SWINGOPT_SHARED_DATA:?}/opensim-gait10dof
-osim=$data/subject01.osim
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp"
+. "${SWINGOPT_SOURCE_ROOT:?}/tests/opensim/common.sh"
 # py EXPR FILE: evaluate a Python expression over the JSON file d
 py() { python3 -c 'import json,sys
 d=json.load(open(sys.argv[2]))
