@@ -21,7 +21,8 @@
  * A result knows how to summarise itself: so_task_summary (the JSON summary,
  * every key written in one place), so_task_report (the same in words),
  * so_task_metrics (the numbers of a sweep's CSV row), so_task_traj (the
- * trajectory).
+ * trajectory), and for drivers that draw their own figures (the lab) the
+ * solver's result of a track or collocate run.
  *
  * Threads: a spec is read-only once checked; many specs may run at once
  * (collocations serialise the Ipopt call only, see collocate.c).  Each run
@@ -155,6 +156,18 @@ const so_task_spec *so_task_result_spec(const so_task_result *r);
 
 /* The result's trajectory as a motion table (NULL when failed). */
 so_motion *so_task_motion(const so_task_result *r, so_error *err);
+/* The result's trajectory (time, q, u, udot, tau; inverse: the swing with
+ * its torques), owned by r; NULL when failed. */
+const so_traj *so_task_traj(const so_task_result *r);
+/* The table that so_task_write writes to out (track: the trajectory plus
+ * <q>_feedback_torque columns); NULL when failed or out of memory. */
+so_motion *so_task_out_motion(const so_task_result *r, so_error *err);
+/* The solver's own result (swingopt/track.h, swingopt/collocate.h), owned
+ * by r; NULL unless r is a track (collocate) run that did not fail. */
+struct so_track_result;
+struct so_colloc_result;
+const struct so_track_result *so_task_track_result(const so_task_result *r);
+const struct so_colloc_result *so_task_colloc_result(const so_task_result *r);
 /* The JSON summary (the same for swingopt TASK, swingopt run and the lab). */
 int so_task_summary(const so_task_result *r, so_summary *js, so_error *err);
 /* The text report of swingopt TASK (stdout). */

@@ -1,6 +1,6 @@
 /* swingopt lab: the whole of Simulation Lab 2 in one run, and its report. */
 #include "cli.h"
-#include "swingopt/report.h"
+#include "swingopt/lab.h"
 
 #include <getopt.h>
 #include <stdio.h>
@@ -44,7 +44,8 @@ static void help(void)
         "  --map Q=COL,...    column overrides\n"
         "  --model FILE.sd    model (default: built-in problems/leg_model.sd)\n"
         "  --out-dir DIR      output directory (default results/lab; created if missing)\n"
-        "  --threads N        threads of the passive searches (default 2)\n"
+        "  --threads N        threads of the passive searches (default 2; the range of\n"
+        "                     swingopt passive --threads)\n"
         "  --quiet            no progress on stderr (one line per step otherwise)\n\n"
         "exit status: 0 every step ok; 1 a step failed or an optimiser did not converge\n"
         "(the report says which; the other steps still run); 2 bad input or usage\n");
@@ -84,8 +85,7 @@ int cmd_lab(int argc, char **argv)
         case 'm': o.model = optarg; break;
         case 'o': o.out_dir = optarg; break;
         case 't':
-            if ((rc = cli_parse_int(CMD, "--threads", optarg, &o.threads))) return rc;
-            if (o.threads < 1 || o.threads > 16) return cli_usage(CMD, "--threads must be 1..16");
+            o.threads = optarg; /* checked by the passive task's setter (so_lab_run) */
             break;
         case 'q': cli_quiet = 1; break;
         case 'h': help(); return 0;

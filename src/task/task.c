@@ -314,6 +314,37 @@ so_motion *so_task_motion(const so_task_result *r, so_error *err)
     return mo;
 }
 
+const so_traj *so_task_traj(const so_task_result *r)
+{
+    if (r->state == SO_RUN_FAILED) return NULL;
+    switch (r->spec->task) {
+    case SO_TASK_INVERSE: return &r->inv_view;
+    case SO_TASK_FORWARD: return &r->sim.traj;
+    case SO_TASK_PASSIVE: return &r->pas.sim.traj;
+    case SO_TASK_TRACK: return &r->trk.sim.traj;
+    case SO_TASK_COLLOCATE: return &r->col.traj;
+    default: return NULL;
+    }
+}
+
+so_motion *so_task_out_motion(const so_task_result *r, so_error *err)
+{
+    if (!r->spec->def->out_motion) return so_task_motion(r, err);
+    so_motion *mo = r->state == SO_RUN_FAILED ? NULL : r->spec->def->out_motion(r);
+    if (!mo) so_error_set(err, SO_ENUMERIC, r->state == SO_RUN_FAILED ? "no result" : "out of memory");
+    return mo;
+}
+
+const so_track_result *so_task_track_result(const so_task_result *r)
+{
+    return r->spec->task == SO_TASK_TRACK && r->state != SO_RUN_FAILED ? &r->trk : NULL;
+}
+
+const so_colloc_result *so_task_colloc_result(const so_task_result *r)
+{
+    return r->spec->task == SO_TASK_COLLOCATE && r->state != SO_RUN_FAILED ? &r->col : NULL;
+}
+
 int so_task_summary(const so_task_result *r, so_summary *js, so_error *err)
 {
     return r->spec->def->summary(r, js, err);
@@ -340,8 +371,7 @@ int so_task_write(const so_task_result *r, so_error *err)
     const so_task_spec *t = r->spec;
     int rc = SO_OK;
     if (r->state != SO_RUN_FAILED && t->out[0]) {
-        so_motion *mo = t->def->out_motion ? t->def->out_motion(r) : so_task_motion(r, err);
-        if (!mo && t->def->out_motion) so_error_set(err, SO_ENUMERIC, "out of memory");
+        so_motion *mo = so_task_out_motion(r, err);
         rc = mo ? so_motion_write(t->out, mo, &t->wfmt, err) : SO_ENUMERIC;
         so_motion_free(mo);
     }

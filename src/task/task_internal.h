@@ -63,6 +63,7 @@ struct so_task_result {
     double wall_seconds;
     /* what the solver returned: the one of the task */
     double *tau;               /* inverse: n * ndof */
+    so_traj inv_view;          /* inverse: the swing's arrays with tau */
     so_sim_result sim;         /* forward */
     so_passive_result pas;     /* passive */
     so_track_result trk;       /* track */

@@ -46,6 +46,8 @@ static int run(const so_task_spec *t, so_task_result *r, so_error *err)
     if (!r->tau) return so_error_set(err, SO_ENUMERIC, "out of memory");
     int rc = so_swing_inverse(t->m, s, r->tau, err);
     r->state = rc ? SO_RUN_FAILED : SO_RUN_OK;
+    r->inv_view = *s; /* a view: the swing's arrays and these torques */
+    r->inv_view.tau = r->tau;
     return rc;
 }
 
@@ -129,9 +131,7 @@ static void report(const so_task_result *r, FILE *f)
 
 static so_motion *motion(const so_task_result *r)
 {
-    so_traj with_tau = *r->spec->s; /* a view: the swing's arrays and these torques */
-    with_tau.tau = r->tau;
-    return so_traj_motion(r->spec->m, &with_tau, "inv_swing", SO_TRAJ_ALL);
+    return so_traj_motion(r->spec->m, &r->inv_view, "inv_swing", SO_TRAJ_ALL);
 }
 
 static int plot(const so_task_result *r, const char *path, so_error *err)

@@ -8,6 +8,7 @@
 #include "lab_util.h"
 
 #include "swingopt/motion.h"
+#include "swingopt/passive.h"
 #include "swingopt/prepare.h"
 #include "swingopt/report.h"
 #include "swingopt/summary.h"
@@ -374,6 +375,13 @@ int main(void)
         tap_ok(rc == 2 && !exists(out, "report.md"), "missing --data file: exit %d (want 2), no report", rc);
         rc = run("'%s' lab --kinematics x.mot --out-dir '%s/out' --quiet 2>/dev/null", exe, dir);
         tap_ok(rc == 2, "--kinematics without --grf: exit %d (want 2)", rc);
+        /* the thread range is the passive task's (1..SO_PASSIVE_MAX_THREADS),
+         * checked before any step runs */
+        rc = run("'%s' lab --threads %d --out-dir '%s/out' --quiet 2>/dev/null", exe, SO_PASSIVE_MAX_THREADS + 1, dir);
+        tap_ok(rc == 2 && !exists(out, "gait_swing.mot"), "--threads %d: exit %d (want 2), no step run",
+               SO_PASSIVE_MAX_THREADS + 1, rc);
+        rc = run("'%s' lab --threads 0 --out-dir '%s/out' --quiet 2>/dev/null", exe, dir);
+        tap_ok(rc == 2 && !exists(out, "gait_swing.mot"), "--threads 0: exit %d (want 2), no step run", rc);
         rc = run("'%s' lab --frobnicate 2>/dev/null", exe);
         tap_ok(rc == 2, "unknown option: exit %d (want 2)", rc);
         rm_tree(dir);

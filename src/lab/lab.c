@@ -1,66 +1,33 @@
-/* The whole lab in one run: every step a library call, every result a
- * motion file, plots and a JSON summary in the output directory; then the
- * report (report.c) from those summaries. */
-#include "swingopt/report.h"
+/* The lab orchestrator (swingopt lab, swingopt/lab.h): a table of steps run
+ * in order.  Most steps are task descriptions (a task of swingopt/task.h,
+ * the options it sets, its motion file) run through so_task_create, _set,
+ * _check and _run; a step's STEP.json is the task's summary plus the keys
+ * of the lab's own (error details, stick figures, the pelvis check, ...)
+ * that the report reads.  The data and model steps, the Newton-Euler check
+ * of the pelvis forces and the figures only the lab draws are lab code and
+ * take their numbers from the task results.  Then the report (src/report,
+ * so_lab_report) is written from the JSON files. */
+#include "swingopt/lab.h"
 #include "swingopt/collocate.h"
 #include "swingopt/dynamics.h"
-#include "swingopt/ligament.h"
 #include "swingopt/motion.h"
-#include "swingopt/passive.h"
 #include "swingopt/plot.h"
 #include "swingopt/plot_collocate.h"
 #include "swingopt/prepare.h"
 #include "swingopt/simulate.h"
 #include "swingopt/stick.h"
 #include "swingopt/summary.h"
+#include "swingopt/task.h"
 #include "swingopt/track.h"
 
 #include <cjson/cJSON.h>
 #include <math.h>
-#include <nlopt.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #define DEG (180.0 / M_PI)
-
-static const struct {
-    const char *name, *title;
-} step_info[SO_LAB_NSTEPS] = {
-    {"data", "data: the swing"},
-    {"model", "model file leg_model.sd"},
-    {"inverse", "inverse dynamics"},
-    {"forward_sampled", "forward dynamics, sampled torques"},
-    {"forward_consistent", "forward dynamics, consistent torques"},
-    {"forward_prescribed", "pelvis and ankle prescribed, hip and knee torques"},
-    {"passive", "passive swing (hip and knee free)"},
-    {"passive_free_ankle", "passive swing, free ankle"},
-    {"passive_ligament", "passive swing, knee ligament"},
-    {"track", "feedback tracking"},
-    {"collocate", "minimal torques by collocation"},
-};
-
-const char *so_lab_step_name(so_lab_step_id id)
-{
-    return id >= 0 && id < SO_LAB_NSTEPS ? step_info[id].name : "?";
-}
-
-const char *so_lab_step_title(so_lab_step_id id)
-{
-    return id >= 0 && id < SO_LAB_NSTEPS ? step_info[id].title : "?";
-}
-
-const char *so_lab_state_name(so_lab_state s)
-{
-    switch (s) {
-    case SO_LAB_OK: return "ok";
-    case SO_LAB_NOT_CONVERGED: return "not_converged";
-    case SO_LAB_FAILED: return "failed";
-    case SO_LAB_SKIPPED: return "skipped";
-    }
-    return "?";
-}
 
 void so_lab_defaults(so_lab_opts *o)
 {
@@ -81,12 +48,11 @@ typedef struct lab {
     const char *data_from;        /* "kinematics", "file", "builtin" */
     so_prepare_result prep;       /* when prepared from a trial */
     int prepared;
-    double *tau;                  /* inverse dynamics at the samples */
+    const double *tau;            /* inverse dynamics at the samples (the
+                                   * inverse step's result), NULL if it failed */
     int hka[3];                   /* hip, knee, ankle coordinates (-1: none) */
-    so_sim_result fwd[3];         /* sampled, consistent, prescribed */
-    int have_fwd[3];
-    so_passive_result pas[3];     /* plain, free ankle, ligament */
-    int have_pas[3];
+    so_task_spec *spec[SO_LAB_NSTEPS];     /* the task steps' descriptions ... */
+    so_task_result *result[SO_LAB_NSTEPS]; /* ... and results (NULL: none) */
     int not_converged;            /* set by a step that kept a best point */
     char nc_msg[1024];
     double t_start;
@@ -99,6 +65,12 @@ static const char *P(lab *L, const char *file)
 }
 
 static int oom(so_error *err) { return so_error_set(err, SO_ENUMERIC, "out of memory"); }
+
+/* The trajectory of step k's result, NULL when it has none. */
+static const so_traj *traj_of(const lab *L, int k)
+{
+    return L->result[k] ? so_task_traj(L->result[k]) : NULL;
+}
 
 /* prefix.<dof name> = x[i] * (rotation ? rot_scale : 1) for every dof */
 static void set_dofs(so_summary *js, const char *prefix, const so_model *m, const double *x,
@@ -117,49 +89,39 @@ static void hka_of(const lab *L, const double *x, double scale, double out[3])
     for (int j = 0; j < 3; j++) out[j] = L->hka[j] >= 0 ? x[L->hka[j]] * scale : NAN;
 }
 
-/* Errors of a trajectory against the swing: time of the largest error and
- * the error at the last sample, per coordinate (SI). */
-static void error_detail(const lab *L, const so_sim_result *r, double *tmax, double *final)
+/* Errors of a trajectory against the swing, per coordinate (SI): the
+ * largest, its time and the error at the last sample. */
+static void error_detail(const lab *L, const so_traj *tr, double *mx, double *tmax, double *final)
 {
     const int n = L->m->ndof;
-    double q[SO_MAX_DOF], best[SO_MAX_DOF];
-    for (int i = 0; i < n; i++) best[i] = -1, tmax[i] = NAN, final[i] = NAN;
-    for (int k = 0; k < r->traj.n; k++) {
-        so_swing_eval(L->s, r->traj.t[k], q, NULL, NULL);
+    double q[SO_MAX_DOF];
+    for (int i = 0; i < n; i++) mx[i] = -1, tmax[i] = NAN, final[i] = NAN;
+    for (int k = 0; k < tr->n; k++) {
+        so_swing_eval(L->s, tr->t[k], q, NULL, NULL);
         for (int i = 0; i < n; i++) {
-            double e = fabs(r->traj.q[(size_t)k * n + i] - q[i]);
-            if (e > best[i]) best[i] = e, tmax[i] = r->traj.t[k];
-            if (k == r->traj.n - 1) final[i] = e;
+            double e = fabs(tr->q[(size_t)k * n + i] - q[i]);
+            if (e > mx[i]) mx[i] = e, tmax[i] = tr->t[k];
+            if (k == tr->n - 1) final[i] = e;
         }
     }
 }
 
-/* The common summary of a forward-type result. */
-static void sim_summary(lab *L, so_summary *js, const so_sim_result *r, double rtol, double atol,
-                        so_error *err)
+/* The lab's error keys of a simulated trajectory (the task summary has the
+ * RMS and max of hip, knee and ankle): the time of the largest error, the
+ * error at the last sample and, with all, the largest error of every
+ * coordinate (deg for rotations, m for translations). */
+static void error_keys(lab *L, so_summary *js, const so_traj *tr, int all, so_error *err)
 {
-    const so_model *m = L->m;
-    double rms[SO_MAX_DOF], mx[SO_MAX_DOF], tmax[SO_MAX_DOF], fin[SO_MAX_DOF], j3[3];
-    so_sim_error(m, L->s, r, rms, mx);
-    error_detail(L, r, tmax, fin);
-    hka_of(L, rms, DEG, j3);
-    so_summary_set_joints(js, "rms_error_deg", j3, err);
-    hka_of(L, mx, DEG, j3);
-    so_summary_set_joints(js, "max_error_deg", j3, err);
+    double mx[SO_MAX_DOF], tmax[SO_MAX_DOF], fin[SO_MAX_DOF], j3[3];
+    error_detail(L, tr, mx, tmax, fin);
     hka_of(L, tmax, 1.0, j3);
     so_summary_set_joints(js, "max_error_time_s", j3, err);
     hka_of(L, fin, DEG, j3);
     so_summary_set_joints(js, "final_error_deg", j3, err);
-    /* every coordinate, deg for rotations and m for translations */
-    set_dofs(js, "max_error_all", m, mx, DEG, err);
-    so_summary_set_int(js, "rhs_evaluations", r->rhs_evals, err);
-    so_summary_set_int(js, "steps", r->steps, err);
-    so_summary_set_number(js, "rtol", rtol, err);
-    so_summary_set_number(js, "atol", atol, err);
-    so_summary_set_number(js, "wall_seconds", r->wall_seconds, err);
+    if (all) set_dofs(js, "max_error_all", L->m, mx, DEG, err);
 }
 
-/* ---- the steps -------------------------------------------------------- */
+/* ---- the steps that are not tasks ---------------------------------------- */
 
 static int step_data(lab *L, so_summary *js, so_error *err)
 {
@@ -443,29 +405,22 @@ static int plot_pelvis(lab *L, const double *ne, so_error *err)
     return rc;
 }
 
-static int step_inverse(lab *L, so_summary *js, so_error *err)
+/* The lab's keys of the inverse step (the task summary has the peak, its
+ * time and the RMS): extremes and means over thirds of each coordinate's
+ * torque, the pelvis forces against Newton-Euler, the induced accelerations
+ * at mid-swing; and the figures inv_torques.png and pelvis_forces.png. */
+static int extra_inverse(lab *L, const so_task_result *r, so_summary *js, so_error *err)
 {
     const so_model *m = L->m;
     const so_traj *s = L->s;
     const int n = m->ndof;
-    double t0 = so_wall_seconds();
-    L->tau = calloc((size_t)s->n * n, sizeof *L->tau);
+    L->tau = so_task_traj(r)->tau;
     double *ne = calloc((size_t)s->n * n, sizeof *ne);
-    so_motion *mo = NULL;
+    so_motion *mo = so_task_motion(r, err);
     so_data *d = so_data_create(m);
     ne_check c;
     memset(&c, 0, sizeof c);
-    int rc = (L->tau && ne && d) ? SO_OK : oom(err);
-    if (!rc) rc = so_swing_inverse(m, s, L->tau, err);
-    if (!rc) {
-        so_traj with_tau = *s;  /* a view: the swing's arrays and these torques */
-        with_tau.tau = L->tau;
-        mo = so_traj_motion(m, &with_tau, "inv_swing", SO_TRAJ_ALL);
-        if (!mo) rc = oom(err);
-    }
-    if (!rc) {
-        rc = so_motion_write_simm(P(L, "inv_swing.mot"), mo, err);
-    }
+    int rc = (ne && d && mo) ? SO_OK : oom(err);
     if (!rc) {
         so_plot_opts po = {0};
         po.title = "Joint torques, inverse dynamics";
@@ -474,19 +429,13 @@ static int step_inverse(lab *L, so_summary *js, so_error *err)
         rc = so_plot_torques(P(L, "inv_torques.png"), mo, &po, err);
     }
     if (rc) goto out;
-    so_summary_set_string(js, "status", "ok", err);
-    so_summary_set_string(js, "command", "inverse", err);
-    so_summary_set_string(js, "data", s->source, err);
-    so_summary_set_int(js, "rows", s->n, err);
-    /* per coordinate: signed peak, RMS, extremes, means over thirds */
+    /* per coordinate: extremes, means over thirds */
     char path[256];
     for (int i = 0; i < n; i++) {
-        double peak = 0, rms = 0, mx = -INFINITY, mn = INFINITY, third[3] = {0, 0, 0};
-        int kp = 0, kmx = 0, kmn = 0, cnt[3] = {0, 0, 0};
+        double mx = -INFINITY, mn = INFINITY, third[3] = {0, 0, 0};
+        int kmx = 0, kmn = 0, cnt[3] = {0, 0, 0};
         for (int k = 0; k < s->n; k++) {
             double x = L->tau[(size_t)k * n + i];
-            rms += x * x;
-            if (fabs(x) > fabs(peak)) peak = x, kp = k;
             if (x > mx) mx = x, kmx = k;
             if (x < mn) mn = x, kmn = k;
             int th = (int)(3.0 * (s->t[k] - s->t[0]) / (s->t[s->n - 1] - s->t[0]));
@@ -496,9 +445,6 @@ static int step_inverse(lab *L, so_summary *js, so_error *err)
         }
         const char *q = m->dof_name[i];
 #define SETN(fmt, val) do { snprintf(path, sizeof path, fmt, q); so_summary_set_number(js, path, val, err); } while (0)
-        SETN("peak_torque.%s", peak);
-        SETN("torque_rms.%s", sqrt(rms / s->n));
-        SETN("peak_time_s.%s", s->t[kp]);
         SETN("max_torque.%s", mx);
         SETN("max_torque_time_s.%s", s->t[kmx]);
         SETN("min_torque.%s", mn);
@@ -563,62 +509,23 @@ static int step_inverse(lab *L, so_summary *js, so_error *err)
                 }
         }
     }
-    if ((rc = plot_pelvis(L, ne, err))) goto out;
-    so_summary_set_string(js, "out", "inv_swing.mot", err);
-    so_summary_set_number(js, "wall_seconds", so_wall_seconds() - t0, err);
+    rc = plot_pelvis(L, ne, err);
 out:
     so_data_free(d);
     free(ne);
     so_motion_free(mo);
-    if (rc) {
-        free(L->tau);
-        L->tau = NULL;
-    }
+    if (rc) L->tau = NULL;
     return rc;
 }
 
-static int run_forward(lab *L, int which, so_summary *js, so_error *err)
+
+/* The lab's keys of a forward step: error details, and the number of
+ * torque samples when the torques are sampled. */
+static int extra_forward(lab *L, const so_task_result *r, so_summary *js, so_error *err)
 {
-    static const char *const file[3] = {"for_swing.mot", "for_swing_consistent.mot", "for_pres_swing.mot"};
-    static const char *const name[3] = {"for_swing", "for_swing_consistent", "for_pres_swing"};
-    const so_model *m = L->m;
-    so_sim_opts o;
-    so_sim_defaults(&o);
-    if (which == 1) {
-        o.drive = SO_DRIVE_CONSISTENT;
-    } else {
-        o.drive = SO_DRIVE_SAMPLED;
-        o.ntau = L->s->n;
-        o.tau_t = L->s->t;
-        o.tau = L->tau;
-    }
-    char plist[512] = "";
-    if (which == 2) {
-        static const char *const pres[4] = {"pelvis_tx", "pelvis_ty", "pelvis_rotation", "ankle_angle"};
-        for (int k = 0; k < 4; k++) {
-            int i = so_model_dof(m, pres[k]);
-            if (i < 0) return so_error_set(err, SO_EINPUT, "the model has no coordinate '%s'", pres[k]);
-            o.prescribed[i] = 1;
-            if (plist[0]) strcat(plist, ",");
-            strcat(plist, pres[k]);
-        }
-    }
-    so_sim_result *r = &L->fwd[which];
-    int rc = so_simulate(m, L->s, &o, r, err);
-    if (rc) return rc;
-    L->have_fwd[which] = 1;
-    so_motion *mo = so_traj_motion(L->m, &r->traj, name[which], SO_TRAJ_ALL);
-    if (!mo) return oom(err);
-    rc = so_motion_write_simm(P(L, file[which]), mo, err);
-    so_motion_free(mo);
-    if (rc) return rc;
-    so_summary_set_string(js, "status", "ok", err);
-    so_summary_set_string(js, "command", "forward", err);
-    so_summary_set_string(js, "torques", which == 1 ? "consistent" : "sampled", err);
-    so_summary_set_string(js, "prescribed", plist, err);
-    if (which != 1) so_summary_set_int(js, "torque_samples", o.ntau, err);
-    sim_summary(L, js, r, o.rtol, o.atol, err);
-    so_summary_set_string(js, "out", file[which], err);
+    const char *torques = so_summary_get_string(js, "torques");
+    if (torques && !strcmp(torques, "sampled")) so_summary_set_int(js, "torque_samples", L->s->n, err);
+    error_keys(L, js, so_task_traj(r), 1, err);
     return SO_OK;
 }
 
@@ -632,8 +539,8 @@ static int plot_forward(lab *L, so_error *err)
     so_motion *mos[3] = {0};
     int nt = 1, rc = SO_OK;
     for (int w = 0; w < 3; w++)
-        if (L->have_fwd[w]) {
-            mos[w] = so_traj_motion(L->m, &L->fwd[w].traj, lab_[w], SO_TRAJ_ALL);
+        if (traj_of(L, SO_LAB_FORWARD_SAMPLED + w)) {
+            mos[w] = so_traj_motion(L->m, traj_of(L, SO_LAB_FORWARD_SAMPLED + w), lab_[w], SO_TRAJ_ALL);
             if (!mos[w]) { rc = oom(err); break; }
             tabs[nt] = mos[w];
             labels[nt++] = lab_[w];
@@ -656,7 +563,7 @@ static int plot_forward(lab *L, so_error *err)
     int np = 0;
     size_t tot = 0;
     for (int w = 0; w < 3; w++)
-        if (L->have_fwd[w]) tot += (size_t)L->fwd[w].traj.n * 3;
+        if (traj_of(L, SO_LAB_FORWARD_SAMPLED + w)) tot += (size_t)traj_of(L, SO_LAB_FORWARD_SAMPLED + w)->n * 3;
     double *buf = malloc(tot * sizeof *buf), *at = buf;
     if (!buf) return oom(err);
     double q[SO_MAX_DOF];
@@ -664,15 +571,15 @@ static int plot_forward(lab *L, so_error *err)
         if (L->hka[j] < 0) continue;
         int ns = 0;
         for (int w = 0; w < 3; w++) {
-            if (!L->have_fwd[w]) continue;
-            const so_sim_result *r = &L->fwd[w];
+            const so_traj *tr = traj_of(L, SO_LAB_FORWARD_SAMPLED + w);
+            if (!tr) continue;
             double *e = at;
-            at += r->traj.n;
-            for (int k = 0; k < r->traj.n; k++) {
-                so_swing_eval(L->s, r->traj.t[k], q, NULL, NULL);
-                e[k] = (r->traj.q[(size_t)k * m->ndof + L->hka[j]] - q[L->hka[j]]) * DEG;
+            at += tr->n;
+            for (int k = 0; k < tr->n; k++) {
+                so_swing_eval(L->s, tr->t[k], q, NULL, NULL);
+                e[k] = (tr->q[(size_t)k * m->ndof + L->hka[j]] - q[L->hka[j]]) * DEG;
             }
-            lines[np][ns++] = (so_plot_line){r->traj.t, e, r->traj.n, lab_[w], w + 1, 2.2};
+            lines[np][ns++] = (so_plot_line){tr->t, e, tr->n, lab_[w], w + 1, 2.2};
         }
         pan[np] = (so_plot_panel){NULL, "time (s)", yl[j], lines[np], ns, np == 0, 0, 0};
         np++;
@@ -686,110 +593,10 @@ static int plot_forward(lab *L, so_error *err)
     return rc;
 }
 
-static int step_forward(lab *L, int which, so_summary *js, so_error *err)
-{
-    int rc = run_forward(L, which, js, err);
-    if (which == 2) {
-        /* the combined figures, from whatever forward runs exist */
-        so_error e2 = {0};
-        int prc = plot_forward(L, &e2);
-        if (!rc && prc) {
-            *err = e2;
-            rc = prc;
-        }
-    }
-    return rc;
-}
-
-static void passive_summary(lab *L, so_summary *js, const so_passive_opts *po, const so_passive_result *res,
-                            const so_ligaments *ligs, const char *out, so_error *err)
-{
-    const so_model *m = L->m;
-    char path[256], freenames[256] = "";
-    so_summary_set_string(js, "status", res->converged ? "converged" : "not_converged", err);
-    so_summary_set_string(js, "command", "passive", err);
-    so_summary_set_string(js, "data", L->s->source, err);
-    for (int j = 0; j < res->nfree; j++) {
-        int i = res->free_dof[j];
-        snprintf(path, sizeof path, "initial_velocity_deg_s.%s", m->dof_name[i]);
-        so_summary_set_number(js, path, res->init_u[i] * DEG, err);
-        snprintf(path, sizeof path, "data_initial_velocity_deg_s.%s", m->dof_name[i]);
-        so_summary_set_number(js, path, res->data_u[i] * DEG, err);
-        snprintf(path, sizeof path, "gradient.%s", m->dof_name[i]);
-        so_summary_set_number(js, path, res->gradient[i], err);
-        if (j) strcat(freenames, ",");
-        strncat(freenames, m->dof_name[i], sizeof freenames - strlen(freenames) - 1);
-    }
-    so_summary_set_string(js, "free", freenames, err);
-    double j3[3], tmax[SO_MAX_DOF], fin[SO_MAX_DOF];
-    hka_of(L, res->rms, DEG, j3);
-    so_summary_set_joints(js, "rms_error_deg", j3, err);
-    hka_of(L, res->max, DEG, j3);
-    so_summary_set_joints(js, "max_error_deg", j3, err);
-    if (res->sim.traj.t) {
-        error_detail(L, &res->sim, tmax, fin);
-        hka_of(L, tmax, 1.0, j3);
-        so_summary_set_joints(js, "max_error_time_s", j3, err);
-        hka_of(L, fin, DEG, j3);
-        so_summary_set_joints(js, "final_error_deg", j3, err);
-    }
-    so_summary_set_number(js, "objective", res->objective_rms * DEG, err);
-    so_summary_set_string(js, "objective_is",
-                          "sqrt of the weighted mean square joint-angle error plus end term, deg", err);
-    so_summary_set_number(js, "objective_mean_square_rad2", res->objective, err);
-    so_summary_set_int(js, "simulations", res->simulations, err);
-    so_summary_set_int(js, "local_minima", res->local_minima, err);
-    so_summary_set_int(js, "local_searches", res->local_searches, err);
-    so_summary_set_int(js, "search.grid_points", res->grid_points, err);
-    so_summary_set_number(js, "search.bounds_deg_s.lower", po->lower[res->free_dof[0]] * DEG, err);
-    so_summary_set_number(js, "search.bounds_deg_s.upper", po->upper[res->free_dof[0]] * DEG, err);
-    so_summary_set_string(js, "search.nlopt_result", res->nlopt_result_name ? res->nlopt_result_name : "", err);
-    so_summary_set_string(js, "search.algorithm", nlopt_algorithm_to_string((nlopt_algorithm)po->algorithm), err);
-    so_summary_set_number(js, "search.gauss_newton_step_rad_s", res->newton_step, err);
-    so_summary_set_number(js, "search.step_tol_rad_s", res->step_tol, err);
-    so_summary_set_bool(js, "search.at_bound", res->at_bound, err);
-    so_summary_set_number(js, "search.rtol", po->rtol, err);
-    if (res->note[0]) so_summary_set_string(js, "note", res->note, err);
-    if (ligs && ligs->n) {
-        const so_ligament *l = &ligs->lig[0];
-        so_summary_set_string(js, "ligament.joint", m->dof_name[l->dof], err);
-        so_summary_set_string(js, "ligament.model", "anderson", err);
-        so_summary_set_number(js, "ligament.k_Nm", l->k_upper, err);
-        so_summary_set_number(js, "ligament.shape_per_rad", l->s_upper, err);
-        so_summary_set_number(js, "ligament.limit_deg", l->upper * DEG, err);
-        so_summary_set_number(js, "ligament.damping_Nms_per_rad", l->damping, err);
-        double peak = 0, tpk = NAN;
-        for (int k = 0; k < res->sim.traj.n; k++) {
-            double t = res->sim.traj.tau[(size_t)k * m->ndof + l->dof];
-            if (fabs(t) > fabs(peak)) peak = t, tpk = res->sim.traj.t[k];
-        }
-        so_summary_set_number(js, "ligament.peak_moment_Nm", peak, err);
-        so_summary_set_number(js, "ligament.peak_time_s", tpk, err);
-        double qmax = -INFINITY;
-        for (int k = 0; k < res->sim.traj.n; k++) qmax = fmax(qmax, res->sim.traj.q[(size_t)k * m->ndof + l->dof]);
-        so_summary_set_number(js, "ligament.max_knee_angle_deg", qmax * DEG, err);
-    } else {
-        so_summary_set_null(js, "ligament", err);
-    }
-    /* the largest knee extension reached, for the hyperextension question */
-    if (L->hka[1] >= 0 && res->sim.traj.t) {
-        double qmax = -INFINITY, dmax = -INFINITY, q[SO_MAX_DOF];
-        for (int k = 0; k < res->sim.traj.n; k++) {
-            qmax = fmax(qmax, res->sim.traj.q[(size_t)k * m->ndof + L->hka[1]]);
-            so_swing_eval(L->s, res->sim.traj.t[k], q, NULL, NULL);
-            dmax = fmax(dmax, q[L->hka[1]]);
-        }
-        so_summary_set_number(js, "max_knee_angle_deg", qmax * DEG, err);
-        so_summary_set_number(js, "data_max_knee_angle_deg", dmax * DEG, err);
-    }
-    so_summary_set_string(js, "out", out, err);
-    so_summary_set_number(js, "wall_seconds", res->wall_seconds, err);
-}
-
-static int stick_pair(lab *L, const char *file, const so_sim_result *r, const char *label, const char *title,
+static int stick_pair(lab *L, const char *file, const so_traj *tr, const char *label, const char *title,
                       so_summary *js, so_error *err)
 {
-    const so_traj *pair[2] = {L->s, &r->traj};
+    const so_traj *pair[2] = {L->s, tr};
     const char *labels[2] = {"data", label};
     so_stick_opts so;
     so_stick_defaults(&so);
@@ -806,246 +613,232 @@ static int stick_pair(lab *L, const char *file, const so_sim_result *r, const ch
     return SO_OK;
 }
 
-static int step_passive(lab *L, int which, so_summary *js, so_error *err)
+/* The lab's keys of a passive step: error details, the largest knee
+ * extension (the hyperextension question), the time of the ligament's peak
+ * moment, and the stick figure against the data. */
+static int passive_keys(lab *L, const so_task_result *r, so_summary *js, const char *stick, const char *label,
+                        const char *title, so_error *err)
 {
-    static const char *const file[3] = {"for_pass_swing.mot", "for_pass_swing_free_ankle.mot",
-                                        "for_pass_swing_ligament.mot"};
+    const so_model *m = L->m;
+    const so_traj *tr = so_task_traj(r);
+    error_keys(L, js, tr, 0, err);
+    const char *lj = so_summary_get_string(js, "ligament.joint");
+    int l = lj ? so_model_dof(m, lj) : -1;
+    if (l >= 0) {
+        double peak = 0, tpk = NAN;
+        for (int k = 0; k < tr->n; k++) {
+            double t = tr->tau[(size_t)k * m->ndof + l];
+            if (fabs(t) > fabs(peak)) peak = t, tpk = tr->t[k];
+        }
+        so_summary_set_number(js, "ligament.peak_time_s", tpk, err);
+    }
+    if (L->hka[1] >= 0) {
+        double qmax = -INFINITY, dmax = -INFINITY, q[SO_MAX_DOF];
+        for (int k = 0; k < tr->n; k++) {
+            qmax = fmax(qmax, tr->q[(size_t)k * m->ndof + L->hka[1]]);
+            so_swing_eval(L->s, tr->t[k], q, NULL, NULL);
+            dmax = fmax(dmax, q[L->hka[1]]);
+        }
+        so_summary_set_number(js, "max_knee_angle_deg", qmax * DEG, err);
+        so_summary_set_number(js, "data_max_knee_angle_deg", dmax * DEG, err);
+    }
+    return stick_pair(L, stick, tr, label, title, js, err);
+}
+
+static int extra_passive(lab *L, const so_task_result *r, so_summary *js, so_error *err)
+{
+    so_motion *mo = so_task_motion(r, err);
+    if (!mo) return err->code;
+    const so_motion *tabs[2] = {L->data_mo, mo};
+    const char *labels[2] = {"data (inv_swing.mot)", so_task_state(r) == SO_RUN_OK ? "passive (for_pass_swing.mot)"
+                                                                                    : "passive, NOT CONVERGED"};
+    so_plot_opts popt = {0};
+    popt.title = "Passive swing and the data";
+    popt.width = 1000;
+    popt.height = 900;
+    int rc = so_plot_angles(P(L, "pass_angles.png"), tabs, labels, 2, &popt, err);
+    so_motion_free(mo);
+    if (rc) return rc;
+    return passive_keys(L, r, js, "stick_passive.png", "passive (zero hip and knee torque)",
+                        "Stick figure: data against the passive swing", err);
+}
+
+static int extra_passive_free_ankle(lab *L, const so_task_result *r, so_summary *js, so_error *err)
+{
+    return passive_keys(L, r, js, "stick_passive_free_ankle.png", "passive, free ankle",
+                        "Stick figure: data against the passive swing with a free ankle", err);
+}
+
+static int extra_passive_ligament(lab *L, const so_task_result *r, so_summary *js, so_error *err)
+{
+    int rc = passive_keys(L, r, js, "stick_passive_ligament.png", "passive with knee ligament",
+                          "Stick figure: data against the passive swing with a knee ligament", err);
+    if (rc) return rc;
+    /* the three passive variants together */
     static const char *const lab_[3] = {"passive", "passive, free ankle", "passive, knee ligament"};
-    const so_model *m = L->m;
-    so_passive_opts po;
-    int rc = so_passive_defaults(m, &po, err);
-    if (rc) return rc;
-    if (L->o->threads > 0) po.threads = L->o->threads;
-    so_ligaments ligs;
-    memset(&ligs, 0, sizeof ligs);
-    if (which == 1) {
-        if (L->hka[2] < 0) return so_error_set(err, SO_EINPUT, "the model has no ankle_angle");
-        po.free[L->hka[2]] = 1;
-        po.weight[L->hka[2]] = 1.0;
-    } else if (which == 2) {
-        if ((rc = so_ligament_knee_default(m, &ligs.lig[0], err))) return rc;
-        ligs.n = 1;
-        ligs.ndof = m->ndof;
-        po.extra = so_ligament_extra;
-        po.extra_user = &ligs;
+    const so_motion *tabs[4] = {L->data_mo};
+    const char *labels[4] = {"data"};
+    so_motion *mos[3] = {0};
+    int nt = 1;
+    for (int w = 0; w < 3 && !rc; w++) {
+        const so_traj *tr = traj_of(L, SO_LAB_PASSIVE + w);
+        if (!tr) continue;
+        mos[w] = so_traj_motion(L->m, tr, lab_[w], SO_TRAJ_ALL);
+        if (!mos[w]) rc = oom(err);
+        else tabs[nt] = mos[w], labels[nt++] = lab_[w];
     }
-    so_passive_result *res = &L->pas[which];
-    int prc = so_passive(m, L->s, &po, res, err);
-    if (prc == SO_EINPUT || (prc && !res->sim.traj.t)) return prc ? prc : SO_ENUMERIC;
-    L->have_pas[which] = 1;
-    if (prc || !res->converged) {
-        L->not_converged = 1;
-        snprintf(L->nc_msg, sizeof L->nc_msg, "%s", res->note[0] ? res->note : err->msg);
-        so_error_clear(err);
-    }
-    char name[128];
-    snprintf(name, sizeof name, "%.*s%s", (int)(strlen(file[which]) - 4), file[which],
-             res->converged ? "" : "_not_converged");
-    so_motion *mo = so_traj_motion(L->m, &res->sim.traj, name, SO_TRAJ_ALL);
-    if (!mo) return oom(err);
-    rc = so_motion_write_simm(P(L, file[which]), mo, err);
-    passive_summary(L, js, &po, res, which == 2 ? &ligs : NULL, file[which], err);
-    if (!rc && which == 0) {
-        const so_motion *tabs[2] = {L->data_mo, mo};
-        const char *labels[2] = {"data (inv_swing.mot)", res->converged ? "passive (for_pass_swing.mot)"
-                                                                         : "passive, NOT CONVERGED"};
-        so_plot_opts popt = {0};
-        popt.title = "Passive swing and the data";
-        popt.width = 1000;
-        popt.height = 900;
-        rc = so_plot_angles(P(L, "pass_angles.png"), tabs, labels, 2, &popt, err);
-        if (!rc) rc = stick_pair(L, "stick_passive.png", &res->sim, "passive (zero hip and knee torque)",
-                                 "Stick figure: data against the passive swing", js, err);
-    }
-    if (!rc && which == 1)
-        rc = stick_pair(L, "stick_passive_free_ankle.png", &res->sim, "passive, free ankle",
-                        "Stick figure: data against the passive swing with a free ankle", js, err);
-    if (!rc && which == 2)
-        rc = stick_pair(L, "stick_passive_ligament.png", &res->sim, "passive with knee ligament",
-                        "Stick figure: data against the passive swing with a knee ligament", js, err);
-    so_motion_free(mo);
-    if (!rc && which == 2) {
-        /* the three passive variants together */
-        const so_motion *tabs[4] = {L->data_mo};
-        const char *labels[4] = {"data"};
-        so_motion *mos[3] = {0};
-        int nt = 1;
-        for (int w = 0; w < 3 && !rc; w++)
-            if (L->have_pas[w]) {
-                mos[w] = so_traj_motion(L->m, &L->pas[w].sim.traj, lab_[w], SO_TRAJ_ALL);
-                if (!mos[w]) rc = oom(err);
-                else tabs[nt] = mos[w], labels[nt++] = lab_[w];
-            }
-        so_plot_opts popt = {0};
-        popt.title = "Passive swings and the data";
-        popt.width = 1000;
-        popt.height = 900;
-        if (!rc) rc = so_plot_angles(P(L, "pass_stretch_angles.png"), tabs, labels, nt, &popt, err);
-        for (int w = 0; w < 3; w++) so_motion_free(mos[w]);
-    }
+    so_plot_opts popt = {0};
+    popt.title = "Passive swings and the data";
+    popt.width = 1000;
+    popt.height = 900;
+    if (!rc) rc = so_plot_angles(P(L, "pass_stretch_angles.png"), tabs, labels, nt, &popt, err);
+    for (int w = 0; w < 3; w++) so_motion_free(mos[w]);
     return rc;
 }
 
-static int step_track(lab *L, so_summary *js, so_error *err)
+/* The tracking figure: total and feedback torques. */
+static int extra_track(lab *L, const so_task_result *r, so_summary *js, so_error *err)
 {
+    (void)js;
     const so_model *m = L->m;
-    so_track_opts o;
-    so_track_defaults(&o);
-    o.feedforward = SO_DRIVE_SAMPLED;   /* the lab's torques; feedback removes their drift */
-    so_track_result r;
-    memset(&r, 0, sizeof r);
-    int rc = so_track(m, L->s, &o, &r, err);
-    if (rc) return rc;
-    so_motion *mo = so_traj_motion(L->m, &r.sim.traj, "track_swing", SO_TRAJ_ALL);
-    if (!mo) rc = oom(err);
-    if (!rc) rc = so_motion_write_simm(P(L, "track_swing.mot"), mo, err);
-    so_motion_free(mo);
-    /* total and feedback torques */
-    if (!rc) {
-        static const char *const yl[3] = {"hip (N m)", "knee (N m)", "ankle (N m)"};
-        double *buf = malloc(sizeof(double) * 6 * (size_t)r.n);
-        so_plot_line lines[3][2];
-        so_plot_panel pan[3];
-        int np = 0;
-        if (!buf) rc = oom(err);
-        for (int j = 0; j < 3 && !rc; j++) {
-            int i = L->hka[j];
-            if (i < 0) continue;
-            double *tt = buf + (size_t)(2 * np) * r.n, *fb = tt + r.n;
-            for (int k = 0; k < r.n; k++) {
-                tt[k] = r.sim.traj.tau[(size_t)k * m->ndof + i];
-                fb[k] = r.tau_fb[(size_t)k * m->ndof + i];
-            }
-            lines[np][0] = (so_plot_line){r.sim.traj.t, tt, r.n, "total torque", 0, 3.0};
-            lines[np][1] = (so_plot_line){r.sim.traj.t, fb, r.n, "feedback part", 2, 2.2};
-            pan[np] = (so_plot_panel){NULL, "time (s)", yl[j], lines[np], 2, np == 0, 0, 0};
-            np++;
+    const so_track_result *tr = so_task_track_result(r);
+    static const char *const yl[3] = {"hip (N m)", "knee (N m)", "ankle (N m)"};
+    double *buf = malloc(sizeof(double) * 6 * (size_t)tr->n);
+    so_plot_line lines[3][2];
+    so_plot_panel pan[3];
+    int np = 0, rc = buf ? SO_OK : oom(err);
+    for (int j = 0; j < 3 && !rc; j++) {
+        int i = L->hka[j];
+        if (i < 0) continue;
+        double *tt = buf + (size_t)(2 * np) * tr->n, *fb = tt + tr->n;
+        for (int k = 0; k < tr->n; k++) {
+            tt[k] = tr->sim.traj.tau[(size_t)k * m->ndof + i];
+            fb[k] = tr->tau_fb[(size_t)k * m->ndof + i];
         }
-        so_plot_opts po = {0};
-        po.title = "Tracking: total and feedback torque";
-        po.width = 1000;
-        po.height = 240 + 220 * np;
-        if (!rc && np) rc = so_plot_panels(P(L, "track_torques.png"), pan, np, &po, err);
-        free(buf);
+        lines[np][0] = (so_plot_line){tr->sim.traj.t, tt, tr->n, "total torque", 0, 3.0};
+        lines[np][1] = (so_plot_line){tr->sim.traj.t, fb, tr->n, "feedback part", 2, 2.2};
+        pan[np] = (so_plot_panel){NULL, "time (s)", yl[j], lines[np], 2, np == 0, 0, 0};
+        np++;
     }
-    if (!rc) {
-        double j3[3];
-        so_summary_set_string(js, "status", "ok", err);
-        so_summary_set_string(js, "command", "track", err);
-        so_summary_set_string(js, "torques", "sampled", err);
-        hka_of(L, r.rms_err, DEG, j3);
-        so_summary_set_joints(js, "rms_error_deg", j3, err);
-        hka_of(L, r.max_err, DEG, j3);
-        so_summary_set_joints(js, "max_error_deg", j3, err);
-        hka_of(L, r.fb_rms, 1.0, j3);
-        so_summary_set_joints(js, "feedback_torque_rms_nm", j3, err);
-        hka_of(L, r.tau_rms, 1.0, j3);
-        so_summary_set_joints(js, "torque_rms_nm", j3, err);
-        hka_of(L, r.fb_share, 1.0, j3);
-        so_summary_set_joints(js, "feedback_share", j3, err);
-        set_dofs(js, "max_error_all", m, r.max_err, DEG, err);
-        so_summary_set_number(js, "bandwidth_hz", r.bandwidth_hz, err);
-        so_summary_set_number(js, "damping", r.zeta, err);
-        so_summary_set_number(js, "kp", r.kp, err);
-        so_summary_set_number(js, "kd", r.kd, err);
-        so_summary_set_string(js, "prescribed", "", err);
-        so_summary_set_int(js, "rhs_evaluations", r.sim.rhs_evals, err);
-        so_summary_set_int(js, "steps", r.sim.steps, err);
-        so_summary_set_number(js, "rtol", o.rtol, err);
-        so_summary_set_number(js, "atol", o.atol, err);
-        so_summary_set_string(js, "out", "track_swing.mot", err);
-        so_summary_set_number(js, "wall_seconds", r.sim.wall_seconds, err);
-    }
-    so_track_result_free(&r);
+    so_plot_opts po = {0};
+    po.title = "Tracking: total and feedback torque";
+    po.width = 1000;
+    po.height = 240 + 220 * np;
+    if (!rc && np) rc = so_plot_panels(P(L, "track_torques.png"), pan, np, &po, err);
+    free(buf);
     return rc;
 }
 
-static int plot_colloc(lab *L, const so_colloc_result *r, so_error *err)
+/* The collocation figure, titled as the lab's. */
+static int extra_collocate(lab *L, const so_task_result *r, so_summary *js, so_error *err)
 {
-    return so_plot_collocation(P(L, "collocate.png"), L->m, r, "Collocation: minimal hip and knee torques", err);
+    (void)js;
+    return so_plot_collocation(P(L, "collocate.png"), L->m, so_task_colloc_result(r),
+                               "Collocation: minimal hip and knee torques", err);
 }
 
-static int step_collocate(lab *L, so_summary *js, so_error *err)
+/* ---- the table of steps ---------------------------------------------------- */
+
+typedef struct lab_step_def {
+    so_task task;               /* SO_TASK_COUNT: not a task, see own */
+    const char *set[3][2];      /* the task's options (key, value) */
+    const char *file;           /* its motion file in the output directory */
+    const char *motion_name;    /* the table's name in it (NULL: the task's) */
+    int needs_inverse;          /* skipped when the inverse step failed */
+    /* a task: the lab's keys and figures from the result (NULL: none) */
+    int (*extra)(lab *L, const so_task_result *r, so_summary *js, so_error *err);
+    /* after the step, whatever its outcome: figures of several steps */
+    int (*after)(lab *L, so_error *err);
+    /* not a task: the whole step */
+    int (*own)(lab *L, so_summary *js, so_error *err);
+} lab_step_def;
+
+#define PRESCRIBE_PELVIS_ANKLE "pelvis_tx,pelvis_ty,pelvis_rotation,ankle_angle"
+
+static const lab_step_def steps[SO_LAB_NSTEPS] = {
+    [SO_LAB_DATA] = {.task = SO_TASK_COUNT, .own = step_data},
+    [SO_LAB_MODEL] = {.task = SO_TASK_COUNT, .own = step_model},
+    [SO_LAB_INVERSE] = {.task = SO_TASK_INVERSE, .file = "inv_swing.mot", .extra = extra_inverse},
+    [SO_LAB_FORWARD_SAMPLED] = {.task = SO_TASK_FORWARD, .set = {{"torques", "sampled"}},
+                                .file = "for_swing.mot", .motion_name = "for_swing", .needs_inverse = 1,
+                                .extra = extra_forward},
+    [SO_LAB_FORWARD_CONSISTENT] = {.task = SO_TASK_FORWARD, .set = {{"torques", "consistent"}},
+                                   .file = "for_swing_consistent.mot", .motion_name = "for_swing_consistent",
+                                   .extra = extra_forward},
+    [SO_LAB_FORWARD_PRESCRIBED] = {.task = SO_TASK_FORWARD,
+                                   .set = {{"torques", "sampled"}, {"prescribe", PRESCRIBE_PELVIS_ANKLE}},
+                                   .file = "for_pres_swing.mot", .motion_name = "for_pres_swing",
+                                   .needs_inverse = 1, .extra = extra_forward, .after = plot_forward},
+    [SO_LAB_PASSIVE] = {.task = SO_TASK_PASSIVE, .file = "for_pass_swing.mot", .extra = extra_passive},
+    [SO_LAB_PASSIVE_FREE_ANKLE] = {.task = SO_TASK_PASSIVE, .set = {{"free", "hip,knee,ankle"}},
+                                   .file = "for_pass_swing_free_ankle.mot", .extra = extra_passive_free_ankle},
+    [SO_LAB_PASSIVE_LIGAMENT] = {.task = SO_TASK_PASSIVE, .set = {{"ligament", "knee"}},
+                                 .file = "for_pass_swing_ligament.mot", .extra = extra_passive_ligament},
+    /* sampled feedforward: the lab's torques; the feedback removes their drift */
+    [SO_LAB_TRACK] = {.task = SO_TASK_TRACK, .set = {{"torques", "sampled"}}, .file = "track_swing.mot",
+                      .extra = extra_track},
+    [SO_LAB_COLLOCATE] = {.task = SO_TASK_COLLOCATE, .set = {{"verify", "yes"}}, .file = "collocate_swing.mot",
+                          .extra = extra_collocate},
+};
+
+/* Build step k's task description: its options, its output, the lab's
+ * threads (passive). */
+static so_task_spec *make_spec(lab *L, int k, so_error *err)
 {
-    const so_model *m = L->m;
-    so_colloc_opts o;
-    so_colloc_defaults(&o);
-    o.nodes = 101;            /* as swingopt collocate */
-    o.track_weight = 1e6;
-    so_colloc_result r;
-    memset(&r, 0, sizeof r);
-    int src = so_collocate(m, L->s, &o, &r, err);
-    int rc = SO_OK;
-    if (src == SO_EINPUT || !r.traj.t) {
-        rc = src ? src : SO_ENUMERIC;
-        goto out;
+    const lab_step_def *d = &steps[k];
+    so_task_spec *t = so_task_create(d->task, L->m, L->s, err);
+    int rc = t ? SO_OK : (err->code ? err->code : SO_EINPUT);
+    for (int i = 0; !rc && i < 3 && d->set[i][0]; i++) rc = so_task_set(t, d->set[i][0], d->set[i][1], NULL, 0, err);
+    if (!rc) rc = so_task_set(t, "out", P(L, d->file), NULL, 0, err);
+    if (!rc && d->task == SO_TASK_PASSIVE && L->o->threads) rc = so_task_set(t, "threads", L->o->threads, NULL, 0, err);
+    if (!rc) rc = so_task_check(t, NULL, err);
+    if (rc) {
+        so_task_free(t);
+        return NULL;
     }
-    if (src || !r.converged) {
+    return t;
+}
+
+/* Step k as a task: run, write its motion file, the task's summary and the
+ * lab's keys.  The result is kept for later steps' figures. */
+static int run_task(lab *L, int k, so_summary *js, so_error *err)
+{
+    const lab_step_def *d = &steps[k];
+    so_task_spec *t = make_spec(L, k, err);
+    if (!t) return err->code ? err->code : SO_EINPUT;
+    L->spec[k] = t;
+    so_task_result *r = NULL;
+    int rc = so_task_run(t, &r, err);
+    L->result[k] = r;
+    if (!r || so_task_state(r) == SO_RUN_FAILED) return rc ? rc : SO_ENUMERIC;
+    if (rc) {
+        /* not converged or interrupted: the best point is kept */
         L->not_converged = 1;
-        snprintf(L->nc_msg, sizeof L->nc_msg, "Ipopt: %s (%s kept)", r.ipopt_message, r.point ? r.point : "");
+        snprintf(L->nc_msg, sizeof L->nc_msg, "%s", so_task_note(r)[0] ? so_task_note(r) : err->msg);
         so_error_clear(err);
     }
-    so_colloc_check chk;
-    int have_chk = so_colloc_verify(m, L->s, &r, 0, 0, &chk, err) == SO_OK;
-    if (!have_chk) so_error_clear(err);
-    so_motion *mo = so_traj_motion(m, &r.traj, "collocate_swing", SO_TRAJ_ALL);
-    if (!mo) { rc = oom(err); goto out; }
-    snprintf(mo->name, sizeof mo->name, "%s", r.converged ? "collocate_swing" : "collocate_swing_NOT_CONVERGED_best_iterate");
-    rc = so_motion_write_simm(P(L, "collocate_swing.mot"), mo, err);
+    so_motion *mo = so_task_motion(r, err);
+    if (!mo) return err->code;
+    if (d->motion_name) snprintf(mo->name, sizeof mo->name, "%s", d->motion_name);
+    rc = so_motion_write_simm(P(L, d->file), mo, err);
     so_motion_free(mo);
-    if (!rc) rc = plot_colloc(L, &r, err);
-    if (rc) goto out;
-    const char *names[SO_MAX_DOF];
-    double v[8][SO_MAX_DOF];
-    int nf = 0;
-    for (int i = 0; i < m->ndof; i++)
-        if (r.free[i]) {
-            names[nf] = m->dof_name[i];
-            v[0][nf] = r.rms_error_deg[i];
-            v[1][nf] = r.max_error_deg[i];
-            v[2][nf] = r.peak_torque[i];
-            v[3][nf] = r.torque_rms[i];
-            v[4][nf] = r.id_rms[i];
-            v[5][nf] = r.id_max_diff[i];
-            v[6][nf] = have_chk ? chk.max_dev_deg[i] : NAN;
-            v[7][nf] = have_chk ? chk.rms_dev_deg[i] : NAN;
-            nf++;
+    if (!rc) rc = so_task_summary(r, js, err);
+    if (!rc) rc = so_summary_set_string(js, "out", d->file, err);
+    if (!rc && d->extra) rc = d->extra(L, r, js, err);
+    return rc;
+}
+
+static int run_step(lab *L, int k, so_summary *js, so_error *err)
+{
+    int rc = steps[k].own ? steps[k].own(L, js, err) : run_task(L, k, js, err);
+    if (steps[k].after) {
+        so_error e2 = {0};
+        int prc = steps[k].after(L, &e2);
+        if (!rc && prc) {
+            *err = e2;
+            rc = prc;
         }
-    so_summary_set_string(js, "command", "collocate", err);
-    so_summary_set_string(js, "status", r.converged ? "converged" : "not_converged", err);
-    so_summary_set_string(js, "ipopt_status", r.ipopt_message, err);
-    so_summary_set_string(js, "point", r.point ? r.point : "", err);
-    so_summary_set_int(js, "iterations", r.iterations, err);
-    so_summary_set_number(js, "objective", r.objective, err);
-    so_summary_set_number(js, "torque_term", r.torque_term, err);
-    so_summary_set_number(js, "track_term", r.track_term, err);
-    so_summary_set_number(js, "constraint_violation", r.constraint_violation, err);
-    so_summary_set_named(js, "rms_error_deg", nf, names, v[0], err);
-    so_summary_set_named(js, "max_error_deg", nf, names, v[1], err);
-    so_summary_set_named(js, "peak_torque_nm", nf, names, v[2], err);
-    so_summary_set_named(js, "torque_rms_nm", nf, names, v[3], err);
-    so_summary_set_named(js, "id_torque_rms_nm", nf, names, v[4], err);
-    so_summary_set_named(js, "max_diff_from_id_nm", nf, names, v[5], err);
-    so_summary_set_int(js, "nodes", r.nodes, err);
-    so_summary_set_int(js, "collocation_points", r.traj.n, err);
-    so_summary_set_string(js, "scheme", so_colloc_scheme_name(r.scheme), err);
-    so_summary_set_number(js, "track_weight", o.track_weight, err);
-    so_summary_set_null(js, "torque_bound_nm", err);
-    so_summary_set_bool(js, "fix_initial", o.fix_initial, err);
-    so_summary_set_bool(js, "fix_final", o.fix_final, err);
-    so_summary_set_bool(js, "ligament", 0, err);
-    if (have_chk) {
-        so_summary_set_named(js, "forward_check.max_dev_deg", nf, names, v[6], err);
-        so_summary_set_named(js, "forward_check.rms_dev_deg", nf, names, v[7], err);
-        so_summary_set_int(js, "forward_check.samples", chk.nsamples, err);
-        so_summary_set_number(js, "forward_check.rtol", chk.rtol, err);
-    } else {
-        so_summary_set_null(js, "forward_check", err);
     }
-    so_summary_set_string(js, "out", "collocate_swing.mot", err);
-    so_summary_set_number(js, "wall_seconds", r.wall_seconds, err);
-out:
-    so_colloc_result_free(&r);
     return rc;
 }
 
@@ -1081,13 +874,13 @@ static int write_lab_json(lab *L, so_error *err)
         const so_lab_step *st = &L->res->step[k];
         cJSON *o = cJSON_CreateObject();
         if (!o) break;
-        cJSON_AddStringToObject(o, "name", step_info[k].name);
-        cJSON_AddStringToObject(o, "title", step_info[k].title);
+        cJSON_AddStringToObject(o, "name", so_lab_step_name((so_lab_step_id)k));
+        cJSON_AddStringToObject(o, "title", so_lab_step_title((so_lab_step_id)k));
         cJSON_AddStringToObject(o, "state", so_lab_state_name(st->state));
         cJSON_AddStringToObject(o, "message", st->message);
         cJSON_AddNumberToObject(o, "wall_seconds", st->wall_seconds);
         char file[128];
-        snprintf(file, sizeof file, "%s.json", step_info[k].name);
+        snprintf(file, sizeof file, "%s.json", so_lab_step_name((so_lab_step_id)k));
         cJSON_AddStringToObject(o, "summary", file);
         cJSON_AddItemToArray(arr, o);
     }
@@ -1095,6 +888,19 @@ static int write_lab_json(lab *L, so_error *err)
     int rc = so_summary_write(js, P(L, "lab.json"), err);
     so_summary_free(js);
     return rc;
+}
+
+/* The lab's --threads, validated by the passive task's setter before
+ * anything runs (the task does not look at the swing for that). */
+static int check_threads(lab *L, so_error *err)
+{
+    if (!L->o->threads) return SO_OK;
+    so_task_spec *t = so_task_create(SO_TASK_PASSIVE, L->m, NULL, err);
+    if (!t) return err->code ? err->code : SO_EINPUT;
+    so_error e = {0};
+    int rc = so_task_set(t, "threads", L->o->threads, NULL, 0, &e);
+    so_task_free(t);
+    return rc ? so_error_set(err, rc, "--%s", e.msg) : SO_OK;
 }
 
 int so_lab_run(const so_lab_opts *o, so_lab_result *res, so_error *err)
@@ -1124,6 +930,10 @@ int so_lab_run(const so_lab_opts *o, so_lab_result *res, so_error *err)
     L.hka[0] = so_model_dof(L.m, "hip_angle");
     L.hka[1] = so_model_dof(L.m, "knee_angle");
     L.hka[2] = so_model_dof(L.m, "ankle_angle");
+    if ((rc = check_threads(&L, err))) {
+        so_model_free(L.m);
+        return rc;
+    }
 
     int status = SO_OK;
     for (int k = 0; k < SO_LAB_NSTEPS; k++) {
@@ -1137,26 +947,12 @@ int so_lab_run(const so_lab_opts *o, so_lab_result *res, so_error *err)
         so_error e = {0};
         L.not_converged = 0;
         L.nc_msg[0] = '\0';
-        int needs_tau = k == SO_LAB_FORWARD_SAMPLED || k == SO_LAB_FORWARD_PRESCRIBED;
         int src = SO_OK;
-        if (needs_tau && !L.tau) {
+        if (steps[k].needs_inverse && !L.tau) {
             st->state = SO_LAB_SKIPPED;
             snprintf(st->message, sizeof st->message, "needs the inverse-dynamics torques (that step failed)");
         } else {
-            switch ((so_lab_step_id)k) {
-            case SO_LAB_DATA: src = step_data(&L, js, &e); break;
-            case SO_LAB_MODEL: src = step_model(&L, js, &e); break;
-            case SO_LAB_INVERSE: src = step_inverse(&L, js, &e); break;
-            case SO_LAB_FORWARD_SAMPLED: src = step_forward(&L, 0, js, &e); break;
-            case SO_LAB_FORWARD_CONSISTENT: src = step_forward(&L, 1, js, &e); break;
-            case SO_LAB_FORWARD_PRESCRIBED: src = step_forward(&L, 2, js, &e); break;
-            case SO_LAB_PASSIVE: src = step_passive(&L, 0, js, &e); break;
-            case SO_LAB_PASSIVE_FREE_ANKLE: src = step_passive(&L, 1, js, &e); break;
-            case SO_LAB_PASSIVE_LIGAMENT: src = step_passive(&L, 2, js, &e); break;
-            case SO_LAB_TRACK: src = step_track(&L, js, &e); break;
-            case SO_LAB_COLLOCATE: src = step_collocate(&L, js, &e); break;
-            default: break;
-            }
+            src = run_step(&L, k, js, &e);
             if (src) {
                 st->state = SO_LAB_FAILED;
                 snprintf(st->message, sizeof st->message, "%s", e.msg[0] ? e.msg : "failed");
@@ -1173,20 +969,27 @@ int so_lab_run(const so_lab_opts *o, so_lab_result *res, so_error *err)
             so_summary_free(js);
             *err = e;
             if (!err->code) err->code = SO_EINPUT;
-            progress(&L, "[%2d/%d] %s: FAILED: %s", k + 1, SO_LAB_NSTEPS, step_info[k].title, st->message);
+            progress(&L, "[%2d/%d] %s: FAILED: %s", k + 1, SO_LAB_NSTEPS, so_lab_step_title((so_lab_step_id)k), st->message);
             rc = err->code;
             break;
         }
         if (st->state == SO_LAB_FAILED || st->state == SO_LAB_SKIPPED) {
+            /* no result: only what went wrong */
+            so_summary_free(js);
+            js = so_summary_create();
+            if (!js) {
+                rc = oom(err);
+                break;
+            }
             so_summary_set_string(js, "status", so_lab_state_name(st->state), NULL);
-            so_summary_set_string(js, "command", step_info[k].name, NULL);
+            so_summary_set_string(js, "command", so_lab_step_name((so_lab_step_id)k), NULL);
             so_summary_set_string(js, "error", st->message, NULL);
         }
-        so_summary_set_string(js, "lab_step", step_info[k].name, NULL);
+        so_summary_set_string(js, "lab_step", so_lab_step_name((so_lab_step_id)k), NULL);
         so_summary_set_string(js, "lab_state", so_lab_state_name(st->state), NULL);
         so_summary_set_number(js, "lab_step_seconds", st->wall_seconds, NULL);
         char file[128];
-        snprintf(file, sizeof file, "%s.json", step_info[k].name);
+        snprintf(file, sizeof file, "%s.json", so_lab_step_name((so_lab_step_id)k));
         so_error we = {0};
         if (so_summary_write(js, P(&L, file), &we)) {
             st->state = SO_LAB_FAILED;
@@ -1195,10 +998,10 @@ int so_lab_run(const so_lab_opts *o, so_lab_result *res, so_error *err)
         so_summary_free(js);
         if (st->state != SO_LAB_OK) status = SO_ENUMERIC;
         if (st->state == SO_LAB_OK)
-            progress(&L, "[%2d/%d] %s: ok, %.2f s (elapsed %.2f s)", k + 1, SO_LAB_NSTEPS, step_info[k].title,
+            progress(&L, "[%2d/%d] %s: ok, %.2f s (elapsed %.2f s)", k + 1, SO_LAB_NSTEPS, so_lab_step_title((so_lab_step_id)k),
                      st->wall_seconds, so_wall_seconds() - L.t_start);
         else
-            progress(&L, "[%2d/%d] %s: %s: %s, %.2f s (elapsed %.2f s)", k + 1, SO_LAB_NSTEPS, step_info[k].title,
+            progress(&L, "[%2d/%d] %s: %s: %s, %.2f s (elapsed %.2f s)", k + 1, SO_LAB_NSTEPS, so_lab_step_title((so_lab_step_id)k),
                      st->state == SO_LAB_NOT_CONVERGED ? "NOT CONVERGED"
                      : st->state == SO_LAB_SKIPPED     ? "SKIPPED"
                                                        : "FAILED",
@@ -1226,11 +1029,10 @@ int so_lab_run(const so_lab_opts *o, so_lab_result *res, so_error *err)
     }
     res->wall_seconds = so_wall_seconds() - L.t_start;
 
-    for (int w = 0; w < 3; w++) {
-        so_sim_result_free(&L.fwd[w]);
-        so_passive_result_free(&L.pas[w]);
+    for (int k = 0; k < SO_LAB_NSTEPS; k++) {
+        so_task_result_free(L.result[k]);
+        so_task_free(L.spec[k]);
     }
-    free(L.tau);
     so_motion_free(L.data_mo);
     so_traj_delete(L.s);
     if (L.prepared) so_prepare_result_free(&L.prep);
