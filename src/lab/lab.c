@@ -903,6 +903,70 @@ static int check_threads(lab *L, so_error *err)
     return rc ? so_error_set(err, rc, "--%s", e.msg) : SO_OK;
 }
 
+/* Run step k (or skip it); its state and message into the result. */
+static int run_one(lab *L, int k, so_summary *js, so_error *e)
+{
+    so_lab_step *st = &L->res->step[k];
+    double t0 = so_wall_seconds();
+    L->not_converged = 0;
+    L->nc_msg[0] = '\0';
+    int src = SO_OK;
+    if (steps[k].needs_inverse && !L->tau) {
+        st->state = SO_LAB_SKIPPED;
+        snprintf(st->message, sizeof st->message, "needs the inverse-dynamics torques (that step failed)");
+    } else {
+        src = run_step(L, k, js, e);
+        if (src) {
+            st->state = SO_LAB_FAILED;
+            snprintf(st->message, sizeof st->message, "%s", e->msg[0] ? e->msg : "failed");
+        } else if (L->not_converged) {
+            st->state = SO_LAB_NOT_CONVERGED;
+            snprintf(st->message, sizeof st->message, "%s", L->nc_msg[0] ? L->nc_msg : "not converged");
+        } else {
+            st->state = SO_LAB_OK;
+        }
+    }
+    st->wall_seconds = so_wall_seconds() - t0;
+    return src;
+}
+
+/* Write step k's STEP.json (js, freed here) with the lab's keys, and its
+ * progress line; SO_OK unless out of memory. */
+static int record_step(lab *L, int k, so_summary *js, so_error *err)
+{
+    so_lab_step *st = &L->res->step[k];
+    if (st->state == SO_LAB_FAILED || st->state == SO_LAB_SKIPPED) {
+        /* no result: only what went wrong */
+        so_summary_free(js);
+        js = so_summary_create();
+        if (!js) return oom(err);
+        so_summary_set_string(js, "status", so_lab_state_name(st->state), NULL);
+        so_summary_set_string(js, "command", so_lab_step_name((so_lab_step_id)k), NULL);
+        so_summary_set_string(js, "error", st->message, NULL);
+    }
+    so_summary_set_string(js, "lab_step", so_lab_step_name((so_lab_step_id)k), NULL);
+    so_summary_set_string(js, "lab_state", so_lab_state_name(st->state), NULL);
+    so_summary_set_number(js, "lab_step_seconds", st->wall_seconds, NULL);
+    char file[128];
+    snprintf(file, sizeof file, "%s.json", so_lab_step_name((so_lab_step_id)k));
+    so_error we = {0};
+    if (so_summary_write(js, P(L, file), &we)) {
+        st->state = SO_LAB_FAILED;
+        snprintf(st->message, sizeof st->message, "%s", we.msg);
+    }
+    so_summary_free(js);
+    if (st->state == SO_LAB_OK)
+        progress(L, "[%2d/%d] %s: ok, %.2f s (elapsed %.2f s)", k + 1, SO_LAB_NSTEPS, so_lab_step_title((so_lab_step_id)k),
+                 st->wall_seconds, so_wall_seconds() - L->t_start);
+    else
+        progress(L, "[%2d/%d] %s: %s: %s, %.2f s (elapsed %.2f s)", k + 1, SO_LAB_NSTEPS, so_lab_step_title((so_lab_step_id)k),
+                 st->state == SO_LAB_NOT_CONVERGED ? "NOT CONVERGED"
+                 : st->state == SO_LAB_SKIPPED     ? "SKIPPED"
+                                                   : "FAILED",
+                 st->message, st->wall_seconds, so_wall_seconds() - L->t_start);
+    return SO_OK;
+}
+
 int so_lab_run(const so_lab_opts *o, so_lab_result *res, so_error *err)
 {
     so_lab_opts def;
@@ -943,27 +1007,8 @@ int so_lab_run(const so_lab_opts *o, so_lab_result *res, so_error *err)
             rc = oom(err);
             break;
         }
-        double t0 = so_wall_seconds();
         so_error e = {0};
-        L.not_converged = 0;
-        L.nc_msg[0] = '\0';
-        int src = SO_OK;
-        if (steps[k].needs_inverse && !L.tau) {
-            st->state = SO_LAB_SKIPPED;
-            snprintf(st->message, sizeof st->message, "needs the inverse-dynamics torques (that step failed)");
-        } else {
-            src = run_step(&L, k, js, &e);
-            if (src) {
-                st->state = SO_LAB_FAILED;
-                snprintf(st->message, sizeof st->message, "%s", e.msg[0] ? e.msg : "failed");
-            } else if (L.not_converged) {
-                st->state = SO_LAB_NOT_CONVERGED;
-                snprintf(st->message, sizeof st->message, "%s", L.nc_msg[0] ? L.nc_msg : "not converged");
-            } else {
-                st->state = SO_LAB_OK;
-            }
-        }
-        st->wall_seconds = so_wall_seconds() - t0;
+        int src = run_one(&L, k, js, &e);
         if (k == SO_LAB_DATA && src) {
             /* no swing: nothing else can run */
             so_summary_free(js);
@@ -973,39 +1018,8 @@ int so_lab_run(const so_lab_opts *o, so_lab_result *res, so_error *err)
             rc = err->code;
             break;
         }
-        if (st->state == SO_LAB_FAILED || st->state == SO_LAB_SKIPPED) {
-            /* no result: only what went wrong */
-            so_summary_free(js);
-            js = so_summary_create();
-            if (!js) {
-                rc = oom(err);
-                break;
-            }
-            so_summary_set_string(js, "status", so_lab_state_name(st->state), NULL);
-            so_summary_set_string(js, "command", so_lab_step_name((so_lab_step_id)k), NULL);
-            so_summary_set_string(js, "error", st->message, NULL);
-        }
-        so_summary_set_string(js, "lab_step", so_lab_step_name((so_lab_step_id)k), NULL);
-        so_summary_set_string(js, "lab_state", so_lab_state_name(st->state), NULL);
-        so_summary_set_number(js, "lab_step_seconds", st->wall_seconds, NULL);
-        char file[128];
-        snprintf(file, sizeof file, "%s.json", so_lab_step_name((so_lab_step_id)k));
-        so_error we = {0};
-        if (so_summary_write(js, P(&L, file), &we)) {
-            st->state = SO_LAB_FAILED;
-            snprintf(st->message, sizeof st->message, "%s", we.msg);
-        }
-        so_summary_free(js);
+        if ((rc = record_step(&L, k, js, err))) break;
         if (st->state != SO_LAB_OK) status = SO_ENUMERIC;
-        if (st->state == SO_LAB_OK)
-            progress(&L, "[%2d/%d] %s: ok, %.2f s (elapsed %.2f s)", k + 1, SO_LAB_NSTEPS, so_lab_step_title((so_lab_step_id)k),
-                     st->wall_seconds, so_wall_seconds() - L.t_start);
-        else
-            progress(&L, "[%2d/%d] %s: %s: %s, %.2f s (elapsed %.2f s)", k + 1, SO_LAB_NSTEPS, so_lab_step_title((so_lab_step_id)k),
-                     st->state == SO_LAB_NOT_CONVERGED ? "NOT CONVERGED"
-                     : st->state == SO_LAB_SKIPPED     ? "SKIPPED"
-                                                       : "FAILED",
-                     st->message, st->wall_seconds, so_wall_seconds() - L.t_start);
     }
     if (!rc) {
         rc = write_lab_json(&L, err);

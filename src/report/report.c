@@ -1,5 +1,5 @@
 /* The lab report: report.md and a self-contained report.html written from
- * the JSON summaries of one `swingopt lab` run (lab.c).  Every number in
+ * the JSON summaries of one `swingopt lab` run (src/lab/lab.c).  Every number in
  * the text and the tables is read from those files. */
 #include "swingopt/report.h"
 #include "swingopt/summary.h"
