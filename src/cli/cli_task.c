@@ -104,32 +104,10 @@ static void print_written(const so_task_result *r)
     for (int k = 0; so_task_written(r, k); k++) printf("wrote %s\n", so_task_written(r, k));
 }
 
-int cli_task_main(so_task task, int argc, char **argv)
+int cli_task_execute(const char *cmd, so_task_spec *t)
 {
-    const char *cmd = so_task_name(task);
-    cli_inputs in;
-    memset(&in, 0, sizeof in);
-    given g;
-    memset(&g, 0, sizeof g);
-    int help = 0;
-    int rc = parse(task, argc, argv, &in, &g, &help);
-    if (rc) return rc;
-    if (help) {
-        so_task_print_help(task, stdout);
-        return 0;
-    }
-    so_model *m = NULL;
-    so_traj *s = NULL;
-    so_task_spec *t = NULL;
-    if ((rc = cli_load_model(cmd, in.model, in.map.side, &m))) return rc;
-    if ((rc = cli_load_swing(cmd, m, in.data, &in.map, &s)) || (rc = build(task, m, s, &g, &t))) {
-        so_traj_delete(s);
-        so_model_free(m);
-        return rc;
-    }
     if (!cli_quiet) so_task_set_progress(t, progress_line, (void *)cmd);
     so_task_set_cancel(t, cli_cancelled, NULL);
-    so_task_set_side(t, in.map.side);
     cli_interrupt_install(NULL);
 
     /* The plotter's start-up (~20 ms: the cairo driver, fonts) runs on the
@@ -138,7 +116,7 @@ int cli_task_main(so_task task, int argc, char **argv)
     int preloading = so_task_output(t, "plot") && pthread_create(&preload, NULL, preload_plot, NULL) == 0;
     so_error err = {0};
     so_task_result *r = NULL;
-    int run_rc = so_task_run(t, &r, &err);
+    int rc, run_rc = so_task_run(t, &r, &err);
     if (preloading) pthread_join(preload, NULL);
     so_error run_err = err;
     if (!r || so_task_state(r) == SO_RUN_FAILED) {
@@ -160,6 +138,31 @@ int cli_task_main(so_task task, int argc, char **argv)
         }
     }
     so_task_result_free(r);
+    return rc;
+}
+
+int cli_task_main(so_task task, int argc, char **argv)
+{
+    const char *cmd = so_task_name(task);
+    cli_inputs in;
+    memset(&in, 0, sizeof in);
+    given g;
+    memset(&g, 0, sizeof g);
+    int help = 0;
+    int rc = parse(task, argc, argv, &in, &g, &help);
+    if (rc) return rc;
+    if (help) {
+        so_task_print_help(task, stdout);
+        return 0;
+    }
+    so_model *m = NULL;
+    so_traj *s = NULL;
+    so_task_spec *t = NULL;
+    if ((rc = cli_load_model(cmd, in.model, in.map.side, &m))) return rc;
+    if (!(rc = cli_load_swing(cmd, m, in.data, &in.map, &s)) && !(rc = build(task, m, s, &g, &t))) {
+        so_task_set_side(t, in.map.side);
+        rc = cli_task_execute(cmd, t);
+    }
     so_task_free(t);
     so_traj_delete(s);
     so_model_free(m);

@@ -1,11 +1,8 @@
 /* swingopt run: one problem file (swingopt/problem.h). */
 #include "cli.h"
-#include "swingopt/plot.h"
 #include "swingopt/problem.h"
-#include "swingopt/summary.h"
 
 #include <getopt.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -29,50 +26,24 @@ static void help(void)
         "                           inertia-scale, izz, added-mass, added-mass-at (X Y Z)\n"
         "    [TASK]                 the options of swingopt TASK, named like its flags\n"
         "                           without '--' (see --keys TASK), e.g. free = hip,knee\n\n"
-        "It prints the task's metrics (the columns a sweep writes) and writes the outputs\n"
-        "given by the task section's out, summary and plot keys or the flags here.\n\n"
+        "It runs the task as swingopt TASK does with the same options: the same report on\n"
+        "stdout and the same outputs, but only those the task section's out, summary and\n"
+        "plot keys or the flags here name (no default outputs).\n\n"
         "  --set S.K=V      override an entry, e.g. --set passive.grid=9 or\n"
         "                   --set model.calcn.added-mass=0.5 (repeatable)\n"
-        "  --out FILE.mot   the trajectory (SIMM motion file)\n"
-        "  --summary FILE   JSON: task, status, the metrics, wall_seconds\n"
-        "  --plot FILE      joint angles against the data (torques for inverse)\n"
+        "  --out FILE.mot   the trajectory (as the task's --out; overrides the file)\n"
+        "  --summary FILE   the task's JSON summary (as swingopt TASK --summary)\n"
+        "  --plot FILE      the task's figure (as swingopt TASK --plot; none: no figure)\n"
         "  --keys [TASK]    list the keys of a task section (all tasks without TASK)\n"
         "  --quiet          no report on stdout\n"
         "exit status: 0 ok; 1 numerical failure or not converged (outputs of the best\n"
-        "point are still written); 2 bad input\n");
+        "point are still written); 2 bad input; 3 interrupted (the best point so far)\n");
 }
 
 static void list_keys(const char *only)
 {
     for (int t = 0; t < SO_TASK_COUNT; t++)
         if (!only || !strcmp(only, so_task_name((so_task)t))) so_task_print_keys((so_task)t, stdout);
-}
-
-static int write_summary(const char *path, const so_problem *p, const char *file, const so_run_result *r,
-                         so_error *err)
-{
-    so_summary *js = so_summary_create();
-    if (!js) return so_error_set(err, SO_ENUMERIC, "out of memory");
-    so_task t = so_problem_task(p);
-    int rc = 0;
-    rc |= so_summary_set_string(js, "command", "run", err);
-    rc |= so_summary_set_string(js, "problem", file, err);
-    rc |= so_summary_set_string(js, "task", so_task_name(t), err);
-    rc |= so_summary_set_string(js, "status", so_run_state_name(r->state), err);
-    if (r->note[0]) rc |= so_summary_set_string(js, "note", r->note, err);
-    rc |= so_summary_set_string(js, "model", so_problem_model(p)->source, err);
-    rc |= so_summary_set_string(js, "data", so_problem_swing(p)->source, err);
-    const char *const *mn;
-    int nm = so_task_metrics_names(t, &mn);
-    for (int i = 0; i < nm && i < r->nmetric; i++) {
-        char key[160];
-        snprintf(key, sizeof key, "metrics.%s", mn[i]);
-        rc |= so_summary_set_number(js, key, r->metric[i], err);
-    }
-    rc |= so_summary_set_number(js, "wall_seconds", r->wall_seconds, err);
-    if (!rc) rc = so_summary_write(js, path, err);
-    so_summary_free(js);
-    return rc;
 }
 
 int cmd_run(int argc, char **argv)
@@ -117,61 +88,14 @@ int cmd_run(int argc, char **argv)
     so_problem *p = NULL;
     int rc = so_problem_read(file, sets, nset, &p, &err);
     if (rc) return cli_fail(CMD, &err);
-    if (!out) out = so_problem_output(p, "out");
-    if (!summary) summary = so_problem_output(p, "summary");
-    if (!plot) plot = so_problem_output(p, "plot");
-    if (plot && !strcmp(plot, "none")) plot = NULL;
-    if (plot && !so_plot_device_for(plot)) {
-        so_problem_free(p);
-        return cli_usage(CMD, "plot '%s': use .png, .svg or .pdf", plot);
-    }
-    so_task t = so_problem_task(p);
-    so_run_result r;
-    int want = out || plot;
-    int run_rc = so_problem_run(p, want, &r, &err);
-    so_error run_err = err;
-    memset(&err, 0, sizeof err);
-    rc = SO_OK;
-    if (r.state != SO_RUN_FAILED) {
-        if (out && r.motion) rc = so_motion_write_simm(out, r.motion, &err);
-        if (!rc && plot && r.motion) {
-            if (t == SO_TASK_INVERSE) {
-                rc = so_plot_torques(plot, r.motion, NULL, &err);
-            } else {
-                so_motion *dm = so_traj_motion(so_problem_model(p), so_problem_swing(p), NULL, 0);
-                if (!dm) rc = so_error_set(&err, SO_ENUMERIC, "out of memory");
-                else {
-                    const so_motion *tabs[2] = {dm, r.motion};
-                    char lab[64];
-                    snprintf(lab, sizeof lab, "%s%s", so_task_name(t),
-                             r.state == SO_RUN_OK ? "" : " (not converged)");
-                    const char *labels[2] = {"data", lab};
-                    rc = so_plot_angles(plot, tabs, labels, 2, NULL, &err);
-                    so_motion_free(dm);
-                }
-            }
-        }
-    }
-    if (!rc && summary) rc = write_summary(summary, p, file, &r, &err);
-    if (!cli_quiet) {
-        printf("%s: task %s, %s (%.3f s)\n", file, so_task_name(t), so_run_state_name(r.state), r.wall_seconds);
-        if (r.note[0]) printf("  note: %s\n", r.note);
-        const char *const *mn;
-        int nm = so_task_metrics_names(t, &mn);
-        for (int i = 0; i < nm && i < r.nmetric; i++)
-            if (!isnan(r.metric[i])) printf("  %-42s %.6g\n", mn[i], r.metric[i]);
-        if (!rc) {
-            if (out && r.motion) printf("wrote %s\n", out);
-            if (plot && r.motion) printf("wrote %s\n", plot);
-            if (summary) printf("wrote %s\n", summary);
-        }
-    }
-    so_run_result_free(&r);
+    /* the flags override the file's outputs (so_task_set checks them; the
+     * rest of the spec was checked by so_problem_read); nothing is written
+     * unless the file or a flag names it */
+    so_task_spec *t = so_problem_spec_mut(p);
+    const char *keys_given[3] = {"out", "summary", "plot"}, *values[3] = {out, summary, plot};
+    for (int i = 0; !rc && i < 3; i++)
+        if (values[i] && so_task_set(t, keys_given[i], values[i], NULL, 0, &err)) rc = cli_option_error(CMD, &err);
+    if (!rc) rc = cli_task_execute(CMD, t);
     so_problem_free(p);
-    if (rc) return cli_fail(CMD, &err);
-    if (run_rc) {
-        if (run_rc == SO_EINPUT || r.state == SO_RUN_FAILED) return cli_fail(CMD, &run_err);
-        return run_rc;
-    }
-    return SO_OK;
+    return rc;
 }

@@ -53,8 +53,10 @@ ok $? "collocate --max-iter 1: exit 1 (got $r), best iterate written whole and l
 
 printf '[problem]\ntask = passive\n\n[passive]\nglobal = none\nmaxeval = 2\nplot = none\n' > early.ini
 "$exe" run early.ini --out run.mot --summary run.json > out.txt 2> err.txt; r=$?
-[ $r -eq 1 ] && [ "$(json run.json status)" = not_converged ] && grep -q "not_converged" out.txt && whole run.mot
-ok $? "run of a passive problem with maxeval 2: exit 1 (got $r), status not_converged"
+[ $r -eq 1 ] && [ "$(json run.json status)" = not_converged ] && [ "$(json run.json command)" = passive ] &&
+    grep -q "NOT CONVERGED: NLopt stopped with MAXEVAL_REACHED" out.txt && whole run.mot &&
+    head -1 run.mot | grep -q '^name run_not_converged$'
+ok $? "run of a passive problem with maxeval 2: exit 1 (got $r), as swingopt passive: status not_converged"
 notmp; ok $? "no temporary files after the early stops"
 
 # ---- a long passive search interrupted -----------------------------------
@@ -75,6 +77,13 @@ for sig in INT TERM; do
     ok $? "SIG$sig: stopped early ($(json int.json simulations) of 1030301 grid simulations)"
     notmp; ok $? "SIG$sig: no temporary files"
 done
+# swingopt run: the same interrupt handler and exit status as the command
+printf '[problem]\ntask = passive\n\n[passive]\nfree = hip,knee,ankle\ngrid = 101\n' > long.ini
+rm -f int.mot int.json int.png
+timeout --preserve-status -s INT 4 "$exe" run long.ini --out int.mot --summary int.json > out.txt 2> err.txt; r=$?
+[ $r -eq 3 ] && head -1 int.mot | grep -q '^name int_interrupted$' && whole int.mot &&
+    [ "$(json int.json status)" = interrupted ] && [ ! -f int.png ] && notmp
+ok $? "SIGINT during swingopt run: exit 3 (got $r), best point written whole, labelled interrupted, no default plot"
 # the same interruption delivered twice within microseconds (a wrapper
 # signalling the process and its group) is one interruption, not "stop now"
 rm -f int.mot int.json int.png

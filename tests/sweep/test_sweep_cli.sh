@@ -55,9 +55,13 @@ row=$(grep '^9,' j1.csv)   # hip 200, knee -350
 sed -e '/^\[sweep\]/,/^\[problem\]/{/^\[problem\]/!d}' -e 's/\${hip}/200/' -e 's/\${knee}/-350/' \
     -e '/^\[plot\]/,$d' small.ini > point9.ini
 "$exe" run point9.ini --summary p9.json --quiet; ok $? "swingopt run of that point"
-a=$(echo "$row" | cut -d, -f5); b=$(json p9.json metrics.error_rms_deg)
+# run writes swingopt forward's summary: error_rms_deg is the RMS over the
+# free rotations (hip, knee) of their RMS errors
+a=$(echo "$row" | cut -d, -f5)
+h=$(json p9.json rms_error_deg.hip_angle); k=$(json p9.json rms_error_deg.knee_angle)
+b=$(python3 -c "import math; print(math.sqrt(($h**2 + $k**2) / 2))")
 python3 -c "import sys; sys.exit(0 if abs($a - $b) <= 1e-9 * abs($b) else 1)"
-ok $? "the sweep row's error_rms_deg $a = swingopt run's $b"
+ok $? "the sweep row's error_rms_deg $a = swingopt run's sqrt((hip^2 + knee^2)/2) $b"
 
 # shards through GNU parallel, merged
 if command -v parallel > /dev/null; then
@@ -190,7 +194,7 @@ same() {  # same TASK JSON-KEY "FLAGS" "INI LINES"
     "$exe" "$t" --quiet $flags $noplot --out "cli_$t.mot" --summary "cli_$t.json" > /dev/null 2>&1
     printf '[problem]\ntask = %s\n[%s]\n%b\n' "$t" "$t" "$lines" > "eq_$t.ini"
     "$exe" run "eq_$t.ini" --quiet --summary "run_$t.json" > /dev/null 2>&1
-    a=$(json "cli_$t.json" "$key"); b=$(json "run_$t.json" "metrics.$key")
+    a=$(json "cli_$t.json" "$key"); b=$(json "run_$t.json" "$key")
     [ -n "$a" ] && [ "$a" = "$b" ]; ok $? "swingopt run [$t] = swingopt $t $flags: $key $a = $b"
 }
 same passive objective "--ligament knee --ligament-k 8 --ligament-limit 5 --grid 5 --bounds -800,800" \
@@ -207,7 +211,7 @@ for f in inverse forward passive track collocate; do
     "$exe" run "$src/problems/$f.ini" --quiet --set "$f.out=$f.mot" --set "$f.plot=none" --set "$f.summary=$f.json"
     ok $? "problems/$f.ini runs"
 done
-grep -q '"status": *"ok"' passive.json || grep -q '"status":	"ok"' passive.json; ok $? "problems/passive.ini converges"
+[ "$(json passive.json status)" = converged ]; ok $? "problems/passive.ini converges"
 "$exe" run --keys passive | grep -q "ligament-limit = DEG"; ok $? "run --keys lists a task's keys"
 for f in sweep_foot_mass sweep_track_weight sweep_landscape; do
     (cd "$src" && "$exe" sweep "problems/$f.ini" --dry-run > "$tmp/$f.txt"); ok $? "problems/$f.ini reads and checks"
