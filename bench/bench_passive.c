@@ -113,7 +113,7 @@ int main(int argc, char **argv)
     }
     so_passive_opts o;
     so_passive_defaults(m, &o, &err);
-    o.threads = threads;
+    if (threads > 0) o.threads = threads; /* else the default (2) */
 
     static double t_full[MAXRUNS], t_noplot[MAXRUNS], t_lib[MAXRUNS], c_lib[MAXRUNS];
     int sims = 0, bad = 0;

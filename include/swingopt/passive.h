@@ -92,18 +92,18 @@ typedef struct so_passive_opts {
                                   * (NLOPT_LD_SLSQP); LD_* use gradients,
                                   * LN_* do not */
     so_passive_global global;
-    int grid;                    /* grid points per free coordinate
-                                  * (0: 7 for up to 3 free, 5 for 4) */
-    int max_starts;              /* grid minima searched at most (0: 4) */
-    int min_starts;              /* local searches at least (0: 2 for up
-                                  * to 2 free coordinates, else 4) */
+    int grid;                    /* grid points per free coordinate, 2..101
+                                  * (7 for up to 3 free, 5 for 4) */
+    int max_starts;              /* grid minima searched at most (3) */
+    int min_starts;              /* local searches at least (2 for up to
+                                  * 2 free coordinates, else 4) */
     double rtol_grid;            /* CVODES rtol of the grid (1e-3) */
     double rtol_coarse;          /* of the local searches (1e-6) */
     double rtol;                 /* of the polish (1e-8); atol = rtol/100 */
     double xtol_coarse;          /* local searches stop at a Gauss-Newton
                                   * step below this (rad/s) (1e-4) */
     double step_tol;             /* the polish, and the convergence test
-                                  * (rad/s) (0: 1e-5 for gradient
+                                  * (rad/s) (1e-5 for gradient
                                   * algorithms, 2e-3 for derivative-free
                                   * ones, whose comparisons of f cannot
                                   * resolve less at the integration noise
@@ -111,10 +111,15 @@ typedef struct so_passive_opts {
     double xtol;                 /* NLopt's own step tolerance in the
                                   * polish (rad/s) (1e-7) */
     double minima_merge_tol;     /* rad/s: one minimum if closer (0.02) */
-    int maxeval;                 /* simulations per local search (0: 50
-                                  * for gradient algorithms, 200 else) */
+    int maxeval;                 /* simulations per local search, >= 2
+                                  * (50 for gradient algorithms, 200 else) */
     int threads;                 /* grid and local searches, 1..SO_PASSIVE_MAX_THREADS
-                                  * (0: 2); any count gives the same result */
+                                  * (2); any count gives the same result */
+    /* SO_PASSIVE_SET_* bits of the options given (so_passive_option sets
+     * them; a program that assigns grid, min_starts, maxeval or step_tol
+     * directly sets the bit too, or so_passive_resolve_defaults replaces
+     * the value by its default). */
+    unsigned set;
     /* Extra generalized force (e.g. so_ligament_extra), NULL for none. */
     so_extra_fn extra;
     void *extra_user;
@@ -127,9 +132,28 @@ typedef struct so_passive_opts {
     void *cancel_user;
 } so_passive_opts;
 
-/* Defaults for model m (free hip_angle and knee_angle).  Returns SO_EINPUT
- * if the model lacks them. */
+/* The options whose default depends on others: grid and min_starts on the
+ * number of free coordinates, maxeval and step_tol on the algorithm. */
+enum {
+    SO_PASSIVE_SET_GRID = 1,
+    SO_PASSIVE_SET_MIN_STARTS = 2,
+    SO_PASSIVE_SET_MAXEVAL = 4,
+    SO_PASSIVE_SET_STEP_TOL = 8
+};
+
+/* Defaults for model m (free hip_angle and knee_angle, LD_SLSQP): every
+ * field holds its value (none means "default" by being 0).  Returns
+ * SO_EINPUT if the model lacks hip and knee. */
 int so_passive_defaults(const so_model *m, so_passive_opts *o, so_error *err);
+/* The defaults that depend on other options (the enum above), for the
+ * fields whose bit is not in o->set; the others are left alone.  Idempotent;
+ * so_passive calls it on its copy of the options, a caller that reports the
+ * options (swingopt passive --help, summaries) may call it after setting
+ * them. */
+void so_passive_resolve_defaults(so_passive_opts *o);
+/* 1 if NLopt algorithm alg uses the gradient (NLopt's LD_* family), 0 if
+ * it is derivative-free (LN_*, or not a local algorithm). */
+int so_passive_uses_gradient(int alg);
 
 /* Set one option from text, as `swingopt passive --KEY VALUE` and a
  * problem file's [passive] KEY = VALUE take it (swingopt/options.h for the

@@ -21,7 +21,8 @@
 typedef struct pctx {
     const so_model *m;
     const so_traj *s;
-    const so_passive_opts *o;
+    const so_passive_opts *o;    /* = &opt */
+    so_passive_opts opt;         /* the caller's, defaults resolved */
     int nf;
     int fd[NF_MAX];              /* free coordinates */
     double w[SO_MAX_DOF], wsum;  /* objective weights */
@@ -295,8 +296,11 @@ static int takes_constraints(int alg)
     return alg == NLOPT_LD_SLSQP || alg == NLOPT_LD_MMA || alg == NLOPT_LD_CCSAQ || alg == NLOPT_LN_COBYLA;
 }
 
-static int uses_gradient(int alg)
+int so_passive_uses_gradient(int alg)
 {
+    /* NLopt names its algorithms G|L (global, local) then D|N (derivative,
+     * no derivative): LD_SLSQP, LN_BOBYQA, GN_DIRECT (nlopt.h) */
+    if (alg < 0 || alg >= NLOPT_NUM_ALGORITHMS) return 0;
     const char *name = nlopt_algorithm_to_string((nlopt_algorithm)alg);
     return name && name[0] && name[1] == 'D';
 }
@@ -413,7 +417,7 @@ static void local_search(worker *w, const double *p_start, double step_stop, dou
     double f, g[NF_MAX], H[NF_MAX * NF_MAX];
     so_sim_result sim;
     memset(&sim, 0, sizeof sim);
-    w->grad_alg = uses_gradient(o->algorithm);
+    w->grad_alg = so_passive_uses_gradient(o->algorithm);
     w->step_stop = step_stop;
     w->step = HUGE_VAL;
     w->stopped_by_step = 0;
@@ -472,7 +476,7 @@ static void local_search(worker *w, const double *p_start, double step_stop, dou
     }
     nlopt_set_xtol_abs1(opt, xtol_p / tmax);
     nlopt_set_maxeval(opt, maxeval);
-    if (!uses_gradient(alg)) {
+    if (!so_passive_uses_gradient(alg)) {
         /* in z the objective is about f* + |z - z*|^2 / 2 */
         double dz = fmax(0.5 * sqrt(2.0 * f), 10.0 * xtol_p / tmax);
         nlopt_set_initial_step1(opt, dz);
@@ -596,18 +600,28 @@ int so_passive_defaults(const so_model *m, so_passive_opts *o, so_error *err)
     }
     o->algorithm = NLOPT_LD_SLSQP;
     o->global = SO_PASSIVE_GLOBAL_GRID;
-    o->grid = 0;
     o->max_starts = 3;
     o->rtol_grid = 1e-3;
     o->rtol_coarse = 1e-6;
     o->rtol = 1e-8;
     o->xtol_coarse = 1e-4;
     o->xtol = 1e-7;
-    o->step_tol = 0.0;
     o->minima_merge_tol = 0.02;
-    o->maxeval = 0;
-    o->threads = 0;
+    o->threads = 2;
+    o->set = 0;
+    so_passive_resolve_defaults(o);
     return SO_OK;
+}
+
+void so_passive_resolve_defaults(so_passive_opts *o)
+{
+    int nf = 0;
+    for (int i = 0; i < SO_MAX_DOF; i++) nf += o->free[i] != 0;
+    const int grad = so_passive_uses_gradient(o->algorithm);
+    if (!(o->set & SO_PASSIVE_SET_GRID)) o->grid = nf <= 3 ? 7 : 5;
+    if (!(o->set & SO_PASSIVE_SET_MIN_STARTS)) o->min_starts = nf <= 2 ? 2 : 4;
+    if (!(o->set & SO_PASSIVE_SET_MAXEVAL)) o->maxeval = grad ? 50 : 200;
+    if (!(o->set & SO_PASSIVE_SET_STEP_TOL)) o->step_tol = grad ? 1e-5 : 2e-3;
 }
 
 static int setup(const so_model *m, const so_traj *s, const so_passive_opts *o, pctx *c, so_error *err)
@@ -615,10 +629,12 @@ static int setup(const so_model *m, const so_traj *s, const so_passive_opts *o, 
     memset(c, 0, sizeof *c);
     c->m = m;
     c->s = s;
-    c->o = o;
+    c->opt = *o;
+    so_passive_resolve_defaults(&c->opt);
+    o = c->o = &c->opt;
     if (!s || s->n < 2) return so_error_set(err, SO_EINPUT, "the passive search needs a swing with >= 2 samples");
-    if (o->threads < 0 || o->threads > SO_PASSIVE_MAX_THREADS)
-        return so_error_set(err, SO_EINPUT, "threads: %d (want 1..%d, or 0 for the default)", o->threads,
+    if (o->threads < 1 || o->threads > SO_PASSIVE_MAX_THREADS)
+        return so_error_set(err, SO_EINPUT, "threads: %d (want 1..%d)", o->threads,
                             SO_PASSIVE_MAX_THREADS);
     if (s->ndof != m->ndof)
         return so_error_set(err, SO_EINPUT, "%s: swing has %d coordinates, model %s has %d", s->source, s->ndof,
@@ -675,17 +691,19 @@ static int setup(const so_model *m, const so_traj *s, const so_passive_opts *o, 
     for (int k = 0; k < 3; k++)
         if (!(tols[k] > 0 && tols[k] < 0.1))
             return so_error_set(err, SO_EINPUT, "integration tolerances must be in (0, 0.1) (got %g)", tols[k]);
-    if (!(o->xtol > 0) || !(o->xtol_coarse > 0) || !(o->step_tol >= 0) || !(o->minima_merge_tol > 0))
+    if (!(o->xtol > 0) || !(o->xtol_coarse > 0) || !(o->step_tol > 0) || !(o->minima_merge_tol > 0))
         return so_error_set(err, SO_EINPUT, "step tolerances must be > 0");
-    if (o->maxeval < 0 || o->maxeval == 1)
+    if (o->maxeval < 2)
         return so_error_set(err, SO_EINPUT, "maxeval must be >= 2 (got %d)", o->maxeval);
-    c->grad = uses_gradient(o->algorithm);
-    c->step_tol = o->step_tol > 0 ? o->step_tol : c->grad ? 1e-5 : 2e-3;
-    c->maxeval = o->maxeval > 0 ? o->maxeval : c->grad ? 50 : 200;
-    if (o->grid < 0 || o->grid == 1 || o->grid > 101)
+    c->grad = so_passive_uses_gradient(o->algorithm);
+    c->step_tol = o->step_tol;
+    c->maxeval = o->maxeval;
+    if (o->grid < 2 || o->grid > 101)
         return so_error_set(err, SO_EINPUT, "grid points per coordinate must be 2..101 (got %d)", o->grid);
-    if (o->max_starts < 0 || o->max_starts > SO_PASSIVE_MAX_MINIMA)
-        return so_error_set(err, SO_EINPUT, "starts must be 0..%d (got %d)", SO_PASSIVE_MAX_MINIMA, o->max_starts);
+    if (o->max_starts < 1 || o->max_starts > SO_PASSIVE_MAX_MINIMA)
+        return so_error_set(err, SO_EINPUT, "max-starts must be 1..%d (got %d)", SO_PASSIVE_MAX_MINIMA, o->max_starts);
+    if (o->min_starts < 1 || o->min_starts > SO_PASSIVE_MAX_MINIMA)
+        return so_error_set(err, SO_EINPUT, "starts must be 1..%d (got %d)", SO_PASSIVE_MAX_MINIMA, o->min_starts);
 
     so_sim_defaults(&c->base);
     c->base.drive = SO_DRIVE_ZERO;
@@ -754,9 +772,7 @@ static void *local_run(void *arg)
 
 static int nthreads(const so_passive_opts *o)
 {
-    if (o->threads > 0) return o->threads;
-    long n = sysconf(_SC_NPROCESSORS_ONLN);
-    return n >= 2 ? 2 : 1;
+    return o->threads;
 }
 
 /* A queue of njob jobs of `size` bytes each: every thread takes the next
@@ -905,8 +921,8 @@ static int grid_pick_starts(const pctx *c, const int *dims, int npts, const doub
             order[b1] = order[b1 - 1];
             order[b1 - 1] = t;
         }
-    int maxs = o->max_starts > 0 ? o->max_starts : 4;
-    int mins = o->min_starts > 0 ? o->min_starts : (nf <= 2 ? 2 : 4);
+    int maxs = o->max_starts;
+    int mins = o->min_starts;
     if (mins > maxs) maxs = mins;
     for (int pass = 0; pass < 2; pass++)
         for (int a1 = 0; a1 < nfin && nstart < (pass ? mins : maxs); a1++) {
@@ -950,7 +966,7 @@ static int grid_stage(const pctx *c, int nt, double wall0, double (**startsp)[NF
 {
     const so_passive_opts *o = c->o;
     const int nf = c->nf;
-    int G = o->grid ? o->grid : (nf <= 3 ? 7 : 5);
+    int G = o->grid;
     int dims[NF_MAX], npts = 1;
     for (int j = 0; j < nf; j++) {
         dims[j] = G;

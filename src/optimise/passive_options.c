@@ -139,6 +139,7 @@ int so_passive_option(so_passive_opts *o, const so_model *m, const char *key, co
         if ((rc = so_opt_double(v, key, file, line, &x, err))) return rc;
         if (!(x > 0)) return so_error_at(err, SO_EINPUT, file, line, "step-tol must be > 0");
         o->step_tol = x;
+        o->set |= SO_PASSIVE_SET_STEP_TOL;
         return SO_OK;
     }
     if (!strcmp(key, "rtol-grid") || !strcmp(key, "rtol-coarse") || !strcmp(key, "rtol")) {
@@ -148,11 +149,17 @@ int so_passive_option(so_passive_opts *o, const so_model *m, const char *key, co
         *(!strcmp(key, "rtol") ? &o->rtol : !strcmp(key, "rtol-grid") ? &o->rtol_grid : &o->rtol_coarse) = x;
         return SO_OK;
     }
-    if (!strcmp(key, "grid")) return set_int(&o->grid, 2, 101, key, v, file, line, err);
-    if (!strcmp(key, "starts")) return set_int(&o->min_starts, 1, SO_PASSIVE_MAX_MINIMA, key, v, file, line, err);
+    if (!strcmp(key, "grid") && !(rc = set_int(&o->grid, 2, 101, key, v, file, line, err)))
+        o->set |= SO_PASSIVE_SET_GRID;
+    if (!strcmp(key, "grid")) return rc;
+    if (!strcmp(key, "starts") && !(rc = set_int(&o->min_starts, 1, SO_PASSIVE_MAX_MINIMA, key, v, file, line, err)))
+        o->set |= SO_PASSIVE_SET_MIN_STARTS;
+    if (!strcmp(key, "starts")) return rc;
     if (!strcmp(key, "max-starts"))
         return set_int(&o->max_starts, 1, SO_PASSIVE_MAX_MINIMA, key, v, file, line, err);
-    if (!strcmp(key, "maxeval")) return set_int(&o->maxeval, 2, 1000000000, key, v, file, line, err);
+    if (!strcmp(key, "maxeval") && !(rc = set_int(&o->maxeval, 2, 1000000000, key, v, file, line, err)))
+        o->set |= SO_PASSIVE_SET_MAXEVAL;
+    if (!strcmp(key, "maxeval")) return rc;
     if (!strcmp(key, "threads"))
         return set_int(&o->threads, 1, SO_PASSIVE_MAX_THREADS, key, v, file, line, err);
     return so_error_at(err, SO_EINPUT, file, line, "%s: not an option of the passive search", key);

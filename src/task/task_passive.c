@@ -40,25 +40,25 @@ static const so_task_option opts[] = {
      "from --start (default: the data's initial velocities)"},
     {"bounds", "LO,HI", SO_OPT_BOTH, NULL, "search", "bounds on every initial velocity, deg/s (-1000,1000)"},
     {"start", "Q=V,...", SO_OPT_BOTH, NULL, "search", "start of --global none, deg/s"},
-    {"grid", "N", SO_OPT_BOTH, NULL, "search",
+    {"grid", "N", SO_OPT_BOTH, "7; 5 for 4 free joints", "search",
      "grid points per free joint (7: 49 points for 2 joints,\n343 for 3)"},
-    {"starts", "N", SO_OPT_BOTH, NULL, "search",
+    {"starts", "N", SO_OPT_BOTH, "2 for up to two free joints; 4 else", "search",
      "at least N local searches: the grid points lower than\n"
      "their neighbours (at most --max-starts), then other low\n"
-     "grid points that are not neighbours of a start (default\n"
-     "2 for two free joints, run in parallel; 4 for three)"},
-    {"max-starts", "N", SO_OPT_BOTH, NULL, "search", "grid minima searched at most (3)"},
+     "grid points that are not neighbours of a start\n"
+     "(two run in parallel)"},
+    {"max-starts", "N", SO_OPT_BOTH, "3", "search", "grid minima searched at most"},
     {"rtol-grid", "R", SO_OPT_BOTH, NULL, "search", "CVODES relative tolerance of the grid (1e-3)"},
     {"rtol-coarse", "R", SO_OPT_BOTH, NULL, "search", "of the local searches (1e-6)"},
     {"rtol", "R", SO_OPT_BOTH, NULL, "search",
      "of the polish and the written result (1e-8)\n(absolute tolerance: rtol / 100 each)"},
-    {"step-tol", "X", SO_OPT_BOTH, NULL, "search",
-     "convergence: Gauss-Newton step below X rad/s (1e-5 with\n"
-     "gradient algorithms; 2e-3 for LN_*, whose comparisons of\n"
-     "f cannot resolve less at this integration noise)"},
-    {"maxeval", "N", SO_OPT_BOTH, NULL, "search", "simulations per local search at most (50; 200 for LN_*)"},
-    {"threads", "N", SO_OPT_BOTH, NULL, "search",
-     "threads for the grid and the local searches (2; in a\nsweep 1: the points run in parallel)"},
+    {"step-tol", "X", SO_OPT_BOTH, "1e-5; 2e-3 for LN_*", "search",
+     "convergence: Gauss-Newton step below X rad/s (LN_*\n"
+     "algorithms compare values of f, which cannot resolve a\n"
+     "smaller step at this integration noise)"},
+    {"maxeval", "N", SO_OPT_BOTH, "50; 200 for LN_*", "search", "simulations per local search at most"},
+    {"threads", "N", SO_OPT_BOTH, "2; in a sweep 1", "search",
+     "threads for the grid and the local searches (in a sweep\nthe points run in parallel)"},
 };
 
 static const char *const metrics[] = {
@@ -83,6 +83,7 @@ static int check(so_task_spec *t, const char *file, so_error *err)
 {
     int rc = so_task_lig_finish(t, file, err);
     if (rc) return rc;
+    so_passive_resolve_defaults(&t->pas);
     if (t->lig.n) {
         if (!t->pas.free[t->lig.lig[0].dof])
             return file ? so_error_at(err, SO_EINPUT, file, 0,

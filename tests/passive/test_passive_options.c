@@ -26,6 +26,35 @@ int main(void)
               ankle = so_model_dof(m, "ankle_angle");
 #define SET(k, v) so_passive_option(&o, m, k, v, NULL, 0, &err)
 
+    /* the defaults in one place: the values themselves, those depending on
+     * other options resolved from them unless given (passive.h) */
+    {
+        so_passive_opts d;
+        so_passive_defaults(m, &d, &err);
+        tap_ok(d.grid == 7 && d.min_starts == 2 && d.max_starts == 3 && d.maxeval == 50 &&
+                   d.step_tol == 1e-5 && d.threads == 2 && d.set == 0,
+               "defaults hold their values: grid %d, starts %d..%d, maxeval %d, step-tol %g, threads %d",
+               d.grid, d.min_starts, d.max_starts, d.maxeval, d.step_tol, d.threads);
+        so_passive_option(&d, m, "free", "hip,knee,ankle", NULL, 0, &err);
+        so_passive_option(&d, m, "algorithm", "LN_BOBYQA", NULL, 0, &err);
+        so_passive_resolve_defaults(&d);
+        tap_ok(d.grid == 7 && d.min_starts == 4 && d.maxeval == 200 && d.step_tol == 2e-3,
+               "3 free joints, LN_BOBYQA: grid 7, starts 4, maxeval 200, step-tol 2e-3 (got %d %d %d %g)",
+               d.grid, d.min_starts, d.maxeval, d.step_tol);
+        so_passive_option(&d, m, "grid", "9", NULL, 0, &err);
+        so_passive_option(&d, m, "maxeval", "30", NULL, 0, &err);
+        so_passive_option(&d, m, "algorithm", "LD_LBFGS", NULL, 0, &err);
+        so_passive_resolve_defaults(&d);
+        so_passive_resolve_defaults(&d);
+        tap_ok(d.grid == 9 && d.maxeval == 30 && d.step_tol == 1e-5 && d.min_starts == 4,
+               "given values are kept, the others follow the algorithm (grid %d, maxeval %d, step-tol %g)",
+               d.grid, d.maxeval, d.step_tol);
+        tap_ok(so_passive_uses_gradient(NLOPT_LD_SLSQP) && so_passive_uses_gradient(NLOPT_LD_LBFGS) &&
+                   !so_passive_uses_gradient(NLOPT_LN_BOBYQA) && !so_passive_uses_gradient(NLOPT_LN_COBYLA) &&
+                   !so_passive_uses_gradient(-1) && !so_passive_uses_gradient(NLOPT_NUM_ALGORITHMS),
+               "so_passive_uses_gradient: LD_* yes, LN_* and out-of-range no");
+    }
+
     int rc = SET("free", "hip,knee,ankle");
     tap_ok(!rc && o.free[hip] && o.free[knee] && o.free[ankle] && o.weight[ankle] == 1.0,
            "free: short joint names, weights of the free joints reset to 1");

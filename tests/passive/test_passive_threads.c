@@ -21,6 +21,7 @@ static int run(const so_model *m, const so_traj *s, int threads, so_passive_resu
     o.min_starts = 20;
     o.max_starts = 20;
     o.maxeval = 20;       /* short local searches: the test is about sharing them out */
+    o.set |= SO_PASSIVE_SET_GRID | SO_PASSIVE_SET_MIN_STARTS | SO_PASSIVE_SET_MAXEVAL;
     o.threads = threads;
     return so_passive(m, s, &o, r, err);
 }
