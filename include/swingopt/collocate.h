@@ -90,10 +90,6 @@ typedef struct so_colloc_opts {
     int derivative_only;
     double derivative_tol;       /* derivative_test_tol (default 1e-4, Ipopt's own:
                                     its forward differences are good to ~1e-5) */
-    /* Testing only, so a test can show that the derivative checker catches
-     * a wrong derivative: 1 multiplies one Jacobian entry by 1.01, 2 one
-     * Hessian entry (and adds 0.01).  0. */
-    int fault_injection;
     /* Polled at every Ipopt iteration (common.h): non-zero stops Ipopt,
      * the best iterate is kept, status SO_EINTERRUPT.  NULL: never. */
     so_cancel_fn cancel;

@@ -28,6 +28,7 @@
  *                 (x1 - x0)/h - (f0 + 4 fm + f1)/6            Simpson
  *                 (xm - (x0 + x1)/2)/h - (f0 - f1)/8          Hermite
  * with f = u for x = q and f = a for x = u. */
+#include "collocate_internal.h"
 #include "swingopt/collocate.h"
 #include "swingopt/dynamics.h"
 #include "swingopt/dynamics_cs.h"
@@ -711,7 +712,7 @@ static int check_opts(const so_model *m, const so_traj *sw, const so_colloc_opts
         return so_error_set(err, SO_EINPUT, "track weight: %g (need a finite W >= 0)", o->track_weight);
     if (!isfinite(o->torque_bound))
         return so_error_set(err, SO_EINPUT, "torque bound: not finite");
-    if (!(o->tol > 0) || !(o->constr_tol > 0))
+    if (!(o->tol > 0) || !(o->constr_tol > 0) || (o->derivative_test && !(o->derivative_tol > 0)))
         return so_error_set(err, SO_EINPUT, "tolerances must be positive");
     if (o->max_iter < 0)
         return so_error_set(err, SO_EINPUT, "max_iter: %d (need >= 0)", o->max_iter);
@@ -958,7 +959,7 @@ static int solve_nlp(const so_colloc_opts *o, colloc_ctx *c, so_colloc_result *r
     }
     if (o->derivative_test) {
         AddIpoptStrOption(nlp, "derivative_test", o->derivative_test == 2 ? "second-order" : "first-order");
-        AddIpoptNumOption(nlp, "derivative_test_tol", o->derivative_tol > 0 ? o->derivative_tol : 1e-4);
+        AddIpoptNumOption(nlp, "derivative_test_tol", o->derivative_tol);
         AddIpoptStrOption(nlp, "derivative_test_print_all", "no");
         /* check near the data rather than at Ipopt's default random point
          * up to 10 away: there the objective is so large that the
@@ -1113,6 +1114,12 @@ static void free_work(colloc_ctx *c, nlp_vecs *v)
 int so_collocate(const so_model *m, const so_traj *sw, const so_colloc_opts *o,
                  so_colloc_result *res, so_error *err)
 {
+    return so_collocate_with_fault(m, sw, o, 0, res, err);
+}
+
+int so_collocate_with_fault(const so_model *m, const so_traj *sw, const so_colloc_opts *o, int fault,
+                            so_colloc_result *res, so_error *err)
+{
     double wall0 = so_wall_seconds();
     memset(res, 0, sizeof *res);
     res->derivative_errors = -1;
@@ -1127,7 +1134,7 @@ int so_collocate(const so_model *m, const so_traj *sw, const so_colloc_opts *o,
     c.ndof = m->ndof;
     c.scheme = o->scheme;
     c.W = o->track_weight;
-    c.fault = o->fault_injection;
+    c.fault = fault;
     int freemask[SO_MAX_DOF] = {0};
     if ((rc = setup_free(m, o, &c, freemask, err))) return rc;
     nlp_vecs v;

@@ -68,10 +68,7 @@ static const char *const metrics[] = {
 static int defaults(so_task_spec *t, so_error *err)
 {
     (void)err;
-    so_colloc_defaults(&t->col);
-    /* the defaults of swingopt collocate */
-    t->col.nodes = 101;
-    t->col.track_weight = 1e6;
+    so_colloc_defaults(&t->col); /* the library's defaults are swingopt collocate's */
     return SO_OK;
 }
 

@@ -6,17 +6,18 @@
 #include "../tap.h"
 #include "swingopt/collocate.h"
 #include "swingopt/ligament.h"
+#include "collocate_internal.h" /* the fault-injection hook */
 
 static so_model *m;
 static so_traj *sw;
 
-static int check(const char *name, so_colloc_opts *o, int order, int want_flagged)
+static int check_fault(const char *name, so_colloc_opts *o, int order, int want_flagged, int fault)
 {
     so_colloc_result r;
     so_error err = {0};
     o->derivative_test = order;
     o->derivative_only = 1;
-    int rc = so_collocate(m, sw, o, &r, &err);
+    int rc = so_collocate_with_fault(m, sw, o, fault, &r, &err);
     int ok;
     if (want_flagged)
         ok = tap_ok(rc == SO_OK && r.derivative_errors >= 1,
@@ -28,6 +29,11 @@ static int check(const char *name, so_colloc_opts *o, int order, int want_flagge
                     name, order == 2 ? "first and second order" : "first order", o->derivative_tol, r.derivative_errors, rc, err.msg);
     so_colloc_result_free(&r);
     return ok;
+}
+
+static int check(const char *name, so_colloc_opts *o, int order, int want_flagged)
+{
+    return check_fault(name, o, order, want_flagged, 0);
 }
 
 static double max_tau_diff(const so_colloc_result *a, const so_colloc_result *b)
@@ -88,10 +94,8 @@ int main(void)
     so_colloc_defaults(&o);
     o.nodes = 5;
     o.track_weight = 1e4;
-    o.fault_injection = 1;
-    check("one Jacobian entry 1% wrong", &o, 1, 1);
-    o.fault_injection = 2;
-    check("one Hessian entry 1% wrong", &o, 2, 1);
+    check_fault("one Jacobian entry 1% wrong", &o, 1, 1, 1);
+    check_fault("one Hessian entry 1% wrong", &o, 2, 1, 2);
 
     /* the fallback and the quasi-Newton Hessian solve the same problem */
     so_colloc_result ref, fd, lb;

@@ -1,0 +1,14 @@
+/* Collocation internals shared with the tests (not installed, not API). */
+#ifndef SWINGOPT_COLLOCATE_INTERNAL_H
+#define SWINGOPT_COLLOCATE_INTERNAL_H
+
+#include "swingopt/collocate.h"
+
+/* so_collocate with a deliberately wrong derivative, so a test can show
+ * that Ipopt's derivative checker catches one: fault 1 multiplies one
+ * Jacobian entry by 1.01, 2 one Hessian entry (and adds 0.01); 0 is
+ * so_collocate. */
+int so_collocate_with_fault(const so_model *m, const so_traj *sw, const so_colloc_opts *o, int fault,
+                            so_colloc_result *res, so_error *err);
+
+#endif
