@@ -41,7 +41,7 @@ static const so_task_option opts[] = {
     {"bounds", "LO,HI", SO_OPT_BOTH, NULL, "search", "bounds on every initial velocity, deg/s (-1000,1000)"},
     {"start", "Q=V,...", SO_OPT_BOTH, NULL, "search", "start of --global none, deg/s"},
     {"grid", "N", SO_OPT_BOTH, "7; 5 for 4 free joints", "search",
-     "grid points per free joint (7: 49 points for 2 joints,\n343 for 3)"},
+     "grid points per free joint: N^2 points for 2 joints,\nN^3 for 3"},
     {"starts", "N", SO_OPT_BOTH, "2 for up to two free joints; 4 else", "search",
      "at least N local searches: the grid points lower than\n"
      "their neighbours (at most --max-starts), then other low\n"
