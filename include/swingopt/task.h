@@ -1,5 +1,5 @@
 /* swingopt: the task layer.  One entry point per task (inverse, forward,
- * passive, track, collocate) that every driver uses: the command line
+ * passive, track, collocate, prepare) that every driver uses: the command line
  * (swingopt TASK), problem files (swingopt run), sweeps and the lab.
  *
  *     so_task_spec *t = so_task_create(SO_TASK_PASSIVE, model, swing, &err);
@@ -48,6 +48,7 @@ typedef enum so_task {
     SO_TASK_PASSIVE,
     SO_TASK_TRACK,
     SO_TASK_COLLOCATE,
+    SO_TASK_PREPARE,
     SO_TASK_COUNT
 } so_task;
 
@@ -106,8 +107,12 @@ typedef struct so_task_spec so_task_spec;
 
 /* A task on model m and swing s with its defaults (m and s must outlive the
  * spec; they are not copied).  NULL with SO_EINPUT if the model lacks what
- * the task needs (names the coordinate). */
+ * the task needs (names the coordinate).  A task that reads its own data
+ * (prepare: so_task_reads_swing is 0) takes s = NULL; the others need s. */
 so_task_spec *so_task_create(so_task t, const so_model *m, const so_traj *s, so_error *err);
+/* 1 if task t works on a swing given to so_task_create, 0 if it reads its
+ * own data (its options name the files). */
+int so_task_reads_swing(so_task t);
 void so_task_free(so_task_spec *t);
 
 /* Set one option from text (file and line name the source in messages; NULL
@@ -133,8 +138,13 @@ void so_task_set_cancel(so_task_spec *t, so_cancel_fn cancel, void *user);
 /* Progress lines of long runs (NULL: none). */
 void so_task_set_progress(so_task_spec *t, void (*progress)(const char *line, void *user),
                           void *user);
-/* The leg whose OpenSim column names --format opensim writes ('r', 'l'). */
+/* The leg whose OpenSim column names --format opensim writes ('r', 'l');
+ * for a task that reads its own data also the leg it reads (prepare). */
 void so_task_set_side(so_task_spec *t, char side);
+/* Column overrides ("q=col,...", as --map) of the files a task reads
+ * itself (copied; NULL: none).  The tasks on a given swing ignore it (the
+ * swing was read with it).  SO_EINPUT if too long. */
+int so_task_set_map(so_task_spec *t, const char *map, so_error *err);
 /* Threads of one run when the option was not given (sweeps: 1). */
 void so_task_set_default_threads(so_task_spec *t, int threads);
 
@@ -163,8 +173,9 @@ void so_task_report(const so_task_result *r, FILE *f);
 int so_task_metrics(const so_task_result *r, double *x);
 /* The figure of swingopt TASK into path. */
 int so_task_plot(const so_task_result *r, const char *path, so_error *err);
-/* Write the outputs set in the spec (out, plot, summary), each to a
- * temporary file first, renamed into place when all were written. */
+/* Write the outputs set in the spec (out and the files a task writes beside
+ * it, plot, summary), each to a temporary file first; all are renamed into
+ * place when all were written (none appears on failure). */
 int so_task_write(const so_task_result *r, so_error *err);
 /* The k-th output (from 0) that swingopt TASK reports as written ("wrote
  * PATH"), in the order they are written; NULL past the last. */

@@ -15,7 +15,6 @@
 typedef int (*cli_cmd_fn)(int argc, char **argv);
 
 int cmd_model(int argc, char **argv);
-int cmd_prepare(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
 int cmd_synth(int argc, char **argv);
 

@@ -1,5 +1,5 @@
 /* The command line of a task (swingopt inverse, forward, passive, track,
- * collocate): the getopt table and --help come from the task's option table
+ * collocate, prepare): the getopt table and --help come from the task's option table
  * (src/task); the command is argument parsing, one so_task_run and the
  * outputs.  Nothing here knows one task from another. */
 #include "cli.h"
@@ -40,7 +40,7 @@ static int parse(so_task task, int argc, char **argv, cli_inputs *in, given *g, 
     if (n > 128) return cli_usage(cmd, "internal: option table too long");
     struct option opts[128 + 8];
     int k = 0;
-    opts[k++] = (struct option){"data", required_argument, 0, O_DATA};
+    if (so_task_reads_swing(task)) opts[k++] = (struct option){"data", required_argument, 0, O_DATA};
     opts[k++] = (struct option){"model", required_argument, 0, O_MODEL};
     opts[k++] = (struct option){"side", required_argument, 0, O_SIDE};
     opts[k++] = (struct option){"map", required_argument, 0, O_MAP};
@@ -76,15 +76,20 @@ static int parse(so_task task, int argc, char **argv, cli_inputs *in, given *g, 
 
 /* The spec of the command line: the task's defaults, the options given,
  * the default outputs, the cross-checks. */
-static int build(so_task task, const so_model *m, const so_traj *s, const given *g, so_task_spec **out)
+static int build(so_task task, const so_model *m, const so_traj *s, const cli_inputs *in,
+                 const given *g, so_task_spec **out)
 {
     const char *cmd = so_task_name(task);
     so_error err = {0};
     so_task_spec *t = so_task_create(task, m, s, &err);
     if (!t) return cli_fail(cmd, &err);
+    so_task_set_side(t, in->map.side);
     const so_task_option *to;
     int n = so_task_options(task, &to);
     int rc = SO_OK;
+    /* the column overrides of the files a task reads itself (the swing
+     * was read with them) */
+    if (!so_task_reads_swing(task) && so_task_set_map(t, in->map.map, &err)) rc = cli_usage(cmd, "--%s", err.msg);
     for (int i = 0; !rc && i < n; i++)
         if (g->value[i] && so_task_set(t, to[i].key, g->value[i], NULL, 0, &err)) rc = cli_option_error(cmd, &err);
     if (!rc) {
@@ -122,14 +127,14 @@ int cli_task_main(so_task task, int argc, char **argv)
     so_traj *s = NULL;
     so_task_spec *t = NULL;
     if ((rc = cli_load_model(cmd, in.model, in.map.side, &m))) return rc;
-    if ((rc = cli_load_swing(cmd, m, in.data, &in.map, &s)) || (rc = build(task, m, s, &g, &t))) {
+    if ((so_task_reads_swing(task) && (rc = cli_load_swing(cmd, m, in.data, &in.map, &s))) ||
+        (rc = build(task, m, s, &in, &g, &t))) {
         so_traj_delete(s);
         so_model_free(m);
         return rc;
     }
     if (!cli_quiet) so_task_set_progress(t, progress_line, (void *)cmd);
     so_task_set_cancel(t, cli_cancelled, NULL);
-    so_task_set_side(t, in.map.side);
     cli_interrupt_install(NULL);
 
     /* The plotter's start-up (~20 ms: the cairo driver, fonts) runs on the

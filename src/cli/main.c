@@ -9,6 +9,7 @@ static int cmd_inverse(int argc, char **argv) { return cli_task_main(SO_TASK_INV
 static int cmd_forward(int argc, char **argv) { return cli_task_main(SO_TASK_FORWARD, argc, argv); }
 static int cmd_track(int argc, char **argv) { return cli_task_main(SO_TASK_TRACK, argc, argv); }
 static int cmd_collocate(int argc, char **argv) { return cli_task_main(SO_TASK_COLLOCATE, argc, argv); }
+static int cmd_prepare(int argc, char **argv) { return cli_task_main(SO_TASK_PREPARE, argc, argv); }
 
 static const struct {
     const char *name;

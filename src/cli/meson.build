@@ -1,5 +1,5 @@
 cli_sources = files('main.c', 'cli_util.c', 'cli_task.c', 'interrupt.c',
-  'cmd_model.c', 'cmd_prepare.c',
+  'cmd_model.c',
   'cmd_plot.c', 'cmd_synth.c',
   'cmd_run.c', 'cmd_sweep.c', 'cmd_merge.c', 'cmd_lab.c',
   'cmd_compare.c')

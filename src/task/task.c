@@ -4,13 +4,16 @@
 
 #include "swingopt/plot.h"
 
+#include <errno.h>
 #include <math.h>
 #include <pthread.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 static const char *const task_names[SO_TASK_COUNT] = {"inverse", "forward", "passive", "track",
-                                                      "collocate"};
+                                                      "collocate", "prepare"};
 
 const char *so_task_name(so_task t) { return t >= 0 && t < SO_TASK_COUNT ? task_names[t] : "?"; }
 
@@ -28,7 +31,7 @@ const so_task_def *so_task_def_of(so_task t)
 {
     static const so_task_def *const defs[SO_TASK_COUNT] = {
         &so_task_inverse_def, &so_task_forward_def, &so_task_passive_def, &so_task_track_def,
-        &so_task_collocate_def};
+        &so_task_collocate_def, &so_task_prepare_def};
     return t >= 0 && t < SO_TASK_COUNT ? defs[t] : NULL;
 }
 
@@ -53,6 +56,8 @@ int so_task_metrics_names(so_task t, const char *const **names)
     *names = d ? d->metrics : NULL;
     return d ? d->nmetrics : 0;
 }
+
+int so_task_reads_swing(so_task t) { return so_task_def_of(t) && !so_task_def_of(t)->no_swing; }
 
 const char *so_task_usage(so_task t) { return so_task_def_of(t) ? so_task_def_of(t)->usage : ""; }
 const char *so_task_description(so_task t)
@@ -149,6 +154,10 @@ so_task_spec *so_task_create(so_task task, const so_model *m, const so_traj *s, 
         so_error_set(err, SO_EINPUT, "unknown task %d", (int)task);
         return NULL;
     }
+    if (!s && !d->no_swing) {
+        so_error_set(err, SO_EINPUT, "%s needs a swing", so_task_name(task));
+        return NULL;
+    }
     so_task_spec *t = calloc(1, sizeof *t);
     if (!t) {
         so_error_set(err, SO_ENUMERIC, "out of memory");
@@ -242,7 +251,7 @@ const char *so_task_written(const so_task_result *r, int k)
     const int ok = r->state != SO_RUN_FAILED;
     const char *list[4];
     int n = 0;
-    if (ok && t->out[0]) list[n++] = t->out;
+    if (ok && t->out[0] && !t->def->silent_out) list[n++] = t->out;
     if (ok && t->plot[0] && t->def->plot) list[n++] = t->plot;
     if (ok && t->plot2[0] && t->def->plot2) list[n++] = t->plot2;
     if (t->summary[0] && !t->def->silent_summary) list[n++] = t->summary;
@@ -262,6 +271,25 @@ void so_task_set_progress(so_task_spec *t, void (*progress)(const char *line, vo
 }
 
 void so_task_set_side(so_task_spec *t, char side) { t->wfmt.side = side; }
+
+int so_task_set_map(so_task_spec *t, const char *map, so_error *err)
+{
+    if (map && strlen(map) >= sizeof t->map) return so_error_set(err, SO_EINPUT, "map: too long");
+    snprintf(t->map, sizeof t->map, "%s", map ? map : "");
+    return SO_OK;
+}
+
+int so_task_companion(const so_task_spec *t, char *buf, size_t n)
+{
+    const char *ext = t->def->out_companion_ext;
+    if (!ext || !t->out[0]) return -1;
+    const char *dot = strrchr(t->out, '.'), *slash = strrchr(t->out, '/');
+    size_t stem = dot && (!slash || dot > slash) ? (size_t)(dot - t->out) : strlen(t->out);
+    if (stem + strlen(ext) >= n) return -1;
+    memcpy(buf, t->out, stem);
+    strcpy(buf + stem, ext);
+    return 0;
+}
 
 void so_task_set_default_threads(so_task_spec *t, int threads)
 {
@@ -335,25 +363,69 @@ int so_task_plot(const so_task_result *r, const char *path, so_error *err)
     return r->spec->def->plot(r, path, err);
 }
 
+/* The outputs of one so_task_write: final paths and the temporary names
+ * they are written under (beside them, same extension: the writers choose
+ * the format by it). */
+enum { MAX_STAGED = 6 };
+typedef struct staged {
+    int n;
+    char final[MAX_STAGED][SO_TASK_PATH_MAX];
+    char tmp[MAX_STAGED][SO_TASK_PATH_MAX + 64];
+} staged;
+
+static const char *stage(staged *st, const char *path)
+{
+    int k = st->n++;
+    snprintf(st->final[k], sizeof st->final[k], "%s", path);
+    const char *slash = strrchr(path, '/');
+    int dir = slash ? (int)(slash - path + 1) : 0;
+    snprintf(st->tmp[k], sizeof st->tmp[k], "%.*s.part-%ld-%d-%s", dir, path, (long)getpid(), k,
+             path + dir);
+    return st->tmp[k];
+}
+
+static int write_summary(const so_task_result *r, const char *path, so_error *err)
+{
+    so_summary *js = so_summary_create();
+    if (!js) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    int rc = so_task_summary(r, js, err);
+    if (!rc) rc = so_summary_write(js, path, err);
+    so_summary_free(js);
+    return rc;
+}
+
+static int write_out(const so_task_result *r, const char *path, const char *companion, so_error *err)
+{
+    const so_task_spec *t = r->spec;
+    if (t->def->write_out) return t->def->write_out(r, path, companion, err);
+    so_motion *mo = t->def->out_motion ? t->def->out_motion(r) : so_task_motion(r, err);
+    if (!mo && t->def->out_motion) so_error_set(err, SO_ENUMERIC, "out of memory");
+    int rc = mo ? so_motion_write(path, mo, &t->wfmt, err) : SO_ENUMERIC;
+    so_motion_free(mo);
+    return rc;
+}
+
 int so_task_write(const so_task_result *r, so_error *err)
 {
     const so_task_spec *t = r->spec;
+    const int ok = r->state != SO_RUN_FAILED;
+    staged st;
+    st.n = 0;
     int rc = SO_OK;
-    if (r->state != SO_RUN_FAILED && t->out[0]) {
-        so_motion *mo = t->def->out_motion ? t->def->out_motion(r) : so_task_motion(r, err);
-        if (!mo && t->def->out_motion) so_error_set(err, SO_ENUMERIC, "out of memory");
-        rc = mo ? so_motion_write(t->out, mo, &t->wfmt, err) : SO_ENUMERIC;
-        so_motion_free(mo);
+    if (ok && t->out[0]) {
+        char comp[SO_TASK_PATH_MAX];
+        int has_comp = so_task_companion(t, comp, sizeof comp) == 0;
+        const char *tmp = stage(&st, t->out);
+        rc = write_out(r, tmp, has_comp ? stage(&st, comp) : NULL, err);
     }
-    if (!rc && r->state != SO_RUN_FAILED && t->plot[0] && t->def->plot) rc = t->def->plot(r, t->plot, err);
-    if (!rc && r->state != SO_RUN_FAILED && t->plot2[0] && t->def->plot2) rc = t->def->plot2(r, t->plot2, err);
-    if (!rc && t->summary[0]) {
-        so_summary *js = so_summary_create();
-        if (!js) return so_error_set(err, SO_ENUMERIC, "out of memory");
-        rc = so_task_summary(r, js, err);
-        if (!rc) rc = so_summary_write(js, t->summary, err);
-        so_summary_free(js);
-    }
+    if (!rc && ok && t->plot[0] && t->def->plot) rc = t->def->plot(r, stage(&st, t->plot), err);
+    if (!rc && ok && t->plot2[0] && t->def->plot2) rc = t->def->plot2(r, stage(&st, t->plot2), err);
+    if (!rc && t->summary[0]) rc = write_summary(r, stage(&st, t->summary), err);
+    for (int k = 0; !rc && k < st.n; k++)
+        if (rename(st.tmp[k], st.final[k]))
+            rc = so_error_set(err, SO_EINPUT, "%s: cannot write: %s", st.final[k], strerror(errno));
+    if (rc)
+        for (int k = 0; k < st.n; k++) unlink(st.tmp[k]);
     return rc;
 }
 
@@ -419,7 +491,9 @@ void so_task_print_help(so_task task, FILE *f)
     }
     for (int g = 0; g < ng; g++) {
         fprintf(f, "\n%s:\n", groups[g]);
-        if (!strcmp(groups[g], "input and output")) {
+        if (!strcmp(groups[g], "input and output") && d->inputs_help) {
+            fputs(d->inputs_help, f);
+        } else if (!strcmp(groups[g], "input and output")) {
             fprintf(f, "  --data FILE        swing kinematics with q, u, udot (.mot/.sto/.dat; default\n"
                        "                     the built-in synthetic swing data/gait_swing.mot), e.g.\n"
                        "                     the output of swingopt prepare\n"

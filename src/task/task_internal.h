@@ -8,6 +8,7 @@
 #include "swingopt/ligament.h"
 #include "swingopt/options.h"
 #include "swingopt/passive.h"
+#include "swingopt/prepare.h"
 #include "swingopt/simulate.h"
 #include "swingopt/summary.h"
 #include "swingopt/task.h"
@@ -41,6 +42,12 @@ struct so_task_spec {
     /* collocate */
     so_colloc_opts col;
     int verify;
+    /* prepare: the options (grf_column and map.map point into the spec) */
+    so_prepare_opts prep;
+    char prep_kin[SO_TASK_PATH_MAX], prep_grf[SO_TASK_PATH_MAX];
+    char prep_grf_column[128];
+    /* column overrides of the files a task reads itself (so_task_set_map) */
+    char map[SO_TASK_PATH_MAX];
     /* passive moments (forward, passive, collocate) */
     so_ligament_spec ligc;
     so_ligaments lig;
@@ -67,6 +74,7 @@ struct so_task_result {
     so_passive_result pas;     /* passive */
     so_track_result trk;       /* track */
     so_colloc_result col;      /* collocate */
+    so_prepare_result prep;    /* prepare */
     double verify_max_dev;     /* collocate --verify (NaN: not run) */
     so_colloc_check chk;       /* collocate --verify: the check (valid when
                                 * verify_max_dev is not NaN) */
@@ -110,11 +118,31 @@ struct so_task_def {
     so_motion *(*out_motion)(const so_task_result *r);
     /* the command reports no 'wrote' line for the summary */
     int silent_summary;
+    /* the task reads its own data: so_task_create takes no swing, the
+     * command line loads none (no --data) */
+    int no_swing;
+    /* the task's report names out (and its companion) as written: no
+     * 'wrote' line for them */
+    int silent_out;
+    /* a second file written beside out: out with its extension replaced by
+     * this one (".dat"), written by write_out (NULL: none) */
+    const char *out_companion_ext;
+    /* write out to path and the companion to companion (both temporary
+     * names; NULL: so_motion_write of out_motion or motion) */
+    int (*write_out)(const so_task_result *r, const char *path, const char *companion,
+                     so_error *err);
+    /* the --help lines of the inputs the command line parses itself
+     * (--side, --map, --model, --quiet; NULL: those of a swing, --data...) */
+    const char *inputs_help;
 };
 
 extern const so_task_def so_task_inverse_def, so_task_forward_def, so_task_passive_def,
-    so_task_track_def, so_task_collocate_def;
+    so_task_track_def, so_task_collocate_def, so_task_prepare_def;
 const so_task_def *so_task_def_of(so_task t);
+
+/* The companion path of out (out_companion_ext) into buf (n bytes): 0, or
+ * -1 when the task has none, out is unset or the path does not fit. */
+int so_task_companion(const so_task_spec *t, char *buf, size_t n);
 
 /* The degree factor of coordinate i (180/pi for rotations, 1 else). */
 double so_task_unit(const so_model *m, int i);
