@@ -68,6 +68,8 @@ void so_problem_free(so_problem *p);
 
 so_task so_problem_task(const so_problem *p);
 const so_model *so_problem_model(const so_problem *p);
+/* The swing of the problem; for a task that reads its own data (prepare)
+ * an empty one (no rows) whose source is that data file. */
 const so_traj *so_problem_swing(const so_problem *p);
 /* Output paths given in the task section (out, summary, plot), or NULL. */
 const char *so_problem_output(const so_problem *p, const char *key);

@@ -113,6 +113,9 @@ so_task_spec *so_task_create(so_task t, const so_model *m, const so_traj *s, so_
 /* 1 if task t works on a swing given to so_task_create, 0 if it reads its
  * own data (its options name the files). */
 int so_task_reads_swing(so_task t);
+/* The option naming the data file of a task that reads its own
+ * ("kinematics" for prepare), or NULL. */
+const char *so_task_data_key(so_task t);
 void so_task_free(so_task_spec *t);
 
 /* Set one option from text (file and line name the source in messages; NULL

@@ -162,7 +162,7 @@ int so_problem_build(const so_ptext *t, const so_vars *v, so_resources *res, int
         if (!known_section(e->section))
             return so_error_at(err, SO_EINPUT, e->file, e->line,
                                "unknown section [%s] (problem, model, a task: inverse, forward, "
-                               "passive, track, collocate; or sweep, plot)", e->section);
+                               "passive, track, collocate, prepare; or sweep, plot)", e->section);
         if (!strcmp(e->section, "problem")) {
             int ok = 0;
             for (size_t k = 0; k < sizeof problem_keys / sizeof *problem_keys; k++)
@@ -182,14 +182,15 @@ int so_problem_build(const so_ptext *t, const so_vars *v, so_resources *res, int
     } else {
         if (!te)
             return so_error_at(err, SO_EINPUT, pfile, 0,
-                               "no task: add [problem] task = inverse, forward, passive, track or "
-                               "collocate");
+                               "no task: add [problem] task = inverse, forward, passive, track, "
+                               "collocate or prepare");
         if (so_has_ref(te->value))
             return so_error_at(err, SO_EINPUT, te->file, te->line,
                                "the task cannot be a sweep parameter");
         if (so_task_from_name(te->value, &task))
             return so_error_at(err, SO_EINPUT, te->file, te->line,
-                               "task '%s' is not one of inverse, forward, passive, track, collocate",
+                               "task '%s' is not one of inverse, forward, passive, track, collocate, "
+                               "prepare",
                                te->value);
     }
     so_problem *p = calloc(1, sizeof *p);
@@ -230,8 +231,19 @@ int so_problem_build(const so_ptext *t, const so_vars *v, so_resources *res, int
     if (!strcmp(data, "builtin") || !strcmp(data, "default")) data[0] = '\0';
     const char *wf = de ? de->file : p->file;
     int wl = de ? de->line : 0;
-    p->s = so_res_swing(res, p->m, data[0] ? data : NULL, side, map, wf, wl, err);
-    if (!p->s) { rc = err && err->code ? err->code : SO_EINPUT; goto fail; }
+    if (!so_task_reads_swing(task)) {
+        /* the task's options name its files; the map is its column overrides */
+        if (de) {
+            rc = so_error_at(err, SO_EINPUT, de->file, de->line,
+                             "[problem] data: task %s reads its own data (see --keys %s)",
+                             so_task_name(task), so_task_name(task));
+            goto fail;
+        }
+        p->none.ndof = p->m->ndof;
+    } else {
+        p->s = so_res_swing(res, p->m, data[0] ? data : NULL, side, map, wf, wl, err);
+        if (!p->s) { rc = err && err->code ? err->code : SO_EINPUT; goto fail; }
+    }
 
     p->spec = so_task_create(task, p->m, p->s, err);
     if (!p->spec) {
@@ -243,6 +255,7 @@ int so_problem_build(const so_ptext *t, const so_vars *v, so_resources *res, int
         goto fail;
     }
     so_task_set_side(p->spec, side);
+    if (!p->s && (rc = so_task_set_map(p->spec, map[0] ? map : NULL, err))) goto fail;
     for (int i = 0; i < t->n; i++) {
         const so_entry *e = &t->e[i];
         if (strcmp(e->section, so_task_name(task))) continue;
@@ -250,6 +263,12 @@ int so_problem_build(const so_ptext *t, const so_vars *v, so_resources *res, int
         if ((rc = so_task_set(p->spec, e->key, val, e->file, e->line, err))) goto fail;
     }
     if ((rc = so_task_check(p->spec, p->file, err))) goto fail;
+    if (!p->s) {
+        const char *key = so_task_data_key(task);
+        const so_entry *ke = key ? so_ptext_find(t, so_task_name(task), key) : NULL;
+        if (ke && (rc = value_of(ke, v, val, err))) goto fail;
+        snprintf(p->none.source, sizeof p->none.source, "%s", ke ? val : "");
+    }
     *out = p;
     return SO_OK;
 fail:
@@ -300,7 +319,7 @@ void so_problem_free(so_problem *p)
 
 so_task so_problem_task(const so_problem *p) { return p->task; }
 const so_model *so_problem_model(const so_problem *p) { return p->m; }
-const so_traj *so_problem_swing(const so_problem *p) { return p->s; }
+const so_traj *so_problem_swing(const so_problem *p) { return p->s ? p->s : &p->none; }
 
 const so_task_spec *so_problem_spec(const so_problem *p) { return p->spec; }
 so_task_spec *so_problem_spec_mut(so_problem *p) { return p->spec; }

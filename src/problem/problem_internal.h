@@ -99,6 +99,9 @@ struct so_problem {
     const so_traj *s;
     so_task_spec *spec;
     so_resources *own;         /* resources owned by this problem, or NULL */
+    /* a task that reads its own data (prepare): no swing is loaded; this
+     * empty one (no rows, source: the task's data file) stands for it */
+    so_traj none;
 };
 
 /* Build one problem from the entries t with variables v; models and swings

@@ -58,6 +58,7 @@ int so_task_metrics_names(so_task t, const char *const **names)
 }
 
 int so_task_reads_swing(so_task t) { return so_task_def_of(t) && !so_task_def_of(t)->no_swing; }
+const char *so_task_data_key(so_task t) { return so_task_def_of(t) ? so_task_def_of(t)->data_key : NULL; }
 
 const char *so_task_usage(so_task t) { return so_task_def_of(t) ? so_task_def_of(t)->usage : ""; }
 const char *so_task_description(so_task t)

@@ -121,6 +121,8 @@ struct so_task_def {
     /* the task reads its own data: so_task_create takes no swing, the
      * command line loads none (no --data) */
     int no_swing;
+    /* then the option that names its data file (a problem's "data") */
+    const char *data_key;
     /* the task's report names out (and its companion) as written: no
      * 'wrote' line for them */
     int silent_out;

@@ -18,7 +18,7 @@ static const so_task_option opts[] = {
      "trial: SIMM .mot, OpenSim .mot/.sto or .dat (required)"},
     {"grf", "FILE", SO_OPT_BOTH, NULL, G_IO, "ground reaction forces (OpenSim .mot) for the events"},
     {"out", "FILE.mot", SO_OPT_BOTH, NULL, G_IO,
-     "output motion file; FILE.dat is written beside it (required)"},
+     "output motion file; FILE.dat is written beside it\n(required by swingopt prepare)"},
     {"summary", "FILE", SO_OPT_BOTH, NULL, G_IO, "JSON summary: events, rows, side, cutoff_hz, ..."},
     {"swing", "K", SO_OPT_BOTH, "1", G_EV, "the K-th complete swing of that leg in the GRF"},
     {"events", "T0,T1", SO_OPT_BOTH, NULL, G_EV,
@@ -328,6 +328,7 @@ const so_task_def so_task_prepare_def = {
     .default_out = NULL,
     .default_plot = NULL,
     .no_swing = 1,
+    .data_key = "kinematics",
     .silent_out = 1,
     .out_companion_ext = ".dat",
     .inputs_help = "  --side r|l         leg whose swing is cut and whose columns are used (r)\n"

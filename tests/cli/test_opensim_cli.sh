@@ -45,4 +45,28 @@ ok $? "compare with OpenSim's ID result, plot"
 [ $r -eq 2 ] && grep -q "holds 0 rows" err.txt; ok $? "window outside the data: exit 2"
 "$exe" compare inv.mot 2> err.txt; [ $? -eq 2 ]; ok $? "one file only: exit 2"
 "$exe" compare inv.mot inv.sto --from 1 --to 0.5 2> err.txt; [ $? -eq 2 ]; ok $? "--to before --from: exit 2"
+# prepare is a task: the same swing from a problem file, no --data, no
+# half-written output
+"$exe" prepare --quiet --kinematics "$data/subject01_walk_IK.mot" --grf "$data/subject01_walk_grf.mot" \
+    --swing 2 --out p2/s2.mot --summary p2.json; ok $? "prepare --swing 2"
+[ -s p2/s2.mot ] && [ -s p2/s2.dat ]; ok $? "NAME.mot and NAME.dat written"
+[ "$(grep -c . p2/s2.dat)" -eq "$(json p2.json rows)" ]; ok $? "the .dat holds one line per row ($(json p2.json rows))"
+printf '[problem]\ntask = prepare\n[prepare]\nkinematics = %s\ngrf = %s\nswing = 2\n' \
+    "$data/subject01_walk_IK.mot" "$data/subject01_walk_grf.mot" > prep.ini
+"$exe" run prep.ini --quiet --summary run.json; ok $? "swingopt run: task = prepare"
+[ "$(json run.json metrics.swing_duration_s)" = "$(json p2.json duration_s)" ] &&
+    [ "$(json run.json metrics.toe_off_s)" = "$(python3 -c 'import json; print(json.load(open("p2.json"))["events"][0])')" ]
+ok $? "the problem's toe-off and swing duration are the command's"
+[ "$(json run.json data)" = "$data/subject01_walk_IK.mot" ]; ok $? "the run summary's data is the kinematics file"
+printf '[problem]\ntask = prepare\ndata = x.mot\n[prepare]\nkinematics = k.mot\nevents = 0,1\n' > bad.ini
+"$exe" run bad.ini 2> err.txt; r=$?
+[ $r -eq 2 ] && grep -q "bad.ini:3: \[problem\] data: task prepare reads its own data" err.txt
+ok $? "[problem] data with task prepare: exit 2 naming file:line"
+"$exe" prepare --data x.mot --kinematics x --events 0,1 --out a.mot 2> err.txt; [ $? -eq 2 ]
+ok $? "prepare takes no --data"
+: > blocker
+"$exe" prepare --quiet --kinematics "$data/subject01_walk_IK.mot" --events 0.5,0.9 --out p3/s.mot \
+    --summary blocker/s.json 2> err.txt; r=$?
+[ $r -ne 0 ] && [ ! -e p3/s.mot ] && [ ! -e p3/s.dat ] && [ -z "$(ls -A p3 2>/dev/null)" ]
+ok $? "an output that cannot be written: no .mot, no .dat, no temporary left"
 done_testing
