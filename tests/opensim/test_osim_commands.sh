@@ -72,9 +72,9 @@ plot = run.png
 summary = run.json
 INI
 "$exe" run --quiet pas.ini > /dev/null 2>&1; ok $? "run a problem file with model = subject01.osim"
-py 'd["status"] == "ok" and d["metrics"]["converged"] == 1' run.json && [ -s run.png ]; ok $? "run: converged, plot written"
+py 'd["status"] == "converged" and d["command"] == "passive"' run.json && [ -s run.png ]; ok $? "run: converged, plot written"
 python3 "$here/check_sto.py" run.sto "$osim"; ok $? "run: an OpenSim .sto"
-lt "$(py 'abs(d["metrics"]["objective"] - '"$(json pas.json objective)"')' run.json)" 1e-9; ok $? "run: the same optimum as passive"
+lt "$(py 'abs(d["objective"] - '"$(json pas.json objective)"')' run.json)" 1e-9; ok $? "run: the same optimum as passive"
 cat > sw.ini <<INI
 [sweep]
 base = pas.ini
