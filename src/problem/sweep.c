@@ -178,19 +178,9 @@ static int build_point(const so_sweep *s, int i, so_problem **p, so_error *err)
     return rc;
 }
 
-int so_sweep_read(const char *path, so_sweep **out, so_error *err)
+/* The base problem first, then this file over it. */
+static int read_text(so_sweep *s, const char *path, so_error *err)
 {
-    *out = NULL;
-    so_sweep *s = calloc(1, sizeof *s);
-    if (!s) return so_error_set(err, SO_ENUMERIC, "out of memory");
-    snprintf(s->path, sizeof s->path, "%s", path);
-    const char *b = strrchr(path, '/');
-    snprintf(s->name, sizeof s->name, "%s", b ? b + 1 : path);
-    char *dot = strrchr(s->name, '.');
-    if (dot && dot != s->name) *dot = '\0';
-    snprintf(s->out, sizeof s->out, "results/%s.csv", s->name);
-
-    /* base problem first, then this file over it */
     so_ptext first = {0};
     int rc = so_ptext_read(&first, path, err);
     const so_entry *be = rc ? NULL : so_ptext_find(&first, "sweep", "base");
@@ -212,9 +202,14 @@ int so_sweep_read(const char *path, so_sweep **out, so_error *err)
     } else {
         so_ptext_free(&first);
     }
-    if (rc) { so_sweep_free(s); return rc; }
+    return rc;
+}
 
-    /* the [sweep] section */
+/* The [sweep] section: base, combine, out and the parameters; removed from
+ * the text afterwards. */
+static int read_params(so_sweep *s, const char *path, so_error *err)
+{
+    int rc = SO_OK;
     for (int i = 0; i < s->text.n && !rc; i++) {
         const so_entry *e = &s->text.e[i];
         if (strcmp(e->section, "sweep")) continue;
@@ -228,16 +223,13 @@ int so_sweep_read(const char *path, so_sweep **out, so_error *err)
             snprintf(s->out, sizeof s->out, "%s", e->value);
             continue;
         }
-        if (!valid_name(e->key)) {
-            rc = so_error_at(err, SO_EINPUT, e->file, e->line,
-                             "'%s' is not a parameter name (letters, digits, _, at most 63; not "
-                             "index, status, note) nor base, combine, out", e->key);
-            break;
-        }
-        if (s->nparam == SO_SWEEP_MAX_PARAMS) {
-            rc = so_error_at(err, SO_EINPUT, e->file, e->line, "at most %d parameters", SO_SWEEP_MAX_PARAMS);
-            break;
-        }
+        if (!valid_name(e->key))
+            return so_error_at(err, SO_EINPUT, e->file, e->line,
+                               "'%s' is not a parameter name (letters, digits, _, at most 63; not "
+                               "index, status, note) nor base, combine, out", e->key);
+        if (s->nparam == SO_SWEEP_MAX_PARAMS)
+            return so_error_at(err, SO_EINPUT, e->file, e->line, "at most %d parameters",
+                               SO_SWEEP_MAX_PARAMS);
         so_sweep_param *p = &s->param[s->nparam++];
         snprintf(p->name, sizeof p->name, "%.63s", e->key);
         p->file = e->file;
@@ -248,59 +240,62 @@ int so_sweep_read(const char *path, so_sweep **out, so_error *err)
         rc = so_error_at(err, SO_EINPUT, path, 0,
                          "no sweep parameters: add e.g. [sweep] foot = linspace 0 2 11 and use "
                          "${foot} in a value");
-    if (rc) { so_sweep_free(s); return rc; }
-    so_ptext_remove_section(&s->text, "sweep");
+    if (!rc) so_ptext_remove_section(&s->text, "sweep");
+    return rc;
+}
 
-    /* every reference names a parameter, every parameter is used */
-    {
-        const char *names[SO_SWEEP_MAX_PARAMS];
-        for (int k = 0; k < s->nparam; k++) names[k] = s->param[k].name;
-        so_vars v = {s->nparam, names, names};
-        char tmp[SO_VALUE_MAX];
-        for (int i = 0; i < s->text.n && !rc; i++)
-            rc = so_subst(s->text.e[i].value, &v, tmp, sizeof tmp, s->text.e[i].file, s->text.e[i].line,
-                          NULL, err);
-        if (rc) { so_sweep_free(s); return rc; }
+/* every reference names a parameter, every parameter is used */
+static int check_refs(const so_sweep *s, so_error *err)
+{
+    const char *names[SO_SWEEP_MAX_PARAMS];
+    for (int k = 0; k < s->nparam; k++) names[k] = s->param[k].name;
+    so_vars v = {s->nparam, names, names};
+    char tmp[SO_VALUE_MAX];
+    for (int i = 0; i < s->text.n; i++) {
+        int rc = so_subst(s->text.e[i].value, &v, tmp, sizeof tmp, s->text.e[i].file,
+                          s->text.e[i].line, NULL, err);
+        if (rc) return rc;
     }
     for (int k = 0; k < s->nparam; k++) {
         char ref[80];
         snprintf(ref, sizeof ref, "${%s}", s->param[k].name);
         int used = 0;
         for (int i = 0; i < s->text.n && !used; i++) used = strstr(s->text.e[i].value, ref) != NULL;
-        if (!used) {
-            rc = so_error_at(err, SO_EINPUT, s->param[k].file, s->param[k].line,
-                             "parameter '%s' is not used: write %s in a value", s->param[k].name, ref);
-            so_sweep_free(s);
-            return rc;
-        }
+        if (!used)
+            return so_error_at(err, SO_EINPUT, s->param[k].file, s->param[k].line,
+                               "parameter '%s' is not used: write %s in a value", s->param[k].name, ref);
     }
-    /* point count */
+    return SO_OK;
+}
+
+/* the number of points: the grid's product, or the common length when zipped */
+static int count_points(so_sweep *s, so_error *err)
+{
     long np = 1;
     for (int k = 0; k < s->nparam; k++) {
+        const so_sweep_param *p = &s->param[k];
         if (s->zip) {
-            if (s->param[k].n != s->param[0].n) {
-                rc = so_error_at(err, SO_EINPUT, s->param[k].file, s->param[k].line,
-                                 "combine = zip: '%s' has %d values, '%s' has %d", s->param[k].name,
-                                 s->param[k].n, s->param[0].name, s->param[0].n);
-                so_sweep_free(s);
-                return rc;
-            }
+            if (p->n != s->param[0].n)
+                return so_error_at(err, SO_EINPUT, p->file, p->line,
+                                   "combine = zip: '%s' has %d values, '%s' has %d", p->name, p->n,
+                                   s->param[0].name, s->param[0].n);
             np = s->param[0].n;
         } else {
-            np *= s->param[k].n;
-            if (np > SO_SWEEP_MAX_POINTS) {
-                rc = so_error_at(err, SO_EINPUT, s->param[k].file, s->param[k].line,
-                                 "the grid has more than %d points", SO_SWEEP_MAX_POINTS);
-                so_sweep_free(s);
-                return rc;
-            }
+            np *= p->n;
+            if (np > SO_SWEEP_MAX_POINTS)
+                return so_error_at(err, SO_EINPUT, p->file, p->line,
+                                   "the grid has more than %d points", SO_SWEEP_MAX_POINTS);
         }
     }
     s->npoints = (int)np;
-    s->res = so_resources_create();
-    if (!s->res) { so_sweep_free(s); return so_error_set(err, SO_ENUMERIC, "out of memory"); }
+    return SO_OK;
+}
 
-    /* check every point before anything runs (and build the models) */
+/* check every point before anything runs (and build the models); the
+ * task is the first point's */
+static int check_points(so_sweep *s, so_error *err)
+{
+    int rc = SO_OK;
     for (int i = 0; i < s->npoints && !rc; i++) {
         so_problem *p = NULL;
         rc = build_point(s, i, &p, err);
@@ -325,27 +320,34 @@ int so_sweep_read(const char *path, so_sweep **out, so_error *err)
                              "parameter '%s' has the name of a %s metric (a column of the "
                              "result): rename it", s->param[k].name, so_task_name(s->task));
     if (!rc) rc = so_sweep_plot_validate(s, err);
-    if (rc) { so_sweep_free(s); return rc; }
+    return rc;
+}
 
-    /* columns, header and id */
+static void append(char *c, size_t cs, const char *a, const char *b)
+{
+    size_t u = strlen(c);
+    snprintf(c + u, cs - u, "%s%s", a, b);
+}
+
+/* the CSV columns: index, the parameters, status, the task's metrics, note */
+static void make_columns(so_sweep *s)
+{
     const char *const *mn;
     int nm = so_task_metrics_names(s->task, &mn);
     char *c = s->columns;
     size_t cs = sizeof s->columns;
     snprintf(c, cs, "index");
-    for (int k = 0; k < s->nparam; k++) {
-        size_t u = strlen(c);
-        snprintf(c + u, cs - u, ",%s", s->param[k].name);
-    }
-    size_t u = strlen(c);
-    snprintf(c + u, cs - u, ",status");
-    for (int k = 0; k < nm; k++) {
-        u = strlen(c);
-        snprintf(c + u, cs - u, ",%s", mn[k]);
-    }
-    u = strlen(c);
-    snprintf(c + u, cs - u, ",note");
+    for (int k = 0; k < s->nparam; k++) append(c, cs, ",", s->param[k].name);
+    append(c, cs, ",status", "");
+    for (int k = 0; k < nm; k++) append(c, cs, ",", mn[k]);
+    append(c, cs, ",note", "");
     s->ncolumns = 1 + s->nparam + 1 + nm + 1;
+}
+
+/* the id: a hash of everything that changes the rows (not the output
+ * names nor the [plot] section) */
+static uint64_t sweep_id(const so_sweep *s)
+{
     uint64_t h = 1469598103934665603ULL;
     h = fnv(h, "swingopt sweep " SO_VERSION);
     h = fnv(h, so_task_name(s->task));
@@ -362,7 +364,36 @@ int so_sweep_read(const char *path, so_sweep **out, so_error *err)
         h = fnv(h, e->key);
         h = fnv(h, e->value);
     }
-    s->id = h;
+    return h;
+}
+
+/* Stages: names, the text (base then this file), the [sweep] parameters,
+ * the references, the point count, every point built once, then the
+ * columns, id and header. */
+int so_sweep_read(const char *path, so_sweep **out, so_error *err)
+{
+    *out = NULL;
+    so_sweep *s = calloc(1, sizeof *s);
+    if (!s) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    snprintf(s->path, sizeof s->path, "%s", path);
+    const char *b = strrchr(path, '/');
+    snprintf(s->name, sizeof s->name, "%s", b ? b + 1 : path);
+    char *dot = strrchr(s->name, '.');
+    if (dot && dot != s->name) *dot = '\0';
+    snprintf(s->out, sizeof s->out, "results/%s.csv", s->name);
+
+    int rc = read_text(s, path, err);
+    if (!rc) rc = read_params(s, path, err);
+    if (!rc) rc = check_refs(s, err);
+    if (!rc) rc = count_points(s, err);
+    if (!rc && !(s->res = so_resources_create())) rc = so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!rc) rc = check_points(s, err);
+    if (rc) {
+        so_sweep_free(s);
+        return rc;
+    }
+    make_columns(s);
+    s->id = sweep_id(s);
     snprintf(s->header, sizeof s->header, "# swingopt sweep %s: %d points, task %s, id %016llx",
              s->name, s->npoints, so_task_name(s->task), (unsigned long long)s->id);
     *out = s;
@@ -552,22 +583,175 @@ static void progress(pool *P, double t0, int before, int total, int final)
     o->progress(line, final, o->progress_user);
 }
 
+/* What one run of a sweep writes: the shard, the result and journal names
+ * and the header line both carry. */
+typedef struct run_plan {
+    int nshard, shard;
+    char out[SO_PATH_MAX], part[SO_PATH_MAX + 8];
+    char header[600];
+} run_plan;
+
+static int plan_run(const so_sweep *s, const so_sweep_opts *o, run_plan *pl, so_error *err)
+{
+    pl->nshard = o->nshard > 0 ? o->nshard : 1;
+    pl->shard = o->nshard > 0 ? o->shard : 1;
+    if (pl->shard < 1 || pl->shard > pl->nshard)
+        return so_error_set(err, SO_EINPUT, "shard %d/%d: K must be 1..N", pl->shard, pl->nshard);
+    if (o->jobs < 1 || o->jobs > 1024) return so_error_set(err, SO_EINPUT, "jobs must be 1..1024");
+    shard_out(s, o, pl->out, sizeof pl->out);
+    snprintf(pl->part, sizeof pl->part, "%s.part", pl->out);
+    if (pl->nshard > 1)
+        snprintf(pl->header, sizeof pl->header, "%s, shard %d/%d", s->header, pl->shard, pl->nshard);
+    else snprintf(pl->header, sizeof pl->header, "%s", s->header);
+    return SO_OK;
+}
+
+/* SIGINT and SIGTERM held off this thread (and threads it starts) */
+static void block_stop_signals(sigset_t *old_mask)
+{
+    sigset_t block;
+    sigemptyset(&block);
+    sigaddset(&block, SIGINT);
+    sigaddset(&block, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &block, old_mask);
+}
+
+/* Takes the rows of this shard from an earlier file that the pool has not
+ * got yet. */
+static void adopt_rows(pool *P, so_csv_rows *old, const run_plan *pl)
+{
+    for (int i = 0; i < old->n; i++) {
+        int ix = old->index[i];
+        if (ix < P->s->npoints && ix % pl->nshard == pl->shard - 1 && !P->rows[ix]) {
+            P->rows[ix] = old->line[i];
+            old->line[i] = NULL;
+        }
+    }
+}
+
+/* Rows of an earlier run: the finished CSV of the same sweep, then the
+ * journal of an interrupted one; opens the journal (P->fd) for appending,
+ * cut after its last whole line, or creates it with the header. */
+static int resume_journal(pool *P, const run_plan *pl, so_error *err)
+{
+    const so_sweep *s = P->s;
+    so_csv_rows old;
+    int got = so_csv_rows_read(pl->out, s->ncolumns, &old, err);
+    if (got > 0) return got;
+    if (got == 0) {
+        if (!P->o->restart && !strcmp(old.header, pl->header) && !strcmp(old.columns, s->columns))
+            adopt_rows(P, &old, pl);
+        so_csv_rows_free(&old);
+    }
+    const char *part = pl->part;
+    got = so_csv_rows_read(part, s->ncolumns, &old, err);
+    if (got > 0) return got;
+    if (got == 0) {
+        if (strcmp(old.header, pl->header) || strcmp(old.columns, s->columns)) {
+            int rc = so_error_set(err, SO_EINPUT,
+                                  "%s is the journal of another sweep (or shard, or version):\n  %s\n"
+                                  "this sweep is\n  %s\nremove it, or pass --restart", part, old.header,
+                                  pl->header);
+            so_csv_rows_free(&old);
+            return rc;
+        }
+        adopt_rows(P, &old, pl);
+        long good = old.good_bytes;
+        so_csv_rows_free(&old);
+        /* cut an interrupted last line so new rows start on a line of their own */
+        P->fd = open(part, O_WRONLY | O_APPEND);
+        if (P->fd < 0 || ftruncate(P->fd, good) != 0)
+            return so_error_set(err, SO_EINPUT, "%s: cannot reopen: %s", part, strerror(errno));
+        return SO_OK;
+    }
+    P->fd = open(part, O_WRONLY | O_APPEND | O_CREAT | O_EXCL, 0644);
+    if (P->fd < 0) return so_error_set(err, SO_EINPUT, "%s: cannot create: %s", part, strerror(errno));
+    char head[sizeof pl->header + sizeof s->columns + 4];
+    int hl = snprintf(head, sizeof head, "%s\n%s\n", pl->header, s->columns);
+    if (write(P->fd, head, (size_t)hl) != hl)
+        return so_error_set(err, SO_EINPUT, "%s: write failed: %s", part, strerror(errno));
+    return SO_OK;
+}
+
+/* Runs P->todo on up to o->jobs worker threads; this thread takes the
+ * signals and prints the progress line. */
+static int run_pool(pool *P, double t0, int resumed, int nmine, so_error *err)
+{
+    if (P->ntodo == 0) return SO_OK;
+    int nt = P->o->jobs < P->ntodo ? P->o->jobs : P->ntodo;
+    pthread_t *th = calloc((size_t)nt, sizeof *th);
+    if (!th) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    /* signals go to this thread, which only watches */
+    sigset_t old_mask;
+    block_stop_signals(&old_mask);
+    int started = 0;
+    for (int k = 0; k < nt; k++)
+        if (pthread_create(&th[k], NULL, worker, P) == 0) started++;
+        else break;
+    pthread_sigmask(SIG_SETMASK, &old_mask, NULL);
+    if (started == 0) {
+        free(th);
+        return so_error_set(err, SO_ENUMERIC, "cannot start worker threads");
+    }
+    /* wake for the progress line every half second, or when the last
+     * worker ends (a signal does not end the wait: the workers see the
+     * stop flag between points) */
+    pthread_mutex_lock(&P->mu);
+    while (atomic_load(&P->finished_workers) < started) {
+        struct timespec ts;
+        clock_gettime(CLOCK_REALTIME, &ts);
+        ts.tv_nsec += 500 * 1000 * 1000;
+        if (ts.tv_nsec >= 1000000000L) { ts.tv_sec++; ts.tv_nsec -= 1000000000L; }
+        pthread_cond_timedwait(&P->finished, &P->mu, &ts);
+        if (atomic_load(&P->finished_workers) < started) {
+            pthread_mutex_unlock(&P->mu);
+            progress(P, t0, resumed, nmine, 0);
+            pthread_mutex_lock(&P->mu);
+        }
+    }
+    pthread_mutex_unlock(&P->mu);
+    for (int k = 0; k < started; k++) pthread_join(th[k], NULL);
+    free(th);
+    return SO_OK;
+}
+
+/* The result file from the rows, then the journal removed; no signal in
+ * between, so neither a temporary file nor a stale journal is left behind. */
+static int write_result(pool *P, const run_plan *pl, const int *mine, int nmine, so_sweep_stats *st,
+                        so_error *err)
+{
+    sigset_t old_mask;
+    block_stop_signals(&old_mask);
+    so_outfile of;
+    int rc = so_file_open(&of, pl->out, err);
+    if (rc == SO_OK) {
+        FILE *fp = of.fp;
+        fprintf(fp, "%s\n%s\n", pl->header, P->s->columns);
+        for (int k = 0; k < nmine; k++) fputs(P->rows[mine[k]], fp);
+        rc = so_file_commit(&of, err);
+    }
+    if (rc == SO_OK) {
+        close(P->fd);
+        P->fd = -1;
+        unlink(pl->part);
+        st->complete = 1;
+    }
+    pthread_sigmask(SIG_SETMASK, &old_mask, NULL);
+    return rc;
+}
+
+/* Stages: plan (names, header), collect this shard's points, resume the
+ * rows of an earlier run and open the journal, run the pool, then check
+ * and write the result. */
 int so_sweep_run(so_sweep *s, const so_sweep_opts *o, so_sweep_stats *st, so_error *err)
 {
     so_sweep_stats dummy;
     if (!st) st = &dummy;
     memset(st, 0, sizeof *st);
     double t0 = so_wall_seconds();
-    int nshard = o->nshard > 0 ? o->nshard : 1, shard = o->nshard > 0 ? o->shard : 1;
-    if (shard < 1 || shard > nshard)
-        return so_error_set(err, SO_EINPUT, "shard %d/%d: K must be 1..N", shard, nshard);
-    if (o->jobs < 1 || o->jobs > 1024) return so_error_set(err, SO_EINPUT, "jobs must be 1..1024");
-    char out[SO_PATH_MAX], part[SO_PATH_MAX + 8];
-    shard_out(s, o, out, sizeof out);
-    snprintf(part, sizeof part, "%s.part", out);
-    char header[600];
-    if (nshard > 1) snprintf(header, sizeof header, "%s, shard %d/%d", s->header, shard, nshard);
-    else snprintf(header, sizeof header, "%s", s->header);
+    run_plan pl;
+    int rc = plan_run(s, o, &pl, err);
+    if (rc) return rc;
 
     pool P;
     memset(&P, 0, sizeof P);
@@ -579,67 +763,13 @@ int so_sweep_run(so_sweep *s, const so_sweep_opts *o, so_sweep_stats *st, so_err
     P.rows = calloc((size_t)s->npoints, sizeof *P.rows);
     int *mine = malloc(sizeof *mine * (size_t)s->npoints);
     P.todo = malloc(sizeof *P.todo * (size_t)s->npoints);
-    int rc = SO_OK, nmine = 0;
+    int nmine = 0;
     if (!P.rows || !mine || !P.todo) { rc = so_error_set(err, SO_ENUMERIC, "out of memory"); goto done; }
-    for (int i = shard - 1; i < s->npoints; i += nshard) mine[nmine++] = i;
+    for (int i = pl.shard - 1; i < s->npoints; i += pl.nshard) mine[nmine++] = i;
     st->points = nmine;
-    if ((rc = so_make_parent_dirs(out, err))) goto done;
-    if (o->restart) unlink(part);
-
-    /* rows of an earlier run: the finished CSV of the same sweep, then the
-     * journal of an interrupted one */
-    so_csv_rows old;
-    int got = so_csv_rows_read(out, s->ncolumns, &old, err);
-    if (got > 0) { rc = got; goto done; }
-    if (got == 0) {
-        if (!o->restart && !strcmp(old.header, header) && !strcmp(old.columns, s->columns))
-            for (int i = 0; i < old.n; i++) {
-                int ix = old.index[i];
-                if (ix < s->npoints && ix % nshard == shard - 1 && !P.rows[ix]) {
-                    P.rows[ix] = old.line[i];
-                    old.line[i] = NULL;
-                }
-            }
-        so_csv_rows_free(&old);
-    }
-    got = so_csv_rows_read(part, s->ncolumns, &old, err);
-    if (got > 0) { rc = got; goto done; }
-    if (got == 0) {
-        if (strcmp(old.header, header) || strcmp(old.columns, s->columns)) {
-            rc = so_error_set(err, SO_EINPUT,
-                              "%s is the journal of another sweep (or shard, or version):\n  %s\n"
-                              "this sweep is\n  %s\nremove it, or pass --restart", part, old.header, header);
-            so_csv_rows_free(&old);
-            goto done;
-        }
-        for (int i = 0; i < old.n; i++) {
-            int ix = old.index[i];
-            if (ix < s->npoints && ix % nshard == shard - 1 && !P.rows[ix]) {
-                P.rows[ix] = old.line[i];
-                old.line[i] = NULL;
-            }
-        }
-        long good = old.good_bytes;
-        so_csv_rows_free(&old);
-        /* cut an interrupted last line so new rows start on a line of their own */
-        P.fd = open(part, O_WRONLY | O_APPEND);
-        if (P.fd < 0 || ftruncate(P.fd, good) != 0) {
-            rc = so_error_set(err, SO_EINPUT, "%s: cannot reopen: %s", part, strerror(errno));
-            goto done;
-        }
-    } else {
-        P.fd = open(part, O_WRONLY | O_APPEND | O_CREAT | O_EXCL, 0644);
-        if (P.fd < 0) {
-            rc = so_error_set(err, SO_EINPUT, "%s: cannot create: %s", part, strerror(errno));
-            goto done;
-        }
-        char head[sizeof header + sizeof s->columns + 4];
-        int hl = snprintf(head, sizeof head, "%s\n%s\n", header, s->columns);
-        if (write(P.fd, head, (size_t)hl) != hl) {
-            rc = so_error_set(err, SO_EINPUT, "%s: write failed: %s", part, strerror(errno));
-            goto done;
-        }
-    }
+    if ((rc = so_make_parent_dirs(pl.out, err))) goto done;
+    if (o->restart) unlink(pl.part);
+    if ((rc = resume_journal(&P, &pl, err))) goto done;
     for (int k = 0; k < nmine; k++)
         if (!P.rows[mine[k]]) P.todo[P.ntodo++] = mine[k];
         else {
@@ -649,54 +779,14 @@ int so_sweep_run(so_sweep *s, const so_sweep_opts *o, so_sweep_stats *st, so_err
             st->not_converged += stt == 1;
         }
     P.limit = o->max_points;
-
-    if (P.ntodo > 0) {
-        int nt = o->jobs < P.ntodo ? o->jobs : P.ntodo;
-        pthread_t *th = calloc((size_t)nt, sizeof *th);
-        if (!th) { rc = so_error_set(err, SO_ENUMERIC, "out of memory"); goto done; }
-        /* signals go to this thread, which only watches */
-        sigset_t block, old_mask;
-        sigemptyset(&block);
-        sigaddset(&block, SIGINT);
-        sigaddset(&block, SIGTERM);
-        pthread_sigmask(SIG_BLOCK, &block, &old_mask);
-        int started = 0;
-        for (int k = 0; k < nt; k++)
-            if (pthread_create(&th[k], NULL, worker, &P) == 0) started++;
-            else break;
-        pthread_sigmask(SIG_SETMASK, &old_mask, NULL);
-        if (started == 0) {
-            free(th);
-            rc = so_error_set(err, SO_ENUMERIC, "cannot start worker threads");
-            goto done;
-        }
-        /* wake for the progress line every half second, or when the last
-         * worker ends (a signal does not end the wait: the workers see the
-         * stop flag between points) */
-        pthread_mutex_lock(&P.mu);
-        while (atomic_load(&P.finished_workers) < started) {
-            struct timespec ts;
-            clock_gettime(CLOCK_REALTIME, &ts);
-            ts.tv_nsec += 500 * 1000 * 1000;
-            if (ts.tv_nsec >= 1000000000L) { ts.tv_sec++; ts.tv_nsec -= 1000000000L; }
-            pthread_cond_timedwait(&P.finished, &P.mu, &ts);
-            if (atomic_load(&P.finished_workers) < started) {
-                pthread_mutex_unlock(&P.mu);
-                progress(&P, t0, st->resumed, nmine, 0);
-                pthread_mutex_lock(&P.mu);
-            }
-        }
-        pthread_mutex_unlock(&P.mu);
-        for (int k = 0; k < started; k++) pthread_join(th[k], NULL);
-        free(th);
-    }
+    if ((rc = run_pool(&P, t0, st->resumed, nmine, err))) goto done;
     st->ran = P.ran;
     st->failed += P.failed;
     st->not_converged += P.not_conv;
     progress(&P, t0, st->resumed, nmine, 1);
     if (P.write_failed) {
         rc = so_error_set(err, SO_ENUMERIC, "%s: %s (completed rows are kept; rerun to resume)",
-                          part, P.write_msg);
+                          pl.part, P.write_msg);
         goto done;
     }
     int complete = 1;
@@ -704,30 +794,10 @@ int so_sweep_run(so_sweep *s, const so_sweep_opts *o, so_sweep_stats *st, so_err
     if (!complete) {
         rc = so_error_set(err, SO_EINTERRUPT,
                           "stopped with %d of %d points done; the rows are kept in %s: run the "
-                          "same command again to resume", st->resumed + st->ran, nmine, part);
+                          "same command again to resume", st->resumed + st->ran, nmine, pl.part);
         goto done;
     }
-    /* no signal between writing the result and removing the journal, so
-     * neither a temporary file nor a stale journal is left behind */
-    sigset_t block, old_mask;
-    sigemptyset(&block);
-    sigaddset(&block, SIGINT);
-    sigaddset(&block, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &block, &old_mask);
-    so_outfile of;
-    if ((rc = so_file_open(&of, out, err)) == SO_OK) {
-        FILE *fp = of.fp;
-        fprintf(fp, "%s\n%s\n", header, s->columns);
-        for (int k = 0; k < nmine; k++) fputs(P.rows[mine[k]], fp);
-        rc = so_file_commit(&of, err);
-    }
-    if (rc == SO_OK) {
-        close(P.fd);
-        P.fd = -1;
-        unlink(part);
-        st->complete = 1;
-    }
-    pthread_sigmask(SIG_SETMASK, &old_mask, NULL);
+    rc = write_result(&P, &pl, mine, nmine, st, err);
 done:
     if (P.fd >= 0) close(P.fd);
     for (int i = 0; P.rows && i < s->npoints; i++) free(P.rows[i]);
