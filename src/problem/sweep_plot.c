@@ -266,22 +266,24 @@ static void pretty(const char *name, char *out, size_t n)
     snprintf(out, n, "%s", name);
 }
 
-int so_sweep_plot(const so_sweep *s, const char *csv, const char *path, char *written, size_t wn,
-                  so_error *err)
+/* The figure's file: the caller's, the [plot] file, or the CSV's name with .png. */
+static void plot_path(const plot_spec *p, const char *csv, const char *path, char *outp, size_t n)
 {
-    if (written && wn) written[0] = '\0';
-    plot_spec p;
-    int rc = spec_of(s, &p, err);
-    if (rc) return rc;
-    char outp[SO_PATH_MAX];
-    if (path && *path) snprintf(outp, sizeof outp, "%s", path);
-    else if (p.file) snprintf(outp, sizeof outp, "%s", p.file);
+    if (path && *path) snprintf(outp, n, "%s", path);
+    else if (p->file) snprintf(outp, n, "%s", p->file);
     else {
-        snprintf(outp, sizeof outp, "%s", csv);
+        snprintf(outp, n, "%s", csv);
         char *dot = strrchr(outp, '.'), *sl = strrchr(outp, '/');
         if (dot && (!sl || dot > sl)) *dot = '\0';
-        strncat(outp, ".png", sizeof outp - strlen(outp) - 1);
+        strncat(outp, ".png", n - strlen(outp) - 1);
     }
+}
+
+/* The plotted values of the result's rows, 10 a row: x, y0..y7 (line) or
+ * x, y, z (heat); NaN where missing.  *vals is malloc'd, *nrows rows. */
+static int read_values(const so_sweep *s, const plot_spec *p, const char *csv, double **vals,
+                       int *nrows, so_error *err)
+{
     so_csv_rows rows;
     int got = so_csv_rows_read(csv, s->ncolumns, &rows, err);
     if (got == -1) return so_error_set(err, SO_EINPUT, "%s: no such file (run the sweep first)", csv);
@@ -292,39 +294,164 @@ int so_sweep_plot(const so_sweep *s, const char *csv, const char *path, char *wr
                             s->path);
     }
     int N = rows.n;
-    double *vals = malloc(sizeof *vals * (size_t)(N > 0 ? N : 1) * 10);
-    int cx = column_of(s, p.x);
-    int cy[8], cz = p.heat ? column_of(s, p.z) : -1;
-    for (int k = 0; k < p.ny; k++) cy[k] = column_of(s, p.y[k]);
+    double *v0 = malloc(sizeof *v0 * (size_t)(N > 0 ? N : 1) * 10);
+    int cx = column_of(s, p->x);
+    int cy[8], cz = p->heat ? column_of(s, p->z) : -1;
+    for (int k = 0; k < p->ny; k++) cy[k] = column_of(s, p->y[k]);
     char *buf = malloc(8192);
     char **f = malloc(sizeof *f * (size_t)(s->ncolumns + 1));
-    if (!vals || !buf || !f) {
-        free(vals); free(buf); free(f);
+    if (!v0 || !buf || !f) {
+        free(v0); free(buf); free(f);
         so_csv_rows_free(&rows);
         return so_error_set(err, SO_ENUMERIC, "out of memory");
     }
-    /* vals: x, y0..y7 (line) or x, y, z (heat) per row */
     for (int r = 0; r < N; r++) {
         char line[8192];
         snprintf(line, sizeof line, "%s", rows.line[r]);
         char *nl = strchr(line, '\n');
         if (nl) *nl = '\0';
         int nf = so_csv_split(line, buf, 8192, f, s->ncolumns + 1);
-        double *v = vals + (size_t)r * 10;
+        double *v = v0 + (size_t)r * 10;
         for (int k = 0; k < 10; k++) v[k] = NAN;
         if (nf != s->ncolumns) continue;
         v[0] = num(f[cx]);
-        if (p.heat) {
+        if (p->heat) {
             v[1] = num(f[cy[0]]);
             v[2] = num(f[cz]);
         } else {
-            for (int k = 0; k < p.ny; k++) v[1 + k] = num(f[cy[k]]);
+            for (int k = 0; k < p->ny; k++) v[1 + k] = num(f[cy[k]]);
         }
     }
     free(buf);
     free(f);
     so_csv_rows_free(&rows);
+    *vals = v0;
+    *nrows = N;
+    return SO_OK;
+}
 
+/* a parameter's values in increasing order: g[i] = value ord[i] */
+static void sorted_values(const so_sweep_param *q, int *ord, double *g)
+{
+    for (int i = 0; i < q->n; i++) ord[i] = i;
+    for (int a = 1; a < q->n; a++)
+        for (int b = a; b > 0 && num(q->values[ord[b]]) < num(q->values[ord[b - 1]]); b--) {
+            int t = ord[b]; ord[b] = ord[b - 1]; ord[b - 1] = t;
+        }
+    for (int i = 0; i < q->n; i++) g[i] = num(q->values[ord[i]]);
+}
+
+/* the heat map of z over the grid of the two parameters x and y */
+static int plot_heat(const so_sweep *s, const plot_spec *p, const double *vals, int N, double mkx,
+                     double mky, const so_plot_opts *po, const char *outp, so_error *err)
+{
+    char title[512], xl[256], yl[256], zl[256];
+    int xp = param_of(s, p->x), yp = param_of(s, p->y[0]);
+    int nx = s->param[xp].n, ny = s->param[yp].n;
+    double *gx = malloc(sizeof *gx * (size_t)nx), *gy = malloc(sizeof *gy * (size_t)ny);
+    double *z = malloc(sizeof *z * (size_t)nx * (size_t)ny);
+    int *ox = malloc(sizeof *ox * (size_t)nx), *oy = malloc(sizeof *oy * (size_t)ny);
+    if (!gx || !gy || !z || !ox || !oy) {
+        free(gx); free(gy); free(z); free(ox); free(oy);
+        return so_error_set(err, SO_ENUMERIC, "out of memory");
+    }
+    sorted_values(&s->param[xp], ox, gx);
+    sorted_values(&s->param[yp], oy, gy);
+    for (int k = 0; k < nx * ny; k++) z[k] = NAN;
+    double zmin = HUGE_VAL, bx = NAN, by = NAN;
+    for (int r = 0; r < N; r++) {
+        const double *v = vals + (size_t)r * 10;
+        int i = -1, j = -1;
+        for (int a = 0; a < nx; a++) if (gx[a] == v[0]) i = a;
+        for (int b = 0; b < ny; b++) if (gy[b] == v[1]) j = b;
+        if (i < 0 || j < 0) continue;
+        z[j * nx + i] = v[2];
+        if (isfinite(v[2]) && v[2] < zmin) { zmin = v[2]; bx = v[0]; by = v[1]; }
+    }
+    so_plot_mark marks[2];
+    int nm = 0;
+    char l1[256], l2[256];
+    if (p->mark_min && isfinite(zmin)) {
+        snprintf(l1, sizeof l1, "lowest grid point: %.60s = %g, %.60s = %g (%.4g)", p->x, bx, p->y[0], by, zmin);
+        marks[nm++] = (so_plot_mark){bx, by, l1, SO_MARK_CROSS};
+    }
+    if (isfinite(mkx) && isfinite(mky)) {
+        snprintf(l2, sizeof l2, "%.100s: %.60s = %.4g, %.60s = %.4g", p->mark_label ? p->mark_label : "marked result",
+                 p->x, mkx, p->y[0], mky);
+        marks[nm++] = (so_plot_mark){mkx, mky, l2, SO_MARK_CIRCLE};
+    }
+    pretty(p->x, xl, sizeof xl);
+    pretty(p->y[0], yl, sizeof yl);
+    snprintf(zl, sizeof zl, "%s%s", p->z, "");
+    snprintf(title, sizeof title, "%s", p->title ? p->title : s->name);
+    so_heatmap h = {0};
+    h.nx = nx;
+    h.ny = ny;
+    h.x = gx;
+    h.y = gy;
+    h.z = z;
+    h.xlabel = p->xlabel ? p->xlabel : xl;
+    h.ylabel = p->ylabel ? p->ylabel : yl;
+    h.zlabel = p->zlabel ? p->zlabel : zl;
+    h.title = title;
+    h.zlog = p->zlog;
+    h.contours = p->contours;
+    h.marks = marks;
+    h.nmarks = nm;
+    int rc = so_plot_heatmap(outp, &h, po, err);
+    free(gx); free(gy); free(z); free(ox); free(oy);
+    return rc;
+}
+
+/* up to 8 metrics against one parameter */
+static int plot_lines(const so_sweep *s, const plot_spec *p, const double *vals, int N,
+                      const so_plot_opts *po, const char *outp, so_error *err)
+{
+    char title[512], xl[256], yl[256];
+    double *x = malloc(sizeof *x * (size_t)(N > 0 ? N : 1));
+    double *y = malloc(sizeof *y * (size_t)(N > 0 ? N : 1) * 8);
+    if (!x || !y) {
+        free(x); free(y);
+        return so_error_set(err, SO_ENUMERIC, "out of memory");
+    }
+    for (int r = 0; r < N; r++) {
+        x[r] = p->xlog ? (vals[r * 10] > 0 ? log10(vals[r * 10]) : NAN) : vals[r * 10];
+        for (int k = 0; k < p->ny; k++) y[(size_t)k * N + r] = vals[r * 10 + 1 + k];
+    }
+    so_plot_line lines[8];
+    for (int k = 0; k < p->ny; k++)
+        lines[k] = (so_plot_line){x, y + (size_t)k * N, N, p->ny > 1 ? p->y[k] : NULL, k, 0};
+    int nl = p->ny;
+    double best = HUGE_VAL, bx = NAN;
+    for (int r = 0; r < N; r++)
+        if (isfinite(y[r]) && y[r] < best) { best = y[r]; bx = vals[r * 10]; }
+    if (p->xlog) snprintf(xl, sizeof xl, "log10 %s", p->x);
+    else pretty(p->x, xl, sizeof xl);
+    pretty(p->y[0], yl, sizeof yl);
+    if (p->title) snprintf(title, sizeof title, "%s", p->title);
+    else if (p->mark_min && isfinite(best))
+        snprintf(title, sizeof title, "%.200s (lowest %.100s = %.4g at %.100s = %g)", s->name, p->y[0], best, p->x, bx);
+    else snprintf(title, sizeof title, "%s", s->name);
+    int rc = so_plot_series(outp, lines, nl, p->xlabel ? p->xlabel : xl, p->ylabel ? p->ylabel : yl, title, po, err);
+    free(x);
+    free(y);
+    return rc;
+}
+
+/* Stages: the [plot] spec, the figure's path, the values from the CSV, the
+ * marked result, then a heat map or a line plot. */
+int so_sweep_plot(const so_sweep *s, const char *csv, const char *path, char *written, size_t wn,
+                  so_error *err)
+{
+    if (written && wn) written[0] = '\0';
+    plot_spec p;
+    int rc = spec_of(s, &p, err);
+    if (rc) return rc;
+    char outp[SO_PATH_MAX];
+    plot_path(&p, csv, path, outp, sizeof outp);
+    double *vals = NULL;
+    int N = 0;
+    if ((rc = read_values(s, &p, csv, &vals, &N, err))) return rc;
     double mkx = NAN, mky = NAN;
     if (p.mark_problem && (rc = mark_point(&p, &mkx, &mky, err))) {
         free(vals);
@@ -333,102 +460,8 @@ int so_sweep_plot(const so_sweep *s, const char *csv, const char *path, char *wr
     so_plot_opts po = {0};
     po.width = p.width;
     po.height = p.height;
-    char title[512], xl[256], yl[256], zl[256];
-    if (p.heat) {
-        int xp = param_of(s, p.x), yp = param_of(s, p.y[0]);
-        int nx = s->param[xp].n, ny = s->param[yp].n;
-        double *gx = malloc(sizeof *gx * (size_t)nx), *gy = malloc(sizeof *gy * (size_t)ny);
-        double *z = malloc(sizeof *z * (size_t)nx * (size_t)ny);
-        int *ox = malloc(sizeof *ox * (size_t)nx), *oy = malloc(sizeof *oy * (size_t)ny);
-        if (!gx || !gy || !z || !ox || !oy) {
-            free(gx); free(gy); free(z); free(ox); free(oy); free(vals);
-            return so_error_set(err, SO_ENUMERIC, "out of memory");
-        }
-        /* grid values in increasing order */
-        for (int i = 0; i < nx; i++) ox[i] = i;
-        for (int j = 0; j < ny; j++) oy[j] = j;
-        for (int a = 1; a < nx; a++)
-            for (int b = a; b > 0 && num(s->param[xp].values[ox[b]]) < num(s->param[xp].values[ox[b - 1]]); b--) {
-                int t = ox[b]; ox[b] = ox[b - 1]; ox[b - 1] = t;
-            }
-        for (int a = 1; a < ny; a++)
-            for (int b = a; b > 0 && num(s->param[yp].values[oy[b]]) < num(s->param[yp].values[oy[b - 1]]); b--) {
-                int t = oy[b]; oy[b] = oy[b - 1]; oy[b - 1] = t;
-            }
-        for (int i = 0; i < nx; i++) gx[i] = num(s->param[xp].values[ox[i]]);
-        for (int j = 0; j < ny; j++) gy[j] = num(s->param[yp].values[oy[j]]);
-        for (int k = 0; k < nx * ny; k++) z[k] = NAN;
-        double zmin = HUGE_VAL, bx = NAN, by = NAN;
-        for (int r = 0; r < N; r++) {
-            const double *v = vals + (size_t)r * 10;
-            int i = -1, j = -1;
-            for (int a = 0; a < nx; a++) if (gx[a] == v[0]) i = a;
-            for (int b = 0; b < ny; b++) if (gy[b] == v[1]) j = b;
-            if (i < 0 || j < 0) continue;
-            z[j * nx + i] = v[2];
-            if (isfinite(v[2]) && v[2] < zmin) { zmin = v[2]; bx = v[0]; by = v[1]; }
-        }
-        so_plot_mark marks[2];
-        int nm = 0;
-        char l1[256], l2[256];
-        if (p.mark_min && isfinite(zmin)) {
-            snprintf(l1, sizeof l1, "lowest grid point: %.60s = %g, %.60s = %g (%.4g)", p.x, bx, p.y[0], by, zmin);
-            marks[nm++] = (so_plot_mark){bx, by, l1, SO_MARK_CROSS};
-        }
-        if (isfinite(mkx) && isfinite(mky)) {
-            snprintf(l2, sizeof l2, "%.100s: %.60s = %.4g, %.60s = %.4g", p.mark_label ? p.mark_label : "marked result",
-                     p.x, mkx, p.y[0], mky);
-            marks[nm++] = (so_plot_mark){mkx, mky, l2, SO_MARK_CIRCLE};
-        }
-        pretty(p.x, xl, sizeof xl);
-        pretty(p.y[0], yl, sizeof yl);
-        snprintf(zl, sizeof zl, "%s%s", p.z, "");
-        snprintf(title, sizeof title, "%s", p.title ? p.title : s->name);
-        so_heatmap h = {0};
-        h.nx = nx;
-        h.ny = ny;
-        h.x = gx;
-        h.y = gy;
-        h.z = z;
-        h.xlabel = p.xlabel ? p.xlabel : xl;
-        h.ylabel = p.ylabel ? p.ylabel : yl;
-        h.zlabel = p.zlabel ? p.zlabel : zl;
-        h.title = title;
-        h.zlog = p.zlog;
-        h.contours = p.contours;
-        h.marks = marks;
-        h.nmarks = nm;
-        rc = so_plot_heatmap(outp, &h, &po, err);
-        free(gx); free(gy); free(z); free(ox); free(oy);
-    } else {
-        double *x = malloc(sizeof *x * (size_t)(N > 0 ? N : 1));
-        double *y = malloc(sizeof *y * (size_t)(N > 0 ? N : 1) * 8);
-        if (!x || !y) {
-            free(x); free(y); free(vals);
-            return so_error_set(err, SO_ENUMERIC, "out of memory");
-        }
-        for (int r = 0; r < N; r++) {
-            x[r] = p.xlog ? (vals[r * 10] > 0 ? log10(vals[r * 10]) : NAN) : vals[r * 10];
-            for (int k = 0; k < p.ny; k++) y[(size_t)k * N + r] = vals[r * 10 + 1 + k];
-        }
-        so_plot_line lines[8];
-        for (int k = 0; k < p.ny; k++)
-            lines[k] = (so_plot_line){x, y + (size_t)k * N, N, p.ny > 1 ? p.y[k] : NULL, k, 0};
-        int nl = p.ny;
-        double best = HUGE_VAL, bx = NAN;
-        for (int r = 0; r < N; r++)
-            if (isfinite(y[r]) && y[r] < best) { best = y[r]; bx = vals[r * 10]; }
-        if (p.xlog) snprintf(xl, sizeof xl, "log10 %s", p.x);
-        else pretty(p.x, xl, sizeof xl);
-        pretty(p.y[0], yl, sizeof yl);
-        if (p.title) snprintf(title, sizeof title, "%s", p.title);
-        else if (p.mark_min && isfinite(best))
-            snprintf(title, sizeof title, "%.200s (lowest %.100s = %.4g at %.100s = %g)", s->name, p.y[0], best, p.x, bx);
-        else snprintf(title, sizeof title, "%s", s->name);
-        rc = so_plot_series(outp, lines, nl, p.xlabel ? p.xlabel : xl, p.ylabel ? p.ylabel : yl, title, &po, err);
-        free(x);
-        free(y);
-    }
+    if (p.heat) rc = plot_heat(s, &p, vals, N, mkx, mky, &po, outp, err);
+    else rc = plot_lines(s, &p, vals, N, &po, outp, err);
     free(vals);
     if (!rc && written && wn) snprintf(written, wn, "%s", outp);
     return rc;
