@@ -134,146 +134,188 @@ static int plot_stick(const char *const *files, int nfiles, const char *out, con
     return rc ? cli_fail(cmd, &err) : 0;
 }
 
-int cmd_plot(int argc, char **argv)
-{
-    const char *cmd = "plot";
+/* The command line of swingopt plot. */
+typedef struct plot_args {
     const char *files[MAX_FILES];
-    int nfiles = 0;
-    const char *out = NULL, *kind_s = "auto", *title = NULL, *labels_s = NULL,
-               *coords_s = NULL;
-    int width = 0, height = 0, stick = 0, frames = 0;
-    double font_scale = 0, belt = -1;
-    const char *model_path = NULL;
+    int nfiles;
+    const char *out, *kind_s, *title, *labels_s, *coords_s, *model_path;
+    int width, height, stick, frames;
+    double font_scale, belt;
+} plot_args;
 
+/* an integer option and its range */
+static int int_in_range(const char *cmd, const char *name, const char *val, int lo, int hi, int *x)
+{
+    if (cli_parse_int(cmd, name, val, x)) return SO_EINPUT;
+    if (*x < lo || *x > hi) return cli_usage(cmd, "%s %d out of range (%d..%d)", name, *x, lo, hi);
+    return SO_OK;
+}
+
+/* one --opt VALUE (or --opt=VALUE) at argv[*i]; *i moves past the value */
+static int parse_option(const char *cmd, int argc, char **argv, int *i, plot_args *A)
+{
+    const char *a = argv[*i];
+    char name[64];
+    const char *eq = strchr(a, '=');
+    const char *val = NULL;
+    size_t len = eq ? (size_t)(eq - a) : strlen(a);
+    if (len >= sizeof name) return cli_usage(cmd, "unknown option '%s'", a);
+    memcpy(name, a, len);
+    name[len] = '\0';
+    if (eq) val = eq + 1;
+    else if (*i + 1 < argc) val = argv[++*i];
+    else return cli_usage(cmd, "%s needs a value", name);
+    if (!strcmp(name, "--out")) A->out = val;
+    else if (!strcmp(name, "--kind")) A->kind_s = val;
+    else if (!strcmp(name, "--title")) A->title = val;
+    else if (!strcmp(name, "--labels")) A->labels_s = val;
+    else if (!strcmp(name, "--coords")) A->coords_s = val;
+    else if (!strcmp(name, "--model")) A->model_path = val;
+    else if (!strcmp(name, "--belt-speed")) {
+        if (cli_parse_double(cmd, name, val, &A->belt)) return SO_EINPUT;
+        if (!(A->belt >= 0 && A->belt <= 20))
+            return cli_usage(cmd, "--belt-speed %g out of range (0..20 m/s)", A->belt);
+    }
+    else if (!strcmp(name, "--frames")) return int_in_range(cmd, name, val, 2, 200, &A->frames);
+    else if (!strcmp(name, "--width")) return int_in_range(cmd, name, val, 100, 20000, &A->width);
+    else if (!strcmp(name, "--height")) return int_in_range(cmd, name, val, 100, 20000, &A->height);
+    else if (!strcmp(name, "--font-scale")) {
+        if (cli_parse_double(cmd, name, val, &A->font_scale)) return SO_EINPUT;
+        if (!(A->font_scale >= 0.2 && A->font_scale <= 5))
+            return cli_usage(cmd, "--font-scale %g out of range (0.2..5)", A->font_scale);
+    } else
+        return cli_usage(cmd, "unknown option '%s'", name);
+    return SO_OK;
+}
+
+/* The arguments; -1 when --help was shown. */
+static int parse_args(const char *cmd, int argc, char **argv, plot_args *A)
+{
+    memset(A, 0, sizeof *A);
+    A->kind_s = "auto";
+    A->belt = -1;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) { help(); return 0; }
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) { help(); return -1; }
         if (!strcmp(a, "--quiet")) { cli_quiet = 1; continue; }
-        if (!strcmp(a, "--stick")) { stick = 1; continue; }
+        if (!strcmp(a, "--stick")) { A->stick = 1; continue; }
         if (a[0] == '-' && a[1] == '-') {
-            /* --opt VALUE or --opt=VALUE */
-            char name[64];
-            const char *eq = strchr(a, '=');
-            const char *val = NULL;
-            size_t len = eq ? (size_t)(eq - a) : strlen(a);
-            if (len >= sizeof name) return cli_usage(cmd, "unknown option '%s'", a);
-            memcpy(name, a, len);
-            name[len] = '\0';
-            if (eq) val = eq + 1;
-            else if (i + 1 < argc) val = argv[++i];
-            else return cli_usage(cmd, "%s needs a value", name);
-            if (!strcmp(name, "--out")) out = val;
-            else if (!strcmp(name, "--kind")) kind_s = val;
-            else if (!strcmp(name, "--title")) title = val;
-            else if (!strcmp(name, "--labels")) labels_s = val;
-            else if (!strcmp(name, "--coords")) coords_s = val;
-            else if (!strcmp(name, "--model")) model_path = val;
-            else if (!strcmp(name, "--belt-speed")) {
-                if (cli_parse_double(cmd, name, val, &belt)) return SO_EINPUT;
-                if (!(belt >= 0 && belt <= 20))
-                    return cli_usage(cmd, "--belt-speed %g out of range (0..20 m/s)", belt);
-            }
-            else if (!strcmp(name, "--frames")) {
-                if (cli_parse_int(cmd, name, val, &frames)) return SO_EINPUT;
-                if (frames < 2 || frames > 200)
-                    return cli_usage(cmd, "--frames %d out of range (2..200)", frames);
-            }
-            else if (!strcmp(name, "--width")) {
-                if (cli_parse_int(cmd, name, val, &width)) return SO_EINPUT;
-                if (width < 100 || width > 20000)
-                    return cli_usage(cmd, "--width %d out of range (100..20000)", width);
-            } else if (!strcmp(name, "--height")) {
-                if (cli_parse_int(cmd, name, val, &height)) return SO_EINPUT;
-                if (height < 100 || height > 20000)
-                    return cli_usage(cmd, "--height %d out of range (100..20000)", height);
-            } else if (!strcmp(name, "--font-scale")) {
-                if (cli_parse_double(cmd, name, val, &font_scale)) return SO_EINPUT;
-                if (!(font_scale >= 0.2 && font_scale <= 5))
-                    return cli_usage(cmd, "--font-scale %g out of range (0.2..5)", font_scale);
-            } else
-                return cli_usage(cmd, "unknown option '%s'", name);
+            int rc = parse_option(cmd, argc, argv, &i, A);
+            if (rc) return rc;
             continue;
         }
-        if (nfiles == MAX_FILES) return cli_usage(cmd, "at most %d files", MAX_FILES);
-        files[nfiles++] = a;
+        if (A->nfiles == MAX_FILES) return cli_usage(cmd, "at most %d files", MAX_FILES);
+        A->files[A->nfiles++] = a;
     }
-    if (nfiles == 0) return cli_usage(cmd, "no motion file given");
-    if (!out) return cli_usage(cmd, "--out FILE is required");
-    if (stick) return plot_stick(files, nfiles, out, title, labels_s, model_path, width, frames, belt);
-    if (model_path || frames || belt >= 0)
-        return cli_usage(cmd, "--model, --frames and --belt-speed go with --stick");
+    if (A->nfiles == 0) return cli_usage(cmd, "no motion file given");
+    if (!A->out) return cli_usage(cmd, "--out FILE is required");
+    return SO_OK;
+}
 
-    so_plot_kind kind;
-    if (!strcmp(kind_s, "auto")) kind = SO_PLOT_AUTO;
-    else if (!strcmp(kind_s, "torques")) kind = SO_PLOT_TORQUES;
-    else if (!strcmp(kind_s, "angles")) kind = SO_PLOT_ANGLES;
-    else return cli_usage(cmd, "--kind '%s': use auto, torques or angles", kind_s);
-    if (!so_plot_device_for(out))
-        return cli_usage(cmd, "--out %s: cannot tell the format from the extension "
-                              "(use .png, .svg or .pdf)", out);
-
+/* The legend labels (--labels, else the file stems) and the coordinates
+ * plotted (--coords, the short joint names expanded). */
+typedef struct plot_names {
     char labels_buf[2048], coords_buf[1024];
     char *labels[MAX_FILES];
     char *coords[MAX_COORDS];
     char coord_names[MAX_COORDS][80];
     const char *coord_ptr[MAX_COORDS];
-    int ncoords = 0;
+    int ncoords;
     char stems[MAX_FILES][256];
     const char *label_ptr[MAX_FILES];
-    for (int i = 0; i < nfiles; i++) {
-        so_path_stem(files[i], stems[i], sizeof stems[i]);
-        label_ptr[i] = stems[i];
+} plot_names;
+
+static int plot_names_of(const char *cmd, const plot_args *A, plot_names *N)
+{
+    N->ncoords = 0;
+    for (int i = 0; i < A->nfiles; i++) {
+        so_path_stem(A->files[i], N->stems[i], sizeof N->stems[i]);
+        N->label_ptr[i] = N->stems[i];
     }
-    if (labels_s) {
-        if (strlen(labels_s) >= sizeof labels_buf) return cli_usage(cmd, "--labels too long");
-        strcpy(labels_buf, labels_s);
-        int nl = split_list(labels_buf, labels, MAX_FILES);
-        if (nl != nfiles)
+    if (A->labels_s) {
+        if (strlen(A->labels_s) >= sizeof N->labels_buf) return cli_usage(cmd, "--labels too long");
+        strcpy(N->labels_buf, A->labels_s);
+        int nl = split_list(N->labels_buf, N->labels, MAX_FILES);
+        if (nl != A->nfiles)
             return cli_usage(cmd, "--labels has %d names for %d files", nl < 0 ? MAX_FILES + 1 : nl,
-                             nfiles);
-        for (int i = 0; i < nfiles; i++) label_ptr[i] = labels[i];
+                             A->nfiles);
+        for (int i = 0; i < A->nfiles; i++) N->label_ptr[i] = N->labels[i];
     }
-    if (coords_s) {
-        if (strlen(coords_s) >= sizeof coords_buf) return cli_usage(cmd, "--coords too long");
-        strcpy(coords_buf, coords_s);
-        ncoords = split_list(coords_buf, coords, MAX_COORDS);
-        if (ncoords < 1)
+    if (A->coords_s) {
+        if (strlen(A->coords_s) >= sizeof N->coords_buf) return cli_usage(cmd, "--coords too long");
+        strcpy(N->coords_buf, A->coords_s);
+        N->ncoords = split_list(N->coords_buf, N->coords, MAX_COORDS);
+        if (N->ncoords < 1)
             return cli_usage(cmd, "--coords: give 1 to %d coordinate names", MAX_COORDS);
-        for (int k = 0; k < ncoords; k++) {
-            const char *c = coords[k];
+        for (int k = 0; k < N->ncoords; k++) {
+            const char *c = N->coords[k];
             /* the short joint names */
             if (!strcmp(c, "hip") || !strcmp(c, "knee") || !strcmp(c, "ankle"))
-                snprintf(coord_names[k], sizeof coord_names[k], "%s_angle", c);
+                snprintf(N->coord_names[k], sizeof N->coord_names[k], "%s_angle", c);
             else
-                snprintf(coord_names[k], sizeof coord_names[k], "%s", c);
-            coord_ptr[k] = coord_names[k];
+                snprintf(N->coord_names[k], sizeof N->coord_names[k], "%s", c);
+            N->coord_ptr[k] = N->coord_names[k];
         }
     }
+    return SO_OK;
+}
 
+/* reads the motion files and draws them */
+static int plot_files(const plot_args *A, so_plot_kind kind, const plot_names *N, so_error *err)
+{
     so_motion *mo[MAX_FILES] = {0};
-    so_error err = {0};
+    const int nfiles = A->nfiles;
     int rc = SO_OK;
     for (int i = 0; i < nfiles && !rc; i++) {
         so_motion_read_opts ro;
         memset(&ro, 0, sizeof ro);
-        rc = so_motion_read(files[i], &ro, &mo[i], &err);
+        rc = so_motion_read(A->files[i], &ro, &mo[i], err);
     }
     if (!rc) {
         so_plot_opts po;
         memset(&po, 0, sizeof po);
-        po.width = width;
-        po.height = height;
-        po.title = title;
-        po.font_scale = font_scale;
-        if (ncoords) { po.coords = coord_ptr; po.ncoords = ncoords; }
+        po.width = A->width;
+        po.height = A->height;
+        po.title = A->title;
+        po.font_scale = A->font_scale;
+        if (N->ncoords) { po.coords = N->coord_ptr; po.ncoords = N->ncoords; }
         const so_motion *const *tables = (const so_motion *const *)mo;
         so_plot_kind used = kind == SO_PLOT_AUTO ? so_plot_kind_for(tables, nfiles, &po) : kind;
-        rc = so_plot_motions(out, used, tables, label_ptr, nfiles, &po, &err);
+        rc = so_plot_motions(A->out, used, tables, N->label_ptr, nfiles, &po, err);
         if (!rc && !cli_quiet)
-            fprintf(stderr, "swingopt plot: wrote %s (%s of %d file%s)\n", out,
+            fprintf(stderr, "swingopt plot: wrote %s (%s of %d file%s)\n", A->out,
                     used == SO_PLOT_TORQUES ? "torques" : "angles", nfiles,
                     nfiles == 1 ? "" : "s");
     }
     for (int i = 0; i < nfiles; i++) so_motion_free(mo[i]);
+    return rc;
+}
+
+/* Stages: the arguments, the stick figure or else the kind, the names and
+ * the plot of the files. */
+int cmd_plot(int argc, char **argv)
+{
+    const char *cmd = "plot";
+    plot_args A;
+    int rc = parse_args(cmd, argc, argv, &A);
+    if (rc) return rc < 0 ? 0 : rc;
+    if (A.stick)
+        return plot_stick(A.files, A.nfiles, A.out, A.title, A.labels_s, A.model_path, A.width,
+                          A.frames, A.belt);
+    if (A.model_path || A.frames || A.belt >= 0)
+        return cli_usage(cmd, "--model, --frames and --belt-speed go with --stick");
+
+    so_plot_kind kind;
+    if (!strcmp(A.kind_s, "auto")) kind = SO_PLOT_AUTO;
+    else if (!strcmp(A.kind_s, "torques")) kind = SO_PLOT_TORQUES;
+    else if (!strcmp(A.kind_s, "angles")) kind = SO_PLOT_ANGLES;
+    else return cli_usage(cmd, "--kind '%s': use auto, torques or angles", A.kind_s);
+    if (!so_plot_device_for(A.out))
+        return cli_usage(cmd, "--out %s: cannot tell the format from the extension "
+                              "(use .png, .svg or .pdf)", A.out);
+    plot_names N;
+    if ((rc = plot_names_of(cmd, &A, &N))) return rc;
+    so_error err = {0};
+    rc = plot_files(&A, kind, &N, &err);
     return rc ? cli_fail(cmd, &err) : 0;
 }
