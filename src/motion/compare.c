@@ -81,6 +81,125 @@ static double scale_of(const so_motion *mo, int angle)
     return angle && !mo->in_degrees ? 180.0 / M_PI : 1.0;
 }
 
+/* The column pairs compared (pa[k] in A, pb[k] in B): all matched pairs,
+ * or those o->columns names (each name must be one of a pair). */
+static int select_columns(const so_motion *A, const so_motion *B, const so_compare_opts *o,
+                          char side, int *pa, int *pb, int *npair, so_error *err)
+{
+    int np = match_columns(A, B, side, pa, pb);
+    if (np == 0) {
+        char la[1024], lb[1024];
+        list_columns(A, la, sizeof la);
+        list_columns(B, lb, sizeof lb);
+        return so_error_set(err, SO_EINPUT, "%s and %s have no column in common (side %c; "
+                            "A: %s; B: %s)", A->path, B->path, side, la, lb);
+    }
+    if (o->columns && *o->columns) {
+        char buf[2048];
+        snprintf(buf, sizeof buf, "%s", o->columns);
+        char *save = NULL;
+        for (char *w = strtok_r(buf, ",", &save); w; w = strtok_r(NULL, ",", &save)) {
+            int found = 0;
+            for (int k = 0; k < np && !found; k++)
+                found = !strcmp(A->label[pa[k]], w) || !strcmp(B->label[pb[k]], w);
+            if (!found) {
+                int ia = so_motion_column(A, w), ib = so_motion_column(B, w);
+                return so_error_set(err, SO_EINPUT, "column '%s': %s", w,
+                                    ia > 0 || ib > 0 ? "it has no matching column in the other "
+                                    "file" : "in neither file");
+            }
+        }
+        int m = 0;
+        for (int k = 0; k < np; k++)
+            if (in_list(o->columns, A->label[pa[k]]) || in_list(o->columns, B->label[pb[k]])) {
+                pa[m] = pa[k];
+                pb[m++] = pb[k];
+            }
+        np = m;
+    }
+    *npair = np;
+    return SO_OK;
+}
+
+/* The rows of A compared: inside the window (o->from..o->to, else the
+ * common time range) and inside B's time range (to 1 % of B's step);
+ * they are consecutive, as time increases: first, first + 1, ... */
+static int time_window(const so_motion *A, const so_motion *B, const so_compare_opts *o, int *pfirst,
+                       int *pn, so_error *err)
+{
+    double ta0 = so_motion_get(A, 0, 0), ta1 = so_motion_get(A, A->nrow - 1, 0);
+    double tb0 = so_motion_get(B, 0, 0), tb1 = so_motion_get(B, B->nrow - 1, 0);
+    double tol = 0.01 * (tb1 - tb0) / (B->nrow - 1);
+    double w0 = o->has_from ? o->from : fmax(ta0, tb0);
+    double w1 = o->has_to ? o->to : fmin(ta1, tb1);
+    if (!(w1 > w0))
+        return so_error_set(err, SO_EINPUT, "time window %g to %g s is empty (%s: %g to %g s, "
+                            "%s: %g to %g s)", w0, w1, A->path, ta0, ta1, B->path, tb0, tb1);
+    int first = -1, n = 0;
+    for (int k = 0; k < A->nrow; k++) {
+        double t = so_motion_get(A, k, 0);
+        if (t >= w0 && t <= w1 && t >= tb0 - tol && t <= tb1 + tol) {
+            if (first < 0) first = k;
+            n++;
+        }
+    }
+    if (n < 2)
+        return so_error_set(err, SO_EINPUT, "time window %g to %g s holds %d row%s of %s inside "
+                            "the time range of %s (%g to %g s); A covers %g to %g s", w0, w1, n,
+                            n == 1 ? "" : "s", A->path, B->path, tb0, tb1, ta0, ta1);
+    *pfirst = first;
+    *pn = n;
+    return SO_OK;
+}
+
+/* One column pair: A's values at its rows, B's spline through them (tb:
+ * B's times, yb: room for B's column), and the statistics. */
+static int compare_column(const so_motion *A, const so_motion *B, int ia, int ib, char side,
+                          int first, const double *tb, double *yb, so_compare_result *r, int c,
+                          so_error *err)
+{
+    const int n = r->n;
+    const double tb0 = tb[0], tb1 = tb[B->nrow - 1];
+    so_compare_column *cc = &r->col[c];
+    snprintf(cc->name_a, sizeof cc->name_a, "%s", A->label[ia]);
+    snprintf(cc->name_b, sizeof cc->name_b, "%s", B->label[ib]);
+    cc->kind = so_label_key(A->label[ia], side, so_motion_uses_3d_names(A), cc->key, sizeof cc->key);
+    int rot = so_label_is_angle(cc->key);
+    cc->angle = rot && cc->kind != SO_LABEL_FORCE;
+    cc->unit = unit_of(cc->kind, cc->angle, rot);
+    double sa = scale_of(A, cc->angle), sb = scale_of(B, cc->angle);
+    for (int k = 0; k < B->nrow; k++) yb[k] = so_motion_get(B, k, ib) * sb;
+    so_spline sp;
+    int rc = so_spline_interp(&sp, B->nrow, tb, yb, err);
+    if (rc) return rc;
+    double *a = r->a + (size_t)c * n, *b = r->b + (size_t)c * n;
+    double saa = 0, sbb = 0, sdd = 0, ma = 0, mb = 0;
+    cc->max_diff = -1;
+    for (int k = 0; k < n; k++) {
+        double t = r->t[k];
+        a[k] = so_motion_get(A, first + k, ia) * sa;
+        so_spline_eval(&sp, fmin(fmax(t, tb0), tb1), &b[k], NULL, NULL);
+        double d = a[k] - b[k];
+        saa += a[k] * a[k]; sbb += b[k] * b[k]; sdd += d * d;
+        ma += a[k]; mb += b[k];
+        if (fabs(d) > cc->max_diff) { cc->max_diff = fabs(d); cc->t_max_diff = t; }
+    }
+    so_spline_free(&sp);
+    cc->rms_a = sqrt(saa / n);
+    cc->rms_b = sqrt(sbb / n);
+    cc->rms_diff = sqrt(sdd / n);
+    ma /= n; mb /= n;
+    double cab = 0, caa = 0, cbb = 0;
+    for (int k = 0; k < n; k++) {
+        cab += (a[k] - ma) * (b[k] - mb);
+        caa += (a[k] - ma) * (a[k] - ma);
+        cbb += (b[k] - mb) * (b[k] - mb);
+    }
+    cc->corr = caa > 0 && cbb > 0 ? cab / sqrt(caa * cbb) : NAN;
+    return SO_OK;
+}
+
+/* Stages: the column pairs, the time window, then each pair compared. */
 int so_compare(const so_motion *A, const so_motion *B, const so_compare_opts *o,
                so_compare_result *r, so_error *err)
 {
@@ -94,65 +213,10 @@ int so_compare(const so_motion *A, const so_motion *B, const so_compare_opts *o,
                                          "interpolate", B->path, B->nrow);
     int *pa = malloc((size_t)A->ncol * sizeof *pa), *pb = malloc((size_t)A->ncol * sizeof *pb);
     if (!pa || !pb) { free(pa); free(pb); return so_error_set(err, SO_ENUMERIC, "out of memory"); }
-    int np = match_columns(A, B, side, pa, pb);
-    int rc = SO_OK;
-    if (np == 0) {
-        char la[1024], lb[1024];
-        list_columns(A, la, sizeof la);
-        list_columns(B, lb, sizeof lb);
-        rc = so_error_set(err, SO_EINPUT, "%s and %s have no column in common (side %c; "
-                          "A: %s; B: %s)", A->path, B->path, side, la, lb);
-        goto fail;
-    }
-    if (o->columns && *o->columns) {
-        /* every listed name must be one of a matched pair */
-        char buf[2048];
-        snprintf(buf, sizeof buf, "%s", o->columns);
-        char *save = NULL;
-        for (char *w = strtok_r(buf, ",", &save); w; w = strtok_r(NULL, ",", &save)) {
-            int found = 0;
-            for (int k = 0; k < np && !found; k++)
-                found = !strcmp(A->label[pa[k]], w) || !strcmp(B->label[pb[k]], w);
-            if (!found) {
-                int ia = so_motion_column(A, w), ib = so_motion_column(B, w);
-                rc = so_error_set(err, SO_EINPUT, "column '%s': %s", w,
-                                  ia > 0 || ib > 0 ? "it has no matching column in the other "
-                                  "file" : "in neither file");
-                goto fail;
-            }
-        }
-        int m = 0;
-        for (int k = 0; k < np; k++)
-            if (in_list(o->columns, A->label[pa[k]]) || in_list(o->columns, B->label[pb[k]])) {
-                pa[m] = pa[k];
-                pb[m++] = pb[k];
-            }
-        np = m;
-    }
-    double ta0 = so_motion_get(A, 0, 0), ta1 = so_motion_get(A, A->nrow - 1, 0);
-    double tb0 = so_motion_get(B, 0, 0), tb1 = so_motion_get(B, B->nrow - 1, 0);
-    double tol = 0.01 * (tb1 - tb0) / (B->nrow - 1);
-    double w0 = o->has_from ? o->from : fmax(ta0, tb0);
-    double w1 = o->has_to ? o->to : fmin(ta1, tb1);
-    if (!(w1 > w0)) {
-        rc = so_error_set(err, SO_EINPUT, "time window %g to %g s is empty (%s: %g to %g s, "
-                          "%s: %g to %g s)", w0, w1, A->path, ta0, ta1, B->path, tb0, tb1);
-        goto fail;
-    }
-    int first = -1, n = 0;
-    for (int k = 0; k < A->nrow; k++) {
-        double t = so_motion_get(A, k, 0);
-        if (t >= w0 && t <= w1 && t >= tb0 - tol && t <= tb1 + tol) {
-            if (first < 0) first = k;
-            n++;
-        }
-    }
-    if (n < 2) {
-        rc = so_error_set(err, SO_EINPUT, "time window %g to %g s holds %d row%s of %s inside "
-                          "the time range of %s (%g to %g s); A covers %g to %g s", w0, w1, n,
-                          n == 1 ? "" : "s", A->path, B->path, tb0, tb1, ta0, ta1);
-        goto fail;
-    }
+    int np = 0, first = 0, n = 0;
+    int rc = select_columns(A, B, o, side, pa, pb, &np, err);
+    if (!rc) rc = time_window(A, B, o, &first, &n, err);
+    if (rc) goto fail;
     r->n = n;
     r->ncol = np;
     r->col = calloc((size_t)np, sizeof *r->col);
@@ -165,50 +229,12 @@ int so_compare(const so_motion *A, const so_motion *B, const so_compare_opts *o,
         rc = so_error_set(err, SO_ENUMERIC, "out of memory");
         goto fail;
     }
-    /* rows inside the window are consecutive (time increases) */
     for (int k = 0; k < n; k++) r->t[k] = so_motion_get(A, first + k, 0);
     r->t0 = r->t[0];
     r->t1 = r->t[n - 1];
     for (int k = 0; k < B->nrow; k++) tb[k] = so_motion_get(B, k, 0);
-    int a3 = so_motion_uses_3d_names(A);
-    for (int c = 0; c < np && !rc; c++) {
-        so_compare_column *cc = &r->col[c];
-        snprintf(cc->name_a, sizeof cc->name_a, "%s", A->label[pa[c]]);
-        snprintf(cc->name_b, sizeof cc->name_b, "%s", B->label[pb[c]]);
-        cc->kind = so_label_key(A->label[pa[c]], side, a3, cc->key, sizeof cc->key);
-        int rot = so_label_is_angle(cc->key);
-        cc->angle = rot && cc->kind != SO_LABEL_FORCE;
-        cc->unit = unit_of(cc->kind, cc->angle, rot);
-        double sa = scale_of(A, cc->angle), sb = scale_of(B, cc->angle);
-        for (int k = 0; k < B->nrow; k++) yb[k] = so_motion_get(B, k, pb[c]) * sb;
-        so_spline sp;
-        rc = so_spline_interp(&sp, B->nrow, tb, yb, err);
-        if (rc) break;
-        double *a = r->a + (size_t)c * n, *b = r->b + (size_t)c * n;
-        double saa = 0, sbb = 0, sdd = 0, ma = 0, mb = 0;
-        cc->max_diff = -1;
-        for (int k = 0; k < n; k++) {
-            double t = r->t[k];
-            a[k] = so_motion_get(A, first + k, pa[c]) * sa;
-            so_spline_eval(&sp, fmin(fmax(t, tb0), tb1), &b[k], NULL, NULL);
-            double d = a[k] - b[k];
-            saa += a[k] * a[k]; sbb += b[k] * b[k]; sdd += d * d;
-            ma += a[k]; mb += b[k];
-            if (fabs(d) > cc->max_diff) { cc->max_diff = fabs(d); cc->t_max_diff = t; }
-        }
-        so_spline_free(&sp);
-        cc->rms_a = sqrt(saa / n);
-        cc->rms_b = sqrt(sbb / n);
-        cc->rms_diff = sqrt(sdd / n);
-        ma /= n; mb /= n;
-        double cab = 0, caa = 0, cbb = 0;
-        for (int k = 0; k < n; k++) {
-            cab += (a[k] - ma) * (b[k] - mb);
-            caa += (a[k] - ma) * (a[k] - ma);
-            cbb += (b[k] - mb) * (b[k] - mb);
-        }
-        cc->corr = caa > 0 && cbb > 0 ? cab / sqrt(caa * cbb) : NAN;
-    }
+    for (int c = 0; c < np && !rc; c++)
+        rc = compare_column(A, B, pa[c], pb[c], side, first, tb, yb, r, c, err);
     free(tb);
     free(yb);
     if (rc) goto fail;
