@@ -142,6 +142,110 @@ static void draw_legend(const legend_entry *e, int n, const legend_layout *L, do
     }
 }
 
+/* Widens lo..hi (when *any, else sets it) to the finite x (or y) ranges
+ * of n series; *any set when one had a finite value. */
+static void series_range(const so_plot_line *s, int n, int use_y, int *any, double *xlo, double *xhi)
+{
+    for (int i = 0; i < n; i++) {
+        double lo = 0, hi = 0;
+        if (!range_of(use_y ? s[i].y : s[i].x, s[i].n, &lo, &hi)) continue;
+        if (!*any || lo < *xlo) *xlo = lo;
+        if (!*any || hi > *xhi) *xhi = hi;
+        *any = 1;
+    }
+}
+
+/* Layout in normalised page coordinates, in units of the character height
+ * so it holds for any page size. */
+typedef struct panels_layout {
+    double cx, cy, fs;
+    double title_h, left, right, legend_h, bottom, top, gap, ph;
+    double xlo, xhi; /* the common x range */
+    legend_layout lay;
+} panels_layout;
+
+static void panels_layout_of(const so_plot_panel *panels, int npanel, const so_plot_ctx *c,
+                             int has_title, const legend_entry *leg, int nleg, panels_layout *L)
+{
+    const double cx = c->ch_x, cy = c->ch_y;
+    L->cx = cx;
+    L->cy = cy;
+    int any_ptitle = 0;
+    for (int k = 1; k < npanel; k++) any_ptitle |= panels[k].title && *panels[k].title;
+    L->title_h = has_title ? 2.6 * cy : 0.0;
+    L->left = 9.0 * cx;
+    L->right = 1.0 - 3.0 * cx;
+    L->lay = legend_plan(leg, nleg, L->right - L->left, cx);
+    L->legend_h = nleg ? L->lay.nrow * 1.9 * cy + 0.6 * cy : 0.0;
+    L->bottom = 4.8 * cy;
+    L->top = 1.0 - 1.2 * cy - L->title_h - L->legend_h;
+    if (panels[0].title && *panels[0].title) L->top -= 1.8 * cy;
+    L->gap = (any_ptitle ? 3.2 : 1.4) * cy;
+    L->ph = (L->top - L->bottom - L->gap * (npanel - 1)) / npanel;
+}
+
+/* Panel k: its y range, grid, series, frame and labels (the x axis and
+ * label on the last panel only). */
+static void draw_panel(const so_plot_panel *p, int k, int last, const panels_layout *L)
+{
+    const double cy = L->cy, ph = L->ph, fs = L->fs, xlo = L->xlo, xhi = L->xhi;
+    const double y1 = L->top - k * (ph + L->gap), y0 = y1 - ph;
+    double ylo = 0, yhi = 0;
+    if (p->ymin < p->ymax) {
+        ylo = p->ymin;
+        yhi = p->ymax;
+    } else {
+        int any = 0;
+        series_range(p->series, p->nseries, 1, &any, &ylo, &yhi);
+        if (!any) { ylo = -1; yhi = 1; }
+        pad_range(&ylo, &yhi, 0.06);
+    }
+    plvpor(L->left, L->right, y0, y1);
+    plwind(xlo, xhi, ylo, yhi);
+
+    /* Grid under the data, light grey; zero line a little darker. */
+    plcol0(SO_PLOT_COL_GRID);
+    pllsty(1);
+    plwidth(1.0);
+    plbox("g", 0.0, 0, "g", 0.0, 0);
+    if (ylo < 0 && yhi > 0) {
+        const double zx[2] = {xlo, xhi}, zy[2] = {0.0, 0.0};
+        plwidth(2.0);
+        plline(2, zx, zy);
+    }
+    for (int i = 0; i < p->nseries; i++) {
+        const so_plot_line *s = &p->series[i];
+        so_plot_pen(s->style >= 0 ? s->style : i, s->width);
+        so_plot_polyline(s->x, s->y, s->n);
+    }
+    pllsty(1);
+    plwidth(1.0);
+    plcol0(SO_PLOT_COL_FG);
+    plbox(last ? "bcnst" : "bcst", 0.0, 0, "bcnstv", 0.0, 0);
+    char buf[1024];
+    if (p->ylabel && *p->ylabel) {
+        /* Shrink a label longer than its panel (estimated at 0.6
+         * character heights per character) so stacked labels never
+         * run into each other. */
+        so_plot_text(buf, sizeof buf, p->ylabel);
+        const double need = 0.6 * cy * (double)strlen(p->ylabel);
+        const double shrink = need > 0.97 * ph ? fmax(0.5, 0.97 * ph / need) : 1.0;
+        if (shrink < 1.0) plschr(0.0, fs * shrink);
+        plmtex("l", 5.6 / shrink, 0.5, 0.5, buf);
+        if (shrink < 1.0) plschr(0.0, fs);
+    }
+    if (p->title && *p->title) {
+        so_plot_text(buf, sizeof buf, p->title);
+        plmtex("t", 0.9, 0.5, 0.5, buf);
+    }
+    if (last && p->xlabel && *p->xlabel) {
+        so_plot_text(buf, sizeof buf, p->xlabel);
+        plmtex("b", 3.2, 0.5, 0.5, buf);
+    }
+}
+
+/* Stages: check, the common x range, the legend entries, the layout, each
+ * panel, the legend and the title. */
 int so_plot_panels(const char *path, const so_plot_panel *panels, int npanel,
                    const so_plot_opts *opts, so_error *err)
 {
@@ -149,128 +253,37 @@ int so_plot_panels(const char *path, const so_plot_panel *panels, int npanel,
     if (rc) return rc;
     int width = opts && opts->width > 0 ? opts->width : DEFAULT_WIDTH;
     int height = opts && opts->height > 0 ? opts->height : DEFAULT_HEIGHT;
-    double fs = opts && opts->font_scale > 0 ? opts->font_scale : 1.0;
+    panels_layout L;
+    memset(&L, 0, sizeof L);
+    L.fs = opts && opts->font_scale > 0 ? opts->font_scale : 1.0;
     const char *title = opts && opts->title && *opts->title ? opts->title : NULL;
 
-    /* Common x range. */
-    double xlo = 0, xhi = 0;
     int anyx = 0;
     for (int k = 0; k < npanel; k++)
-        for (int i = 0; i < panels[k].nseries; i++) {
-            double lo = 0, hi = 0;
-            if (!range_of(panels[k].series[i].x, panels[k].series[i].n, &lo, &hi)) continue;
-            if (!anyx || lo < xlo) xlo = lo;
-            if (!anyx || hi > xhi) xhi = hi;
-            anyx = 1;
-        }
-    if (!(xhi > xlo)) pad_range(&xlo, &xhi, 0.0);
+        series_range(panels[k].series, panels[k].nseries, 0, &anyx, &L.xlo, &L.xhi);
+    if (!(L.xhi > L.xlo)) pad_range(&L.xlo, &L.xhi, 0.0);
 
     legend_entry *leg = calloc(MAX_LEGEND, sizeof *leg);
     if (!leg) return so_error_set(err, SO_ENUMERIC, "%s: out of memory", path);
     int nleg = collect_legend(panels, npanel, leg);
 
     so_plot_ctx c;
-    rc = so_plot_begin(&c, path, width, height, fs, err);
+    rc = so_plot_begin(&c, path, width, height, L.fs, err);
     if (rc) { free(leg); return rc; }
-    const double cx = c.ch_x, cy = c.ch_y;
-
-    /* Layout in normalised page coordinates, in units of the character
-     * height so it holds for any page size. */
-    int any_ptitle = 0;
-    for (int k = 1; k < npanel; k++) any_ptitle |= panels[k].title && *panels[k].title;
-    const double title_h = title ? 2.6 * cy : 0.0;
-    const double left = 9.0 * cx, right = 1.0 - 3.0 * cx;
-    const legend_layout lay = legend_plan(leg, nleg, right - left, cx);
-    const double legend_h = nleg ? lay.nrow * 1.9 * cy + 0.6 * cy : 0.0;
-    const double bottom = 4.8 * cy;
-    double top = 1.0 - 1.2 * cy - title_h - legend_h;
-    if (panels[0].title && *panels[0].title) top -= 1.8 * cy;
-    const double gap = (any_ptitle ? 3.2 : 1.4) * cy;
-    const double ph = (top - bottom - gap * (npanel - 1)) / npanel;
+    panels_layout_of(panels, npanel, &c, title != NULL, leg, nleg, &L);
     int ok = 1, fail = SO_OK;
-    if (!(ph > 4.0 * cy)) {
+    if (!(L.ph > 4.0 * L.cy)) {
         ok = 0;
         fail = so_error_set(err, SO_EINPUT, "%s: %dx%d is too small for %d panels", path,
                             width, height, npanel);
     }
-
-    char buf[1024];
-    for (int k = 0; ok && k < npanel; k++) {
-        const so_plot_panel *p = &panels[k];
-        const double y1 = top - k * (ph + gap), y0 = y1 - ph;
-        double ylo = 0, yhi = 0;
-        if (p->ymin < p->ymax) {
-            ylo = p->ymin;
-            yhi = p->ymax;
-        } else {
-            int any = 0;
-            for (int i = 0; i < p->nseries; i++) {
-                double lo = 0, hi = 0;
-                if (!range_of(p->series[i].y, p->series[i].n, &lo, &hi)) continue;
-                if (!any || lo < ylo) ylo = lo;
-                if (!any || hi > yhi) yhi = hi;
-                any = 1;
-            }
-            if (!any) { ylo = -1; yhi = 1; }
-            pad_range(&ylo, &yhi, 0.06);
-        }
-        plvpor(left, right, y0, y1);
-        plwind(xlo, xhi, ylo, yhi);
-
-        /* Grid under the data, light grey; zero line a little darker. */
-        plcol0(SO_PLOT_COL_GRID);
-        pllsty(1);
-        plwidth(1.0);
-        plbox("g", 0.0, 0, "g", 0.0, 0);
-        if (ylo < 0 && yhi > 0) {
-            const double zx[2] = {xlo, xhi}, zy[2] = {0.0, 0.0};
-            plwidth(2.0);
-            plline(2, zx, zy);
-        }
-        for (int i = 0; i < p->nseries; i++) {
-            const so_plot_line *s = &p->series[i];
-            so_plot_pen(s->style >= 0 ? s->style : i, s->width);
-            so_plot_polyline(s->x, s->y, s->n);
-        }
-        pllsty(1);
-        plwidth(1.0);
-        plcol0(SO_PLOT_COL_FG);
-        const int last = k == npanel - 1;
-        plbox(last ? "bcnst" : "bcst", 0.0, 0, "bcnstv", 0.0, 0);
-        if (p->ylabel && *p->ylabel) {
-            /* Shrink a label longer than its panel (estimated at 0.6
-             * character heights per character) so stacked labels never
-             * run into each other. */
-            so_plot_text(buf, sizeof buf, p->ylabel);
-            const double need = 0.6 * cy * (double)strlen(p->ylabel);
-            const double shrink = need > 0.97 * ph ? fmax(0.5, 0.97 * ph / need) : 1.0;
-            if (shrink < 1.0) plschr(0.0, fs * shrink);
-            plmtex("l", 5.6 / shrink, 0.5, 0.5, buf);
-            if (shrink < 1.0) plschr(0.0, fs);
-        }
-        if (p->title && *p->title) {
-            so_plot_text(buf, sizeof buf, p->title);
-            plmtex("t", 0.9, 0.5, 0.5, buf);
-        }
-        if (last && p->xlabel && *p->xlabel) {
-            so_plot_text(buf, sizeof buf, p->xlabel);
-            plmtex("b", 3.2, 0.5, 0.5, buf);
-        }
-    }
-
+    for (int k = 0; ok && k < npanel; k++) draw_panel(&panels[k], k, k == npanel - 1, &L);
     if (ok && nleg) {
-        const double ltop = 1.0 - 1.2 * cy - title_h;
-        draw_legend(leg, nleg, &lay, left, right, ltop - legend_h, ltop);
+        const double ltop = 1.0 - 1.2 * L.cy - L.title_h;
+        draw_legend(leg, nleg, &L.lay, L.left, L.right, ltop - L.legend_h, ltop);
     }
-    if (ok && title) {
-        plvpor(0.0, 1.0, 0.0, 1.0);
-        plwind(0, 1, 0, 1);
-        plschr(0.0, 1.25 * fs);
-        so_plot_text(buf, sizeof buf, title);
-        plcol0(SO_PLOT_COL_FG);
-        plptex(0.5 * (left + right), 1.0 - 1.2 * cy - 0.5 * title_h, 1.0, 0.0, 0.5, buf);
-        plschr(0.0, fs);
-    }
+    if (ok && title)
+        so_plot_title(title, 0.5 * (L.left + L.right), 1.0 - 1.2 * L.cy - 0.5 * L.title_h, L.fs);
     free(leg);
     rc = so_plot_end(&c, ok, err);
     return ok ? rc : fail;

@@ -398,3 +398,15 @@ void so_plot_preload(void)
     page_close(&c);
     pthread_mutex_unlock(&plot_mutex);
 }
+
+void so_plot_title(const char *title, double x, double y, double fs)
+{
+    char buf[1024];
+    plvpor(0.0, 1.0, 0.0, 1.0);
+    plwind(0, 1, 0, 1);
+    plschr(0.0, 1.25 * fs);
+    so_plot_text(buf, sizeof buf, title);
+    plcol0(SO_PLOT_COL_FG);
+    plptex(x, y, 1.0, 0.0, 0.5, buf);
+    plschr(0.0, fs);
+}

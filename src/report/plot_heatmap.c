@@ -318,18 +318,6 @@ static void draw_legend(const so_heatmap *h, const hm_layout *L)
     }
 }
 
-static void draw_title(const char *title, const hm_layout *L, double fs)
-{
-    char buf[1024];
-    plvpor(0.0, 1.0, 0.0, 1.0);
-    plwind(0, 1, 0, 1);
-    plschr(0.0, 1.25 * fs);
-    so_plot_text(buf, sizeof buf, title);
-    plcol0(SO_PLOT_COL_FG);
-    plptex(0.5 * (L->left + L->right), 1.0 - 2.0 * L->cy, 1.0, 0.0, 0.5, buf);
-    plschr(0.0, fs);
-}
-
 /* Stages: check, colour range, cell edges, layout, then the map (cells,
  * contours, marks, axes), the colour bar, the legend and the title. */
 int so_plot_heatmap(const char *path, const so_heatmap *h, const so_plot_opts *opts, so_error *err)
@@ -372,7 +360,7 @@ int so_plot_heatmap(const char *path, const so_heatmap *h, const so_plot_opts *o
     draw_axes(h);
     draw_colour_bar(h, &L);
     draw_legend(h, &L);
-    if (title) draw_title(title, &L, fs);
+    if (title) so_plot_title(title, 0.5 * (L.left + L.right), 1.0 - 2.0 * L.cy, fs);
     free(ex);
     free(ey);
     return so_plot_end(&c, 1, err);

@@ -40,6 +40,9 @@ int so_plot_end(so_plot_ctx *c, int ok, so_error *err);
 
 /* Copy text for PLplot, doubling its escape character '#'. */
 void so_plot_text(char *dst, size_t n, const char *src);
+/* A page title centred at (x, y) in page coordinates, 1.25 times the font
+ * scale fs; leaves the whole page as viewport and window. */
+void so_plot_title(const char *title, double x, double y, double fs);
 /* Pen for series style k (colour, dash pattern) and width; the colour
  * map 0 index and the pllsty number behind it. */
 void so_plot_pen(int k, double width);
