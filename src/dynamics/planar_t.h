@@ -210,7 +210,23 @@ static int pl_root3(const so_model *m, SO_DATA *d, int pres, SO_T *udot, SO_T *t
  * known-acceleration joints of sec. 9.2) in planar algebra.  Joints with
  * prescribed[i] take udot[i] as given and return tau[i]; the others take
  * tau[i] and return udot[i].  O(n), no mass matrix.  Transforms already in
- * d.  Returns SO_ENUMERIC if an articulated pivot is not positive. */
+ * d.  Returns SO_ENUMERIC if an articulated pivot is not positive.
+ *
+ * Kept as one function (about 160 lines) on purpose, so that it reads
+ * line by line against the book's table: its three passes share the
+ * per-link quantities (v, c, IA, pA, U, D, u) of Table 7.1 and the
+ * planar-root special case runs through all three.  The passes, each
+ * marked by its loop below:
+ *   1. outward (i = first..n-1): velocities v_i, velocity-product
+ *      accelerations c_i (cb), rigid-body inertias I_i (IA) and bias
+ *      forces p_i (pA);
+ *   2. inward (i = n-1..first): articulated inertias IA_i and bias forces
+ *      pA_i, with U_i, D_i, u_i for the free joints, each passed on to the
+ *      parent; the 3-dof root ends it (pl_root3 solves its accelerations);
+ *   3. outward (i = (root3 ? 3 : 0)..n-1): accelerations a_i, then udot_i
+ *      of the free joints and tau_i of the prescribed ones.
+ * Splitting a pass out would need those arrays and the root flags as
+ * parameters and hide the book's order of operations. */
 SO_TLINK int so_pl_aba(const so_model *m, SO_DATA *d, const SO_T *u, const int *prescribed, SO_T *udot,
                     SO_T *tau)
 {
