@@ -170,7 +170,8 @@ const so_task_spec *so_task_result_spec(const so_task_result *r);
 /* The result's trajectory as a motion table (NULL when failed). */
 so_motion *so_task_motion(const so_task_result *r, so_error *err);
 /* The result's trajectory (time, q, u, udot, tau; inverse: the swing with
- * its torques), owned by r; NULL when failed. */
+ * its torques; prepare: the swing cut from the trial), owned by r; NULL
+ * when failed. */
 const so_traj *so_task_traj(const so_task_result *r);
 /* The table that so_task_write writes to out (track: the trajectory plus
  * <q>_feedback_torque columns); NULL when failed or out of memory. */

@@ -46,8 +46,6 @@ typedef struct lab {
     so_traj *s;
     so_motion *data_mo;           /* q only, for plots */
     const char *data_from;        /* "kinematics", "file", "builtin" */
-    so_prepare_result prep;       /* when prepared from a trial */
-    int prepared;
     const double *tau;            /* inverse dynamics at the samples (the
                                    * inverse step's result), NULL if it failed */
     int hka[3];                   /* hip, knee, ankle coordinates (-1: none) */
@@ -131,31 +129,29 @@ static int step_data(lab *L, so_summary *js, so_error *err)
         if (!o->grf)
             return so_error_set(err, SO_EINPUT, "--kinematics needs --grf (the ground reaction forces "
                                                 "give toe-off and heel strike)");
-        so_motion *kin = NULL, *grf = NULL;
-        so_prepare_opts po;
-        so_prepare_opts_default(&po);
-        po.map = o->map;
-        rc = so_motion_read(o->kinematics, NULL, &kin, err);
-        if (!rc) rc = so_motion_read(o->grf, NULL, &grf, err);
-        L->prepared = 1;
-        if (!rc) rc = so_prepare(L->m, kin, grf, &po, &L->prep, err);
-        so_motion_free(kin);
-        so_motion_free(grf);
+        /* the prepare task: the swing and its summary keys */
+        so_task_spec *t = so_task_create(SO_TASK_PREPARE, L->m, NULL, err);
+        if (!t) return err->code ? err->code : SO_EINPUT;
+        so_task_set_side(t, o->map.side);
+        rc = so_task_set_map(t, o->map.map, err);
+        if (!rc) rc = so_task_set(t, "kinematics", o->kinematics, NULL, 0, err);
+        if (!rc) rc = so_task_set(t, "grf", o->grf, NULL, 0, err);
+        /* the lab writes the swing itself (below); out names it for the
+         * check, and the lab's mot and dat keys replace the task's */
+        if (!rc) rc = so_task_set(t, "out", P(L, "gait_swing.mot"), NULL, 0, err);
+        if (!rc) rc = so_task_check(t, NULL, err);
+        so_task_result *r = NULL;
+        if (!rc) rc = so_task_run(t, &r, err);
+        if (!rc && (!r || so_task_state(r) == SO_RUN_FAILED)) rc = err->code ? err->code : SO_ENUMERIC;
+        if (!rc) {
+            L->s = calloc(1, sizeof *L->s);
+            if (!L->s || so_traj_copy(L->s, so_task_traj(r))) rc = oom(err);
+        }
+        if (!rc) rc = so_task_summary(r, js, err);
+        so_task_result_free(r);
+        so_task_free(t);
         if (rc) return rc;
-        L->s = calloc(1, sizeof *L->s);
-        if (!L->s || so_traj_copy(L->s, L->prep.swing)) return oom(err);
         L->data_from = "kinematics";
-        so_summary_set_string(js, "kinematics", o->kinematics, err);
-        so_summary_set_string(js, "grf", o->grf, err);
-        so_summary_set_string(js, "grf_column", L->prep.grf_label, err);
-        double ev[2] = {L->prep.t0, L->prep.t1};
-        so_summary_set_array(js, "events", ev, 2, err);
-        so_summary_set_int(js, "swing", L->prep.swing_used, err);
-        so_summary_set_int(js, "swings_found", L->prep.found.n, err);
-        so_summary_set_number(js, "threshold_n", po.threshold_n, err);
-        so_summary_set_number(js, "cutoff_hz", po.cutoff_hz, err);
-        so_summary_set_string(js, "smoother", po.smoother == SO_SMOOTH_SPLINE ? "spline" : "butterworth", err);
-        so_summary_set_number(js, "sample_rate_hz", L->prep.fs, err);
     } else if (o->data) {
         if ((rc = so_swing_read(L->m, o->data, &o->map, &L->s, err))) return rc;
         L->data_from = "file";
@@ -169,11 +165,13 @@ static int step_data(lab *L, so_summary *js, so_error *err)
     so_summary_set_string(js, "command", "data", err);
     so_summary_set_string(js, "from", L->data_from, err);
     so_summary_set_string(js, "source", s->source, err);
-    so_summary_set_string(js, "side", side, err);
-    so_summary_set_int(js, "rows", s->n, err);
+    if (!o->kinematics) { /* the prepare task's summary has these */
+        so_summary_set_string(js, "side", side, err);
+        so_summary_set_int(js, "rows", s->n, err);
+    }
     so_summary_set_number(js, "t0", s->t[0], err);
     so_summary_set_number(js, "t1", s->t[s->n - 1], err);
-    so_summary_set_number(js, "duration_s", s->t[s->n - 1] - s->t[0], err);
+    if (!o->kinematics) so_summary_set_number(js, "duration_s", s->t[s->n - 1] - s->t[0], err);
     so_summary_set_number(js, "sample_interval_s", (s->t[s->n - 1] - s->t[0]) / (s->n - 1), err);
     int tx = so_model_dof(L->m, "pelvis_tx");
     if (tx >= 0) {
@@ -1049,7 +1047,6 @@ int so_lab_run(const so_lab_opts *o, so_lab_result *res, so_error *err)
     }
     so_motion_free(L.data_mo);
     so_traj_delete(L.s);
-    if (L.prepared) so_prepare_result_free(&L.prep);
     so_model_free(L.m);
     return rc;
 }

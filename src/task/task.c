@@ -352,6 +352,7 @@ const so_traj *so_task_traj(const so_task_result *r)
     case SO_TASK_PASSIVE: return &r->pas.sim.traj;
     case SO_TASK_TRACK: return &r->trk.sim.traj;
     case SO_TASK_COLLOCATE: return &r->col.traj;
+    case SO_TASK_PREPARE: return r->prep.swing;
     default: return NULL;
     }
 }
