@@ -757,12 +757,10 @@ static void sec_passive(rep *R)
               "pelvis motion taken from the data rather than from the rest of the body.");
 }
 
-static void sec_stretches(rep *R)
+/* Section 7.1: tracking with feedback. */
+static void stretch_track(rep *R)
 {
     doc *d = &R->d;
-    doc_h(d, 2, "7. Stretches");
-
-    /* 7.1 tracking */
     const so_summary *T = R->S[SO_LAB_TRACK], *Fs = R->S[SO_LAB_FORWARD_SAMPLED];
     doc_h(d, 3, "7.1 Forward dynamics that agrees with the data: feedback");
     if (!step_missing(R, SO_LAB_TRACK)) {
@@ -793,8 +791,12 @@ static void sec_stretches(rep *R)
                                               : "");
         doc_fig(d, "track_torques.png", "Tracking: total torque and its feedback part at hip, knee and ankle.");
     }
+}
 
-    /* 7.2 free ankle */
+/* Section 7.2: passive swing with a free ankle. */
+static void stretch_free_ankle(rep *R)
+{
+    doc *d = &R->d;
     const so_summary *P0 = R->S[SO_LAB_PASSIVE], *PA = R->S[SO_LAB_PASSIVE_FREE_ANKLE];
     doc_h(d, 3, "7.2 Passive swing with a free ankle");
     if (!step_missing(R, SO_LAB_PASSIVE_FREE_ANKLE)) {
@@ -819,8 +821,13 @@ static void sec_stretches(rep *R)
         doc_fig(d, "stick_passive_free_ankle.png",
                 "Stick figure, data (black) and passive swing with a free ankle (vermillion).");
     }
+}
 
-    /* 7.3 knee ligament */
+/* Section 7.3: passive knee ligament. */
+static void stretch_ligament(rep *R)
+{
+    doc *d = &R->d;
+    const so_summary *P0 = R->S[SO_LAB_PASSIVE];
     const so_summary *PL = R->S[SO_LAB_PASSIVE_LIGAMENT];
     doc_h(d, 3, "7.3 Passive knee ligament against hyperextension");
     if (!step_missing(R, SO_LAB_PASSIVE_LIGAMENT)) {
@@ -850,8 +857,12 @@ static void sec_stretches(rep *R)
         doc_fig(d, "stick_passive_ligament.png",
                 "Stick figure, data (black) and passive swing with the knee ligament (vermillion).");
     }
+}
 
-    /* 7.4 collocation */
+/* Section 7.4: direct collocation. */
+static void stretch_collocate(rep *R)
+{
+    doc *d = &R->d;
     const so_summary *C = R->S[SO_LAB_COLLOCATE];
     doc_h(d, 3, "7.4 The smallest hip and knee torques: direct collocation");
     if (!step_missing(R, SO_LAB_COLLOCATE)) {
@@ -892,6 +903,15 @@ static void sec_stretches(rep *R)
         doc_fig(d, "collocate.png", "Collocation: hip and knee torques against inverse dynamics, and angles against "
                                     "the data.");
     }
+}
+
+static void sec_stretches(rep *R)
+{
+    doc_h(&R->d, 2, "7. Stretches");
+    stretch_track(R);
+    stretch_free_ankle(R);
+    stretch_ligament(R);
+    stretch_collocate(R);
 }
 
 static void sec_files(rep *R)
