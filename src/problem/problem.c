@@ -150,13 +150,9 @@ static int model_spec(const so_ptext *t, const so_vars *v, so_model_spec *s, con
     return SO_OK;
 }
 
-int so_problem_build(const so_ptext *t, const so_vars *v, so_resources *res, int task_override,
-                     so_problem **out, so_error *err)
+/* Every section is known, and so is every key of [problem] and of the task sections. */
+static int check_keys(const so_ptext *t, so_error *err)
 {
-    *out = NULL;
-    char val[SO_VALUE_MAX];
-    int rc;
-    const char *pfile = t->n ? t->e[0].file : t->nfiles ? t->files[0] : "(problem)";
     for (int i = 0; i < t->n; i++) {
         const so_entry *e = &t->e[i];
         if (!known_section(e->section))
@@ -175,34 +171,44 @@ int so_problem_build(const so_ptext *t, const so_vars *v, so_resources *res, int
         if (so_task_from_name(e->section, &tt) == 0 && !key_in_table(tt, e->key))
             return unknown_key(tt, e, err);
     }
-    so_task task;
-    const so_entry *te = so_ptext_find(t, "problem", "task");
-    if (task_override >= 0) {
-        task = (so_task)task_override;
-    } else {
-        if (!te)
-            return so_error_at(err, SO_EINPUT, pfile, 0,
-                               "no task: add [problem] task = inverse, forward, passive, track, "
-                               "collocate or prepare");
-        if (so_has_ref(te->value))
-            return so_error_at(err, SO_EINPUT, te->file, te->line,
-                               "the task cannot be a sweep parameter");
-        if (so_task_from_name(te->value, &task))
-            return so_error_at(err, SO_EINPUT, te->file, te->line,
-                               "task '%s' is not one of inverse, forward, passive, track, collocate, "
-                               "prepare",
-                               te->value);
-    }
-    so_problem *p = calloc(1, sizeof *p);
-    if (!p) return so_error_set(err, SO_ENUMERIC, "out of memory");
-    p->task = task;
-    snprintf(p->file, sizeof p->file, "%s", te ? te->file : pfile);
+    return SO_OK;
+}
 
+/* The task kind: task_override if >= 0, else [problem] task (*te, NULL if absent). */
+static int task_kind(const so_ptext *t, int task_override, const char *pfile, so_task *task,
+                     const so_entry **te, so_error *err)
+{
+    *te = so_ptext_find(t, "problem", "task");
+    if (task_override >= 0) {
+        *task = (so_task)task_override;
+        return SO_OK;
+    }
+    if (!*te)
+        return so_error_at(err, SO_EINPUT, pfile, 0,
+                           "no task: add [problem] task = inverse, forward, passive, track, "
+                           "collocate or prepare");
+    if (so_has_ref((*te)->value))
+        return so_error_at(err, SO_EINPUT, (*te)->file, (*te)->line,
+                           "the task cannot be a sweep parameter");
+    if (so_task_from_name((*te)->value, task))
+        return so_error_at(err, SO_EINPUT, (*te)->file, (*te)->line,
+                           "task '%s' is not one of inverse, forward, passive, track, collocate, "
+                           "prepare",
+                           (*te)->value);
+    return SO_OK;
+}
+
+/* p->m from the model spec ([problem] model or [model]), through the resources. */
+static int problem_model(const so_ptext *t, const so_vars *v, so_resources *res, so_problem *p,
+                         so_error *err)
+{
+    char val[SO_VALUE_MAX];
+    int rc;
     so_model_spec *spec = malloc(sizeof *spec);
     const char *mfile = NULL;
     int mline = 0;
-    if (!spec) { rc = so_error_set(err, SO_ENUMERIC, "out of memory"); goto fail; }
-    if ((rc = model_spec(t, v, spec, &mfile, &mline, err))) { free(spec); goto fail; }
+    if (!spec) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if ((rc = model_spec(t, v, spec, &mfile, &mline, err))) { free(spec); return rc; }
     { /* the leg of an .osim model (the side is checked with the data below) */
         const so_entry *sde = so_ptext_find(t, "problem", "side");
         spec->side = 0;
@@ -211,64 +217,99 @@ int so_problem_build(const so_ptext *t, const so_vars *v, so_resources *res, int
     }
     p->m = so_res_model(res, spec, mfile ? mfile : p->file, mline, err);
     free(spec);
-    if (!p->m) { rc = err && err->code ? err->code : SO_EINPUT; goto fail; }
+    if (!p->m) return err && err->code ? err->code : SO_EINPUT;
+    return SO_OK;
+}
 
-    char data[SO_VALUE_MAX] = "", map[SO_VALUE_MAX] = "";
-    char side = 0;
+/* [problem] data, side and map: p->s for a task that reads the swing, else p->none.ndof;
+   *side and map[SO_VALUE_MAX] are returned for the task. */
+static int problem_data(const so_ptext *t, const so_vars *v, so_resources *res, so_problem *p,
+                        char *side, char *map, so_error *err)
+{
+    char val[SO_VALUE_MAX], data[SO_VALUE_MAX] = "";
+    int rc;
+    *side = 0;
+    map[0] = '\0';
     const so_entry *de = so_ptext_find(t, "problem", "data");
     const so_entry *se = so_ptext_find(t, "problem", "side");
     const so_entry *ae = so_ptext_find(t, "problem", "map");
-    if (de && (rc = value_of(de, v, data, err))) goto fail;
-    if (ae && (rc = value_of(ae, v, map, err))) goto fail;
+    if (de && (rc = value_of(de, v, data, err))) return rc;
+    if (ae && (rc = value_of(ae, v, map, err))) return rc;
     if (se) {
-        if ((rc = value_of(se, v, val, err))) goto fail;
-        if (strcmp(val, "r") && strcmp(val, "l")) {
-            rc = so_error_at(err, SO_EINPUT, se->file, se->line, "side must be r or l, not '%s'", val);
-            goto fail;
-        }
-        side = val[0];
+        if ((rc = value_of(se, v, val, err))) return rc;
+        if (strcmp(val, "r") && strcmp(val, "l"))
+            return so_error_at(err, SO_EINPUT, se->file, se->line, "side must be r or l, not '%s'", val);
+        *side = val[0];
     }
     if (!strcmp(data, "builtin") || !strcmp(data, "default")) data[0] = '\0';
     const char *wf = de ? de->file : p->file;
     int wl = de ? de->line : 0;
-    if (!so_task_reads_swing(task)) {
+    if (!so_task_reads_swing(p->task)) {
         /* the task's options name its files; the map is its column overrides */
-        if (de) {
-            rc = so_error_at(err, SO_EINPUT, de->file, de->line,
-                             "[problem] data: task %s reads its own data (see --keys %s)",
-                             so_task_name(task), so_task_name(task));
-            goto fail;
-        }
+        if (de)
+            return so_error_at(err, SO_EINPUT, de->file, de->line,
+                               "[problem] data: task %s reads its own data (see --keys %s)",
+                               so_task_name(p->task), so_task_name(p->task));
         p->none.ndof = p->m->ndof;
     } else {
-        p->s = so_res_swing(res, p->m, data[0] ? data : NULL, side, map, wf, wl, err);
-        if (!p->s) { rc = err && err->code ? err->code : SO_EINPUT; goto fail; }
+        p->s = so_res_swing(res, p->m, data[0] ? data : NULL, *side, map, wf, wl, err);
+        if (!p->s) return err && err->code ? err->code : SO_EINPUT;
     }
+    return SO_OK;
+}
 
+/* p->spec: the task created on the model and swing, given its section's options, checked. */
+static int problem_task(const so_ptext *t, const so_vars *v, so_problem *p, char side,
+                        const char *map, so_error *err)
+{
+    char val[SO_VALUE_MAX];
+    int rc;
+    so_task task = p->task;
     p->spec = so_task_create(task, p->m, p->s, err);
     if (!p->spec) {
         if (err && err->code == SO_EINPUT && !strstr(err->msg, p->file)) {
             so_error e = *err;
             so_error_at(err, SO_EINPUT, p->file, 0, "%s", e.msg);
         }
-        rc = err && err->code ? err->code : SO_EINPUT;
-        goto fail;
+        return err && err->code ? err->code : SO_EINPUT;
     }
     so_task_set_side(p->spec, side);
-    if (!p->s && (rc = so_task_set_map(p->spec, map[0] ? map : NULL, err))) goto fail;
+    if (!p->s && (rc = so_task_set_map(p->spec, map[0] ? map : NULL, err))) return rc;
     for (int i = 0; i < t->n; i++) {
         const so_entry *e = &t->e[i];
         if (strcmp(e->section, so_task_name(task))) continue;
-        if ((rc = value_of(e, v, val, err))) goto fail;
-        if ((rc = so_task_set(p->spec, e->key, val, e->file, e->line, err))) goto fail;
+        if ((rc = value_of(e, v, val, err))) return rc;
+        if ((rc = so_task_set(p->spec, e->key, val, e->file, e->line, err))) return rc;
     }
-    if ((rc = so_task_check(p->spec, p->file, err))) goto fail;
+    if ((rc = so_task_check(p->spec, p->file, err))) return rc;
     if (!p->s) {
         const char *key = so_task_data_key(task);
         const so_entry *ke = key ? so_ptext_find(t, so_task_name(task), key) : NULL;
-        if (ke && (rc = value_of(ke, v, val, err))) goto fail;
+        if (ke && (rc = value_of(ke, v, val, err))) return rc;
         snprintf(p->none.source, sizeof p->none.source, "%s", ke ? val : "");
     }
+    return SO_OK;
+}
+
+int so_problem_build(const so_ptext *t, const so_vars *v, so_resources *res, int task_override,
+                     so_problem **out, so_error *err)
+{
+    *out = NULL;
+    int rc;
+    const char *pfile = t->n ? t->e[0].file : t->nfiles ? t->files[0] : "(problem)";
+    if ((rc = check_keys(t, err))) return rc;
+    so_task task;
+    const so_entry *te;
+    if ((rc = task_kind(t, task_override, pfile, &task, &te, err))) return rc;
+    so_problem *p = calloc(1, sizeof *p);
+    if (!p) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    p->task = task;
+    snprintf(p->file, sizeof p->file, "%s", te ? te->file : pfile);
+
+    char map[SO_VALUE_MAX], side;
+    if ((rc = problem_model(t, v, res, p, err))) goto fail;
+    if ((rc = problem_data(t, v, res, p, &side, map, err))) goto fail;
+    if ((rc = problem_task(t, v, p, side, map, err))) goto fail;
     *out = p;
     return SO_OK;
 fail:
