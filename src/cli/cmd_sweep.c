@@ -91,6 +91,64 @@ static void progress_line(const char *line, int final, void *user)
     fflush(stderr);
 }
 
+/* --dry-run: the points (of this shard) with their parameter values, as CSV on stdout. */
+static void print_points(so_sweep *s, const so_sweep_opts *so, const char *file)
+{
+    int np = so_sweep_points(s), npar = so_sweep_nparams(s);
+    printf("%s: %d points, task %s, out %s\n", file, np, so_task_name(so_sweep_task(s)),
+           so_sweep_default_out(s));
+    const char *vals[32];
+    printf("index");
+    for (int k = 0; k < npar; k++) printf(",%s", so_sweep_param_name(s, k));
+    printf("\n");
+    for (int i = 0; i < np; i++) {
+        if (so->nshard > 1 && i % so->nshard != so->shard - 1) continue;
+        so_sweep_point(s, i, vals);
+        printf("%d", i);
+        for (int k = 0; k < npar; k++) printf(",%s", vals[k]);
+        printf("\n");
+    }
+}
+
+/* The sweep's default output file, with .shardKofN before the extension for a shard. */
+static void default_out(so_sweep *s, const so_sweep_opts *so, char *outbuf, size_t size)
+{
+    snprintf(outbuf, size, "%s", so_sweep_default_out(s));
+    if (so->nshard <= 1) return;
+    char *dot = strrchr(outbuf, '.'), *sl = strrchr(outbuf, '/');
+    char ext[32] = ".csv";
+    if (dot && (!sl || dot > sl)) {
+        snprintf(ext, sizeof ext, "%s", dot);
+        *dot = '\0';
+    }
+    size_t u = strlen(outbuf);
+    snprintf(outbuf + u, size - u, ".shard%dof%d%s", so->shard, so->nshard, ext);
+}
+
+/* Run the points, interruptibly, with progress unless quiet; reports a failure itself. */
+static int run_points(so_sweep *s, so_sweep_opts *so, const char *out, so_error *err)
+{
+    /* the journal holds whole lines: a second signal may end it at once */
+    cli_interrupt_install("\nswingopt sweep: stopping: running points finish, their "
+                                          "rows are kept (signal again to stop now)\n");
+    so->cancel = cli_cancelled;
+    prog pr = {isatty(2), 0};
+    if (!cli_quiet) {
+        so->progress = progress_line;
+        so->progress_user = &pr;
+    }
+    so_sweep_stats st;
+    int rc = so_sweep_run(s, so, &st, err);
+    if (rc) {
+        cli_fail(CMD, err);
+        return rc;
+    }
+    if (!cli_quiet)
+        printf("wrote %s: %d points (%d run now, %d from an earlier run; %d failed, %d not converged)\n",
+               out, st.points, st.ran, st.resumed, st.failed, st.not_converged);
+    return SO_OK;
+}
+
 int cmd_sweep(int argc, char **argv)
 {
     static const struct option opts[] = {
@@ -142,63 +200,21 @@ int cmd_sweep(int argc, char **argv)
     so_error err = {0};
     so_sweep *s = NULL;
     if ((rc = so_sweep_read(argv[optind], &s, &err))) return cli_fail(CMD, &err);
-    int np = so_sweep_points(s), npar = so_sweep_nparams(s);
     if (dry) {
-        printf("%s: %d points, task %s, out %s\n", argv[optind], np, so_task_name(so_sweep_task(s)),
-               so_sweep_default_out(s));
-        const char *vals[32];
-        printf("index");
-        for (int k = 0; k < npar; k++) printf(",%s", so_sweep_param_name(s, k));
-        printf("\n");
-        for (int i = 0; i < np; i++) {
-            if (so.nshard > 1 && i % so.nshard != so.shard - 1) continue;
-            so_sweep_point(s, i, vals);
-            printf("%d", i);
-            for (int k = 0; k < npar; k++) printf(",%s", vals[k]);
-            printf("\n");
-        }
+        print_points(s, &so, argv[optind]);
         so_sweep_free(s);
         return 0;
     }
     char outbuf[4096];
     const char *out = so.out;
     if (!out) {
-        if (so.nshard > 1) {
-            snprintf(outbuf, sizeof outbuf, "%s", so_sweep_default_out(s));
-            char *dot = strrchr(outbuf, '.'), *sl = strrchr(outbuf, '/');
-            char ext[32] = ".csv";
-            if (dot && (!sl || dot > sl)) {
-                snprintf(ext, sizeof ext, "%s", dot);
-                *dot = '\0';
-            }
-            size_t u = strlen(outbuf);
-            snprintf(outbuf + u, sizeof outbuf - u, ".shard%dof%d%s", so.shard, so.nshard, ext);
-        } else {
-            snprintf(outbuf, sizeof outbuf, "%s", so_sweep_default_out(s));
-        }
+        default_out(s, &so, outbuf, sizeof outbuf);
         out = outbuf;
         so.out = out;
     }
-    if (!plot_only) {
-        /* the journal holds whole lines: a second signal may end it at once */
-        cli_interrupt_install("\nswingopt sweep: stopping: running points finish, their "
-                                              "rows are kept (signal again to stop now)\n");
-        so.cancel = cli_cancelled;
-        prog pr = {isatty(2), 0};
-        if (!cli_quiet) {
-            so.progress = progress_line;
-            so.progress_user = &pr;
-        }
-        so_sweep_stats st;
-        rc = so_sweep_run(s, &so, &st, &err);
-        if (rc) {
-            cli_fail(CMD, &err);
-            so_sweep_free(s);
-            return rc;
-        }
-        if (!cli_quiet)
-            printf("wrote %s: %d points (%d run now, %d from an earlier run; %d failed, %d not converged)\n",
-                   out, st.points, st.ran, st.resumed, st.failed, st.not_converged);
+    if (!plot_only && (rc = run_points(s, &so, out, &err))) {
+        so_sweep_free(s);
+        return rc;
     }
     /* the figure: asked for, or described by [plot] for a whole sweep */
     int draw = !no_plot && (plot || plot_only || (so.nshard <= 1 && so_sweep_has_plot(s)));
