@@ -791,15 +791,16 @@ static int check_constraints(osim *o, const xmlNode *model, const int *onleg)
 /* Our frame of each leg body: OpenSim's body frame rotated by A (ours ->
  * OpenSim's: x_ours = A x_os), chosen so that at zero angle a body's frame
  * is aligned with its inboard's (swingopt's convention). */
-static int build(osim *o, const xmlNode *model, const double grav[3], so_model *m)
+/* The leg by OpenSim's gait-model coordinate names: cn, the joints jn of pelvis, hip, knee,
+   ankle (a chain from ground), the pelvis body, and the root's translation coordinates. */
+static int find_leg(osim *o, const xmlNode *model, char cn[4][NL], int jn[4], char rx[NL], char ry[NL],
+                    int *pelvisp)
 {
     char s = o->side;
-    char cn[4][NL];
     snprintf(cn[0], NL, "pelvis_tilt");
     snprintf(cn[1], NL, "hip_flexion_%c", s);
     snprintf(cn[2], NL, "knee_angle_%c", s);
     snprintf(cn[3], NL, "ankle_angle_%c", s);
-    int jn[4];
     for (int k = 1; k < 4; k++) {
         jn[k] = joint_with_coord(o, cn[k]);
         if (jn[k] < 0)
@@ -808,7 +809,7 @@ static int build(osim *o, const xmlNode *model, const double grav[3], so_model *
                                "(pelvis_tilt, hip_flexion_%c, knee_angle_%c, ankle_angle_%c)",
                                cn[k], s, s, s);
     }
-    int pelvis = o->j[jn[1]].parent;
+    int pelvis = *pelvisp = o->j[jn[1]].parent;
     if (pelvis < 0)
         return so_error_at(o->err, SO_EINPUT, o->file, o->j[jn[1]].line, "joint %s: the hip's parent "
                            "is ground, not a pelvis", o->j[jn[1]].name);
@@ -824,7 +825,7 @@ static int build(osim *o, const xmlNode *model, const double grav[3], so_model *
                                o->b[o->j[jn[k - 1]].child].name, o->j[jn[k - 1]].name);
     /* root coordinates: the rotation with pelvis_tilt, translations tx, ty */
     const ojoint *rj = &o->j[jn[0]];
-    char rx[NL] = "", ry[NL] = "";
+    rx[0] = ry[0] = '\0';
     int have_tilt = 0;
     for (int c = 0; c < rj->nc; c++) {
         if (!strcmp(rj->coord[c], "pelvis_tilt")) have_tilt = 1;
@@ -835,6 +836,149 @@ static int build(osim *o, const xmlNode *model, const double grav[3], so_model *
         return so_error_at(o->err, SO_EINPUT, o->file, rj->line, "joint %s (ground to %s) needs the "
                            "coordinates pelvis_tilt, pelvis_tx and pelvis_ty", rj->name,
                            o->b[pelvis].name);
+    return SO_OK;
+}
+
+/* Body k of the model (0 pelvis, 1 femur, 2 tibia, 3 foot) from joint jn[k] and the assembly
+   below it; Apar and par_com carry the parent's axes and COM from one body to the next. */
+static int leg_body(osim *o, int k, const int jn[4], char cn[4][NL], const char *rx, const char *ry,
+                    int *used, int *onleg, double Apar[9], double par_com[3], so_model_names *nm,
+                    int *role_of_dof, so_model *m)
+{
+    static const so_role roles[4] = {SO_ROLE_PELVIS_TILT, SO_ROLE_HIP, SO_ROLE_KNEE, SO_ROLE_ANKLE};
+    const ojoint *j = &o->j[jn[k]];
+    const char *keep[3] = {cn[k], k == 0 ? rx : NULL, k == 0 ? ry : NULL};
+    jmotion mo;
+    int rc = motion(o, j, keep, k == 0 ? 3 : 1, &mo);
+    if (rc) return rc;
+    if (!mo.has_rot || (k == 0 && mo.ntrans != 2))
+        return so_error_at(o->err, SO_EINPUT, o->file, j->line, "joint %s: %s does not turn it "
+                           "about an axis%s", j->name, cn[k], k == 0 ? " or pelvis_tx/ty do not "
+                           "translate it" : "");
+    /* the assembly: the child and what is rigidly attached below it */
+    assembly as;
+    memset(&as, 0, sizeof as);
+    snprintf(as.desc, sizeof as.desc, "%s (line %d)", o->b[j->child].name, o->b[j->child].line);
+    xfm Id;
+    m3_ident(Id.R);
+    memset(Id.t, 0, sizeof Id.t);
+    if (k == 0) {
+        assembly_add(&as, &o->b[j->child], &Id);
+        used[j->child] = 1;
+    } else if ((rc = absorb(o, &as, j->child, &Id, k < 3 ? jn[k + 1] : -1, used, 0))) {
+        return rc;
+    }
+    for (int b = 0; b < o->nb; b++) if (used[b]) onleg[b] = 1;
+    if (!(as.m > 0.0))
+        return so_error_at(o->err, SO_EINPUT, o->file, o->b[j->child].line, "body %s has no mass",
+                           o->b[j->child].name);
+    /* frames: A_child = A_parent R_F R_M^T */
+    double RF[9], RMt[9], Ac[9], t[9];
+    memcpy(RF, j->XF.R, sizeof RF);
+    m3_tr(j->XM.R, RMt);
+    m3_mulm(Apar, RF, t);
+    m3_mulm(t, RMt, Ac);
+    double AR[9];
+    m3_mulm(Apar, RF, AR); /* F axes -> our parent axes */
+    so_body *b = &m->body[k];
+    memset(b, 0, sizeof *b);
+    snprintf(b->name, SO_NAME_LEN, "%s", o->b[j->child].name);
+    b->inboard = k - 1;
+    b->line = 0;
+    b->mass = as.m;
+    /* inertia in our axes: Ac I Ac^T */
+    double Act[9];
+    m3_tr(Ac, Act);
+    m3_mulm(Ac, as.I, t);
+    m3_mulm(t, Act, b->inertia);
+    for (int r = 0; r < 3; r++) /* exact symmetry for the check */
+        for (int q = r + 1; q < 3; q++)
+            b->inertia[3 * q + r] = b->inertia[3 * r + q] = 0.5 * (b->inertia[3 * r + q] + b->inertia[3 * q + r]);
+    /* joint point: F origin + constant offset, from the parent's COM */
+    double jp[3], off[3];
+    m3_v(RF, mo.off, off);
+    for (int i = 0; i < 3; i++) jp[i] = j->XF.t[i] + off[i] - par_com[i];
+    b->line = j->line;
+    double d[3];
+    for (int i = 0; i < 3; i++) d[i] = j->XM.t[i] - as.c[i];
+    m3_v(Ac, d, b->btj);
+    m3_v(Apar, jp, b->itj);
+    double ax[3];
+    m3_v(AR, mo.rot, ax);
+    if ((rc = project(o, j, ax, 1))) return rc;
+    if (k == 0) {
+        b->joint = SO_JOINT_PLANAR;
+        b->naxes = 3;
+        for (int q = 0; q < 2; q++) {
+            m3_v(AR, mo.trans[q], b->axis[q]);
+            if ((rc = project(o, j, b->axis[q], 0))) return rc;
+        }
+        memcpy(b->axis[2], ax, sizeof ax);
+        snprintf(nm->names[k][0], SO_NAME_LEN, "%s", rx);
+        snprintf(nm->names[k][1], SO_NAME_LEN, "%s", ry);
+        snprintf(nm->names[k][2], SO_NAME_LEN, "%.*s", SO_NAME_LEN - 1, cn[0]);
+        nm->nnames[k] = 3;
+        nm->npres[k] = 3;
+        nm->pres[k][0] = nm->pres[k][1] = nm->pres[k][2] = SO_PRES_SWITCH;
+    } else {
+        b->joint = SO_JOINT_PIN;
+        b->naxes = 1;
+        memcpy(b->axis[0], ax, sizeof ax);
+        snprintf(nm->names[k][0], SO_NAME_LEN, "%.*s", SO_NAME_LEN - 1, cn[k]);
+        nm->nnames[k] = 1;
+        nm->npres[k] = 1;
+        nm->pres[k][0] = SO_PRES_SWITCH;
+    }
+    if (mo.nmove) {
+        so_moving *mv = &m->moving[m->nmoving++];
+        memset(mv, 0, sizeof *mv);
+        mv->body = k;
+        mv->ncomp = mo.nmove;
+        for (int c = 0; c < mo.nmove; c++) {
+            m3_v(AR, mo.mdir[c], mv->dir[c]);
+            mv->f[c] = mo.mf[c];
+        }
+        note_add(o, "joint %s: the joint centre moves with %s (%d translation function%s of the "
+                 "CustomJoint, written as '#@ translation' lines)", j->name, cn[k], mo.nmove,
+                 mo.nmove == 1 ? "" : "s");
+    }
+    snprintf(b->note, sizeof b->note, "%s: OpenSim %.280s; joint %s (%s, line %d), parent frame %s, "
+             "child frame %s", b->name, as.desc, j->name, j->type, j->line, j->fname[0], j->fname[1]);
+    memcpy(par_com, as.c, 3 * sizeof *par_com);
+    memcpy(Apar, Ac, 9 * sizeof *Apar);
+    role_of_dof[k == 0 ? 2 : 2 + k] = roles[k];
+    if (k == 0) { role_of_dof[0] = SO_ROLE_PELVIS_TX; role_of_dof[1] = SO_ROLE_PELVIS_TY; }
+    int rc2 = so_inertia_check(b->inertia, b->name, o->file, j->line, o->err);
+    if (rc2) return rc2;
+    return SO_OK;
+}
+
+/* Notes of what was left out: bodies off the leg, and the ForceSet. */
+static void note_ignored(osim *o, const xmlNode *model, const int *onleg)
+{
+    char s = o->side;
+    double left = 0.0;
+    char names[1024] = "";
+    for (int b = 0; b < o->nb; b++)
+        if (!onleg[b]) {
+            left += o->b[b].mass;
+            size_t len = strlen(names);
+            snprintf(names + len, sizeof names - len, "%s%s", len ? ", " : "", o->b[b].name);
+        }
+    if (names[0]) note_add(o, "ignored bodies (not on the %c leg, %.6g kg): %s", s, left, names);
+    int nforce = 0;
+    xmlNode *fs = child(child(model, "ForceSet"), "objects");
+    for (xmlNode *c = fs ? fs->children : NULL; c; c = c->next) if (is_el(c, NULL)) nforce++;
+    note_add(o, "ignored: the %d forces of the ForceSet (muscles and other forces are not modelled)",
+             nforce);
+}
+
+static int build(osim *o, const xmlNode *model, const double grav[3], so_model *m)
+{
+    char cn[4][NL], rx[NL], ry[NL];
+    int jn[4], pelvis = -1;
+    int rc = find_leg(o, model, cn, jn, rx, ry, &pelvis);
+    if (rc) return rc;
     int used[OS_MAXB] = {0}, onleg[OS_MAXB] = {0};
     onleg[pelvis] = 1;
     m->gravity[0] = grav[0];
@@ -852,130 +996,12 @@ static int build(osim *o, const xmlNode *model, const double grav[3], so_model *
     m->nbody = 4;
     so_model_names nm;
     memset(&nm, 0, sizeof nm);
-    static const so_role roles[4] = {SO_ROLE_PELVIS_TILT, SO_ROLE_HIP, SO_ROLE_KNEE, SO_ROLE_ANKLE};
     int role_of_dof[SO_MAX_DOF] = {0};
-    for (int k = 0; k < 4; k++) {
-        const ojoint *j = &o->j[jn[k]];
-        const char *keep[3] = {cn[k], k == 0 ? rx : NULL, k == 0 ? ry : NULL};
-        jmotion mo;
-        int rc = motion(o, j, keep, k == 0 ? 3 : 1, &mo);
-        if (rc) return rc;
-        if (!mo.has_rot || (k == 0 && mo.ntrans != 2))
-            return so_error_at(o->err, SO_EINPUT, o->file, j->line, "joint %s: %s does not turn it "
-                               "about an axis%s", j->name, cn[k], k == 0 ? " or pelvis_tx/ty do not "
-                               "translate it" : "");
-        /* the assembly: the child and what is rigidly attached below it */
-        assembly as;
-        memset(&as, 0, sizeof as);
-        snprintf(as.desc, sizeof as.desc, "%s (line %d)", o->b[j->child].name, o->b[j->child].line);
-        xfm Id;
-        m3_ident(Id.R);
-        memset(Id.t, 0, sizeof Id.t);
-        if (k == 0) {
-            assembly_add(&as, &o->b[j->child], &Id);
-            used[j->child] = 1;
-        } else if ((rc = absorb(o, &as, j->child, &Id, k < 3 ? jn[k + 1] : -1, used, 0))) {
+    for (int k = 0; k < 4; k++)
+        if ((rc = leg_body(o, k, jn, cn, rx, ry, used, onleg, Apar, par_com, &nm, role_of_dof, m)))
             return rc;
-        }
-        for (int b = 0; b < o->nb; b++) if (used[b]) onleg[b] = 1;
-        if (!(as.m > 0.0))
-            return so_error_at(o->err, SO_EINPUT, o->file, o->b[j->child].line, "body %s has no mass",
-                               o->b[j->child].name);
-        /* frames: A_child = A_parent R_F R_M^T */
-        double RF[9], RMt[9], Ac[9], t[9];
-        memcpy(RF, j->XF.R, sizeof RF);
-        m3_tr(j->XM.R, RMt);
-        m3_mulm(Apar, RF, t);
-        m3_mulm(t, RMt, Ac);
-        double AR[9];
-        m3_mulm(Apar, RF, AR); /* F axes -> our parent axes */
-        so_body *b = &m->body[k];
-        memset(b, 0, sizeof *b);
-        snprintf(b->name, SO_NAME_LEN, "%s", o->b[j->child].name);
-        b->inboard = k - 1;
-        b->line = 0;
-        b->mass = as.m;
-        /* inertia in our axes: Ac I Ac^T */
-        double Act[9];
-        m3_tr(Ac, Act);
-        m3_mulm(Ac, as.I, t);
-        m3_mulm(t, Act, b->inertia);
-        for (int r = 0; r < 3; r++) /* exact symmetry for the check */
-            for (int q = r + 1; q < 3; q++)
-                b->inertia[3 * q + r] = b->inertia[3 * r + q] = 0.5 * (b->inertia[3 * r + q] + b->inertia[3 * q + r]);
-        /* joint point: F origin + constant offset, from the parent's COM */
-        double jp[3], off[3];
-        m3_v(RF, mo.off, off);
-        for (int i = 0; i < 3; i++) jp[i] = j->XF.t[i] + off[i] - par_com[i];
-        b->line = j->line;
-        double d[3];
-        for (int i = 0; i < 3; i++) d[i] = j->XM.t[i] - as.c[i];
-        m3_v(Ac, d, b->btj);
-        m3_v(Apar, jp, b->itj);
-        double ax[3];
-        m3_v(AR, mo.rot, ax);
-        if ((rc = project(o, j, ax, 1))) return rc;
-        if (k == 0) {
-            b->joint = SO_JOINT_PLANAR;
-            b->naxes = 3;
-            for (int q = 0; q < 2; q++) {
-                m3_v(AR, mo.trans[q], b->axis[q]);
-                if ((rc = project(o, j, b->axis[q], 0))) return rc;
-            }
-            memcpy(b->axis[2], ax, sizeof ax);
-            snprintf(nm.names[k][0], SO_NAME_LEN, "%s", rx);
-            snprintf(nm.names[k][1], SO_NAME_LEN, "%s", ry);
-            snprintf(nm.names[k][2], SO_NAME_LEN, "%s", cn[0]);
-            nm.nnames[k] = 3;
-            nm.npres[k] = 3;
-            nm.pres[k][0] = nm.pres[k][1] = nm.pres[k][2] = SO_PRES_SWITCH;
-        } else {
-            b->joint = SO_JOINT_PIN;
-            b->naxes = 1;
-            memcpy(b->axis[0], ax, sizeof ax);
-            snprintf(nm.names[k][0], SO_NAME_LEN, "%s", cn[k]);
-            nm.nnames[k] = 1;
-            nm.npres[k] = 1;
-            nm.pres[k][0] = SO_PRES_SWITCH;
-        }
-        if (mo.nmove) {
-            so_moving *mv = &m->moving[m->nmoving++];
-            memset(mv, 0, sizeof *mv);
-            mv->body = k;
-            mv->ncomp = mo.nmove;
-            for (int c = 0; c < mo.nmove; c++) {
-                m3_v(AR, mo.mdir[c], mv->dir[c]);
-                mv->f[c] = mo.mf[c];
-            }
-            note_add(o, "joint %s: the joint centre moves with %s (%d translation function%s of the "
-                     "CustomJoint, written as '#@ translation' lines)", j->name, cn[k], mo.nmove,
-                     mo.nmove == 1 ? "" : "s");
-        }
-        snprintf(b->note, sizeof b->note, "%s: OpenSim %.280s; joint %s (%s, line %d), parent frame %s, "
-                 "child frame %s", b->name, as.desc, j->name, j->type, j->line, j->fname[0], j->fname[1]);
-        memcpy(par_com, as.c, sizeof par_com);
-        memcpy(Apar, Ac, sizeof Apar);
-        role_of_dof[k == 0 ? 2 : 2 + k] = roles[k];
-        if (k == 0) { role_of_dof[0] = SO_ROLE_PELVIS_TX; role_of_dof[1] = SO_ROLE_PELVIS_TY; }
-        int rc2 = so_inertia_check(b->inertia, b->name, o->file, j->line, o->err);
-        if (rc2) return rc2;
-    }
-    /* what was left out */
-    double left = 0.0;
-    char names[1024] = "";
-    for (int b = 0; b < o->nb; b++)
-        if (!onleg[b]) {
-            left += o->b[b].mass;
-            size_t len = strlen(names);
-            snprintf(names + len, sizeof names - len, "%s%s", len ? ", " : "", o->b[b].name);
-        }
-    if (names[0]) note_add(o, "ignored bodies (not on the %c leg, %.6g kg): %s", s, left, names);
-    int nforce = 0;
-    xmlNode *fs = child(child(model, "ForceSet"), "objects");
-    for (xmlNode *c = fs ? fs->children : NULL; c; c = c->next) if (is_el(c, NULL)) nforce++;
-    note_add(o, "ignored: the %d forces of the ForceSet (muscles and other forces are not modelled)",
-             nforce);
-    int rc = check_constraints(o, model, onleg);
+    note_ignored(o, model, onleg);
+    rc = check_constraints(o, model, onleg);
     if (rc) return rc;
     /* roles go with the coordinates the builder makes (planar root: tx, ty,
      * tilt; then one per pin) */
