@@ -20,7 +20,7 @@
  *    boundary condition, at any W: no agreement is possible at a free end.)
  * 2. As W falls the torques shrink and the tracking error grows
  *    (monotonically), down to W = 0: zero torque, a passive swing.
- * 3. The real trial (../shared/data, prepared like swingopt prepare) solves
+ * 3. The real trial (data/opensim-gait10dof, prepared like swingopt prepare) solves
  *    and its forward check agrees. */
 #include "../tap.h"
 #include "smooth_swing.h"
@@ -138,7 +138,7 @@ int main(void)
     }
 
     /* 3. the real trial */
-    const char *shared = tap_env("SWINGOPT_SHARED_DATA", "../shared/data");
+    const char *shared = tap_env("SWINGOPT_SHARED_DATA", "data");
     char kin[4096], grf[4096];
     snprintf(kin, sizeof kin, "%s/opensim-gait10dof/subject01_walk_IK.mot", shared);
     snprintf(grf, sizeof grf, "%s/opensim-gait10dof/subject01_walk_grf.mot", shared);

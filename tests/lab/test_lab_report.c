@@ -298,7 +298,7 @@ done:
 int main(void)
 {
     exe = tap_env("SWINGOPT_EXE", "build/src/cli/swingopt");
-    const char *shared = tap_env("SWINGOPT_SHARED_DATA", "../shared/data");
+    const char *shared = tap_env("SWINGOPT_SHARED_DATA", "data");
     char dir[256];
 
     /* built-in swing */
@@ -392,7 +392,7 @@ int main(void)
     snprintf(ik, sizeof ik, "%s/opensim-gait10dof/subject01_walk_IK.mot", shared);
     snprintf(grf, sizeof grf, "%s/opensim-gait10dof/subject01_walk_grf.mot", shared);
     if (access(ik, R_OK) || access(grf, R_OK)) {
-        tap_skip("real trial: ../shared/data/opensim-gait10dof not present");
+        tap_skip("real trial: data/opensim-gait10dof not present");
     } else if (scratch(dir, sizeof dir, "real")) {
         rc = run("'%s' lab --kinematics '%s' --grf '%s' --side r --out-dir '%s/out' --quiet", exe, ik, grf, dir);
         snprintf(out, sizeof out, "%s/out", dir);

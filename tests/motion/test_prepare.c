@@ -1,5 +1,5 @@
 /* Data preparation: a synthetic trial with known derivatives, then the real
- * OpenSim walking trial (skipped when ../shared/data is absent), and the
+ * OpenSim walking trial (skipped when data/opensim-gait10dof is absent), and the
  * swingopt prepare command. */
 #include "../tap.h"
 #include "swingopt/prepare.h"
@@ -147,12 +147,12 @@ static char *slurp(const char *path)
 
 static void test_real(const so_model *m, const char *exe)
 {
-    const char *shared = tap_env("SWINGOPT_SHARED_DATA", "../shared/data");
+    const char *shared = tap_env("SWINGOPT_SHARED_DATA", "data");
     char ik[1024], grf[1024];
     snprintf(ik, sizeof ik, "%s/opensim-gait10dof/subject01_walk_IK.mot", shared);
     snprintf(grf, sizeof grf, "%s/opensim-gait10dof/subject01_walk_grf.mot", shared);
     if (access(ik, R_OK) || access(grf, R_OK)) {
-        tap_skip("real trial ../shared/data/opensim-gait10dof not present");
+        tap_skip("real trial data/opensim-gait10dof not present");
         return;
     }
     so_error err = {0};

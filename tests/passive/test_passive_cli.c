@@ -199,7 +199,7 @@ static void test_real_trial(void)
     snprintf(ik, sizeof ik, "%s/opensim-gait10dof/subject01_walk_IK.mot", shared ? shared : "");
     snprintf(grf, sizeof grf, "%s/opensim-gait10dof/subject01_walk_grf.mot", shared ? shared : "");
     if (!shared || !file_exists(ik) || !file_exists(grf)) {
-        tap_skip("real trial: ../shared/data/opensim-gait10dof not found (SWINGOPT_SHARED_DATA)");
+        tap_skip("real trial: data/opensim-gait10dof not found (SWINGOPT_SHARED_DATA)");
         return;
     }
     char args[4096], swing[512], mot[512], js[512];
