@@ -27,10 +27,7 @@ static const so_task_option opts[] = {
      "free coordinates with zero torque, e.g. hip_angle,knee_angle"},
     {"init-vel", "LIST", SO_OPT_BOTH, NULL, "problem",
      "initial speed overrides, NAME=VALUE in deg/s (m/s for tx, ty)"},
-    {"rtol", "X", SO_OPT_BOTH, NULL, "integrator", "CVODES relative tolerance (default 1e-8)"},
-    {"atol", "X", SO_OPT_BOTH, NULL, "integrator", "CVODES absolute tolerance (default 1e-10)"},
-    {"max-steps", "N", SO_OPT_BOTH, NULL, "integrator",
-     "integrator steps allowed per output interval (200000)"},
+    SO_TASK_INTEGRATOR_ROWS,
     SO_TASK_LIG_ROWS(SO_OPT_INI, SO_OPT_INI),
     SO_TASK_OUTPUT_ROWS3("output (default results/for_swing.mot): the simulated q, u,\n"
                          "udot and <q>_torque",

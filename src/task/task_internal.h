@@ -189,6 +189,14 @@ int so_task_lig_finish(so_task_spec *t, const char *file, so_error *err);
      "hyperextension limit (deg of knee_angle, extension > 0)"},                              \
     {"ligament-damping", "NMS_PER_RAD", where_more, NULL, "knee ligament", "knee damping (N m s/rad)"}
 
+/* The CVODES rows of the tasks that integrate (forward, track); their
+ * setters are so_sim_option and so_track_option. */
+#define SO_TASK_INTEGRATOR_ROWS                                                               \
+    {"rtol", "X", SO_OPT_BOTH, NULL, "integrator", "CVODES relative tolerance (default 1e-8)"}, \
+    {"atol", "X", SO_OPT_BOTH, NULL, "integrator", "CVODES absolute tolerance (default 1e-10)"}, \
+    {"max-steps", "N", SO_OPT_BOTH, NULL, "integrator",                                       \
+     "integrator steps allowed per output interval (200000)"}
+
 #define SO_TASK_OUTPUT_ROWS3(what, plot_what, summary_what)                                   \
     {"out", "FILE.mot", SO_OPT_BOTH, NULL, "input and output", what},                         \
     {"plot", "FILE", SO_OPT_BOTH, NULL, "input and output", plot_what},                       \

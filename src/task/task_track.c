@@ -32,10 +32,7 @@ static const so_task_option opts[] = {
     {"init-vel-offset", "LIST", SO_OPT_BOTH, NULL, "problem",
      "start off the data: NAME=VALUE added to the initial\n"
      "speed, deg/s (m/s for tx, ty), to watch the error decay"},
-    {"rtol", "X", SO_OPT_BOTH, NULL, "integrator", "CVODES relative tolerance (default 1e-8)"},
-    {"atol", "X", SO_OPT_BOTH, NULL, "integrator", "CVODES absolute tolerance (default 1e-10)"},
-    {"max-steps", "N", SO_OPT_BOTH, NULL, "integrator",
-     "integrator steps allowed per output interval (200000)"},
+    SO_TASK_INTEGRATOR_ROWS,
     SO_TASK_OUTPUT_ROWS3("tracked motion with total <q>_torque and feedback\n"
                          "<q>_feedback_torque columns (default results/track_swing.mot)",
                          "hip/knee/ankle angles, data against the tracked motion",
