@@ -8,6 +8,21 @@ project('swingopt', 'c',
 cc = meson.get_compiler('c')
 add_project_arguments('-D_POSIX_C_SOURCE=200809L', '-D_DEFAULT_SOURCE', language : 'c')
 
+# -Dnative=true: code for this machine's CPU, with a*b+c contracted into
+# fused multiply-adds (bench/README.md has the measured effect).  Off by
+# default: the binaries stay portable, and rounding stays that of separate
+# multiplies and adds (tests/golden compares printed digits; with native on
+# it compares numbers to a relative 1e-6 instead, see tests/golden).
+native_args = ['-march=native', '-ffp-contract=fast']
+if get_option('native')
+  foreach a : native_args
+    if not cc.has_argument(a)
+      error('-Dnative=true: the compiler does not accept ' + a)
+    endif
+  endforeach
+  add_project_arguments(native_args, language : 'c')
+endif
+
 m_dep = cc.find_library('m')
 thread_dep = dependency('threads')
 sundials_deps = [

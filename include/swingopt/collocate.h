@@ -90,11 +90,38 @@ typedef struct so_colloc_opts {
     int derivative_only;
     double derivative_tol;       /* derivative_test_tol (default 1e-4, Ipopt's own:
                                     its forward differences are good to ~1e-5) */
+    /* MUMPS fill-reducing ordering (Ipopt's mumps_pivot_order, MUMPS
+     * ICNTL(7)): one of SO_COLLOC_ORDER_*.  Default SO_COLLOC_ORDER_DEFAULT,
+     * swingopt's choice by measurement (bench/bench_mumps.c, bench/README). */
+    int mumps_ordering;
+    /* An Ipopt options file ("name value" lines, Ipopt's own format) read
+     * after swingopt's options, so its settings win.  Empty (default): no
+     * file at all -- Ipopt's own default of reading ./ipopt.opt from the
+     * working directory is switched off (option_file_name ""), so a stray
+     * file there cannot change a result. */
+    char ipopt_options[1024];
     /* Polled at every Ipopt iteration (common.h): non-zero stops Ipopt,
      * the best iterate is kept, status SO_EINTERRUPT.  NULL: never. */
     so_cancel_fn cancel;
     void *cancel_user;
 } so_colloc_opts;
+
+/* MUMPS orderings (ICNTL(7) values); SO_COLLOC_ORDER_DEFAULT picks by
+ * measurement (see so_colloc_ordering_used). */
+enum {
+    SO_COLLOC_ORDER_DEFAULT = -1,
+    SO_COLLOC_ORDER_AMD = 0,
+    SO_COLLOC_ORDER_AMF = 2,
+    SO_COLLOC_ORDER_SCOTCH = 3,
+    SO_COLLOC_ORDER_PORD = 4,
+    SO_COLLOC_ORDER_METIS = 5,
+    SO_COLLOC_ORDER_QAMD = 6,
+    SO_COLLOC_ORDER_AUTO = 7  /* MUMPS chooses (Ipopt's default) */
+};
+/* The ordering a solve with options o uses ("amd", ...; o->mumps_ordering
+ * resolved when it is SO_COLLOC_ORDER_DEFAULT). */
+int so_colloc_ordering_used(const so_colloc_opts *o);
+const char *so_colloc_ordering_name(int ordering);
 
 void so_colloc_defaults(so_colloc_opts *o);
 
@@ -104,10 +131,14 @@ void so_colloc_defaults(so_colloc_opts *o);
  * scheme (trapezoidal|hermite-simpson), track-weight (>= 0), free
  * (coordinate list), torque-bound (N m), fix-initial, fix-final (yes|no),
  * hessian (exact|lbfgs), derivatives (cs|fd), tol (also the constraint
- * tolerance), max-iter, derivative-test (first|second).  The ligament is
- * set up with ligament.h. */
+ * tolerance), max-iter, derivative-test (first|second), mumps-ordering
+ * (default|auto|amd|amf|scotch|pord|metis|qamd), ipopt-options (FILE: an
+ * Ipopt options file, checked here: readable, "name value" pairs).  The
+ * ligament is set up with ligament.h. */
 int so_colloc_option(so_colloc_opts *o, const so_model *m, const char *key, const char *value,
                      const char *file, int line, so_error *err);
+
+#define SO_COLLOC_MAX_FILE_OPTIONS 64
 
 typedef struct so_colloc_result {
     /* Outcome.  status: SO_OK only when Ipopt reports success (or, with
@@ -131,6 +162,11 @@ typedef struct so_colloc_result {
                                     (rad/s, rad/s^2: defects are divided by h) */
     double wall_seconds;
     int derivative_errors;       /* entries flagged by the checker; -1 if not run */
+    int mumps_ordering;          /* the MUMPS ordering used (SO_COLLOC_ORDER_*) */
+    /* With opts.ipopt_options: the file's settings as Ipopt read them,
+     * in file order (name, value). */
+    int n_file_options;
+    char file_option[SO_COLLOC_MAX_FILE_OPTIONS][2][64];
 
     /* Mesh and trajectory at all collocation points (for Hermite-Simpson,
      * even p are nodes and odd p midpoints). */

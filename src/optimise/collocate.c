@@ -620,6 +620,14 @@ void so_colloc_defaults(so_colloc_opts *o)
     o->derivative_test = 0;
     o->derivative_only = 0;
     o->derivative_tol = 1e-4;
+    o->mumps_ordering = SO_COLLOC_ORDER_DEFAULT;
+    o->ipopt_options[0] = '\0';
+}
+
+int so_colloc_ordering_used(const so_colloc_opts *o)
+{
+    if (o->mumps_ordering != SO_COLLOC_ORDER_DEFAULT) return o->mumps_ordering;
+    return SO_COLLOC_ORDER_AUTO; /* TODO by measurement */
 }
 
 const char *so_colloc_scheme_name(so_colloc_scheme s)
@@ -898,6 +906,13 @@ static int solve_nlp(const so_colloc_opts *o, colloc_ctx *c, so_colloc_result *r
     char logpath[64] = "";
     IpoptProblem nlp = NULL;
     int locked = 0;
+    /* what the named options file sets, as Ipopt will read it (read again
+     * here: the file is what this solve uses, whatever it held when the
+     * option was set) */
+    if (o->ipopt_options[0] && (rc = so_colloc_read_ipopt_options(o->ipopt_options, res->file_option,
+                                                                  SO_COLLOC_MAX_FILE_OPTIONS, &res->n_file_options,
+                                                                  err)))
+        return rc;
     pthread_mutex_lock(&ipopt_mutex);
     locked = 1;
     nlp = CreateIpoptProblem(c->nv, v->xl, v->xu, c->ng, v->gl, v->gu, c->nnz_jac, c->nnz_h, 0, eval_f, eval_g,
@@ -908,6 +923,14 @@ static int solve_nlp(const so_colloc_opts *o, colloc_ctx *c, so_colloc_result *r
     }
     AddIpoptIntOption(nlp, "print_level", o->print_level);
     AddIpoptStrOption(nlp, "sb", "yes");
+    /* No options file unless the user names one: Ipopt would otherwise
+     * read ./ipopt.opt from whatever the working directory is.  A named
+     * file is read by Ipopt after these options, so its settings win. */
+    char optfile[sizeof o->ipopt_options];
+    snprintf(optfile, sizeof optfile, "%s", o->ipopt_options);
+    AddIpoptStrOption(nlp, "option_file_name", optfile);
+    res->mumps_ordering = so_colloc_ordering_used(o);
+    AddIpoptIntOption(nlp, "mumps_pivot_order", res->mumps_ordering);
     AddIpoptNumOption(nlp, "tol", o->tol);
     AddIpoptNumOption(nlp, "constr_viol_tol", o->constr_tol);
     AddIpoptIntOption(nlp, "max_iter", o->derivative_only ? 0 : o->max_iter);
@@ -980,6 +1003,13 @@ static int solve_nlp(const so_colloc_opts *o, colloc_ctx *c, so_colloc_result *r
 
     double obj = 0.0;
     enum ApplicationReturnStatus st = IpoptSolve(nlp, v->x, v->g, &obj, NULL, NULL, NULL, c);
+    if (st == Invalid_Option && o->ipopt_options[0]) {
+        rc = so_error_set(err, SO_EINPUT,
+                          "%s: Ipopt rejected an option of this file (an unknown name or an invalid "
+                          "value: Ipopt's message above)",
+                          o->ipopt_options);
+        goto out;
+    }
     res->ipopt_status = (int)st;
     snprintf(res->ipopt_message, sizeof res->ipopt_message, "%s", ipopt_status_name(st));
     res->iterations = c->iters;

@@ -1,10 +1,27 @@
 /* Options of the collocation given as text (see so_colloc_option in
  * collocate.h): what `swingopt collocate --KEY VALUE` and a problem file's
  * [collocate] KEY = VALUE both mean. */
-#include "swingopt/collocate.h"
+#include "collocate_internal.h"
 #include "swingopt/options.h"
 
+#include <stdio.h>
 #include <string.h>
+
+static const struct {
+    const char *name;
+    int value;
+} orderings[] = {
+    {"default", SO_COLLOC_ORDER_DEFAULT}, {"auto", SO_COLLOC_ORDER_AUTO},     {"amd", SO_COLLOC_ORDER_AMD},
+    {"amf", SO_COLLOC_ORDER_AMF},         {"scotch", SO_COLLOC_ORDER_SCOTCH}, {"pord", SO_COLLOC_ORDER_PORD},
+    {"metis", SO_COLLOC_ORDER_METIS},     {"qamd", SO_COLLOC_ORDER_QAMD},
+};
+
+const char *so_colloc_ordering_name(int ordering)
+{
+    for (size_t i = 0; i < sizeof orderings / sizeof orderings[0]; i++)
+        if (orderings[i].value == ordering) return orderings[i].name;
+    return "unknown";
+}
 
 int so_colloc_option(so_colloc_opts *o, const so_model *m, const char *key, const char *v,
                      const char *file, int line, so_error *err)
@@ -61,6 +78,25 @@ int so_colloc_option(so_colloc_opts *o, const so_model *m, const char *key, cons
         if (!strcmp(v, "first") || !strcmp(v, "first-order")) o->derivative_test = 1;
         else if (!strcmp(v, "second") || !strcmp(v, "second-order")) o->derivative_test = 2;
         else return so_error_at(err, SO_EINPUT, file, line, "derivative-test must be first or second, not '%s'", v);
+    } else if (!strcmp(key, "mumps-ordering")) {
+        size_t i = 0, no = sizeof orderings / sizeof orderings[0];
+        while (i < no && strcmp(v, orderings[i].name)) i++;
+        if (i == no)
+            return so_error_at(err, SO_EINPUT, file, line,
+                               "mumps-ordering must be default, auto, amd, amf, scotch, pord, metis or qamd, not '%s'",
+                               v);
+        o->mumps_ordering = orderings[i].value;
+    } else if (!strcmp(key, "ipopt-options")) {
+        if (!v[0]) return so_error_at(err, SO_EINPUT, file, line, "ipopt-options: empty file name");
+        if (strlen(v) >= sizeof o->ipopt_options)
+            return so_error_at(err, SO_EINPUT, file, line, "ipopt-options: file name longer than %zu characters",
+                               sizeof o->ipopt_options - 1);
+        char opt[SO_COLLOC_MAX_FILE_OPTIONS][2][64];
+        int n = 0;
+        so_error e2 = {0};
+        if ((rc = so_colloc_read_ipopt_options(v, opt, SO_COLLOC_MAX_FILE_OPTIONS, &n, &e2)))
+            return so_error_at(err, rc, file, line, "%s: %s", key, e2.msg);
+        snprintf(o->ipopt_options, sizeof o->ipopt_options, "%s", v);
     } else {
         return so_error_at(err, SO_EINPUT, file, line, "%s: not an option of the collocation", key);
     }

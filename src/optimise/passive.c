@@ -926,7 +926,7 @@ static int grid_pick_starts(const pctx *c, const int *dims, int npts, const doub
     if (mins > maxs) maxs = mins;
     for (int pass = 0; pass < 2; pass++)
         for (int a1 = 0; a1 < nfin && nstart < (pass ? mins : maxs); a1++) {
-            int idx = order[a1], sub[NF_MAX], r = idx;
+            int idx = order[a1], sub[NF_MAX] = {0}, r = idx;
             if (pass == 0 && !isminv[idx]) continue;
             if (pass == 1 && isminv[idx]) continue; /* taken, or left out by max_starts */
             for (int j = nf - 1; j >= 0; j--) {

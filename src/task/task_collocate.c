@@ -43,6 +43,15 @@ static const so_task_option opts[] = {
      "forward-simulate (CVODES) the free joints driven by the\n"
      "collocation torques, interpolated as the scheme implies,\n"
      "and report the deviation from the collocation trajectory"},
+    {"mumps-ordering", "O", SO_OPT_BOTH, NULL, "solver",
+     "MUMPS fill-reducing ordering: default (swingopt's choice,\n"
+     "measured: see bench/README.md), auto (MUMPS chooses), amd,\n"
+     "amf, scotch, pord, metis or qamd"},
+    {"ipopt-options", "FILE", SO_OPT_BOTH, NULL, "solver",
+     "an Ipopt options file (\"name value\" lines), read after\n"
+     "swingopt's options so its settings win; the report and\n"
+     "the summary list what it set.  Without it no options file\n"
+     "is read (Ipopt's ./ipopt.opt default is switched off)"},
     {"verbose", NULL, SO_OPT_CLI, NULL, "solver", "Ipopt's iteration log on stdout"},
     SO_TASK_LIG_ROWS(SO_OPT_BOTH, SO_OPT_INI),
     SO_TASK_OUTPUT_ROWS3("q, q_vel, q_acc, q_torque at the collocation points (SIMM\n"
@@ -231,6 +240,17 @@ static int summary(const so_task_result *r, so_summary *js, so_error *err)
         rc |= so_summary_set_int(js, "forward_check.samples", chk->nsamples, err);
         rc |= so_summary_set_number(js, "forward_check.rtol", chk->rtol, err);
     }
+    rc |= so_summary_set_string(js, "mumps_ordering", so_colloc_ordering_name(res->mumps_ordering), err);
+    if (o->ipopt_options[0]) {
+        rc |= so_summary_set_string(js, "ipopt_options_file", o->ipopt_options, err);
+        for (int k = 0; k < res->n_file_options; k++) {
+            char key[96];
+            snprintf(key, sizeof key, "ipopt_options.%s", res->file_option[k][0]);
+            rc |= so_summary_set_string(js, key, res->file_option[k][1], err);
+        }
+    } else {
+        rc |= so_summary_set_null(js, "ipopt_options_file", err);
+    }
     rc |= so_summary_set_number(js, "wall_seconds", res->wall_seconds, err);
     return rc ? (err && err->code ? err->code : SO_ENUMERIC) : SO_OK;
 }
@@ -246,6 +266,12 @@ static void report(const so_task_result *r, FILE *f)
     fprintf(f, "  Ipopt: %s after %d iterations, %.3f s (%s Hessian, %s derivatives)\n", res->ipopt_message,
             res->iterations, res->wall_seconds, o->hessian == SO_COLLOC_HESS_EXACT ? "exact" : "limited-memory",
             o->deriv == SO_COLLOC_DERIV_CS ? "complex-step" : "finite-difference");
+    if (o->ipopt_options[0]) {
+        fprintf(f, "  Ipopt options file %s:", o->ipopt_options);
+        for (int k = 0; k < res->n_file_options; k++)
+            fprintf(f, "%s %s %s", k ? "," : "", res->file_option[k][0], res->file_option[k][1]);
+        fprintf(f, "%s\n", res->n_file_options ? "" : " (sets nothing)");
+    }
     if (o->derivative_test) fprintf(f, "  derivative checker: %d flagged entries\n", res->derivative_errors);
     fprintf(f, "  objective %.6g (torque %.6g N^2 m^2 s, tracking %.6g rad^2 s), constraint violation %.2g\n",
             res->objective, res->torque_term, res->track_term, res->constraint_violation);

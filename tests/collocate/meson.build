@@ -6,3 +6,5 @@ foreach t : ['test_colloc_deriv', 'test_colloc_track', 'test_colloc_order']
 endforeach
 test('test_colloc_cli', executable('test_colloc_cli', 'test_colloc_cli.c', dependencies : swingopt_dep),
      env : test_env, protocol : 'tap', suite : 'collocate', timeout : 300, depends : swingopt_exe)
+test('ipopt_options', find_program('bash'), args : [files('test_ipopt_options.sh')], env : test_env,
+     protocol : 'tap', suite : 'collocate', timeout : 300, depends : swingopt_exe)
