@@ -2,14 +2,17 @@
 # Build the benchmarks in a separate release build directory and run them all.
 # usage: bash bench/run.sh [arguments passed to every bench program]
 # env: BENCH_BUILD_DIR (default build-bench, relative to the repository root)
+#      BENCH_NATIVE (default 1: -Dnative=true, code for this CPU with fused
+#      multiply-adds, as a user tuning for speed would build; 0: portable)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 dir="${BENCH_BUILD_DIR:-build-bench}"
+native=true; [ "${BENCH_NATIVE:-1}" = 0 ] && native=false
 if [ -f "$dir/build.ninja" ]; then
-    meson configure "$dir" -Dbench=true -Dbuildtype=release >/dev/null
+    meson configure "$dir" -Dbench=true -Dbuildtype=release -Dnative=$native >/dev/null
 else
-    meson setup "$dir" -Dbench=true -Dbuildtype=release >/dev/null
+    meson setup "$dir" -Dbench=true -Dbuildtype=release -Dnative=$native >/dev/null
 fi
 ninja -C "$dir" build.ninja >/dev/null   # regenerate after meson.build edits
 # Build only the benchmark programs (and what they need), so that unrelated

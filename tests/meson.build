@@ -5,6 +5,7 @@ test_env.set('SWINGOPT_SOURCE_ROOT', meson.project_source_root())
 test_env.set('SWINGOPT_EXE', swingopt_exe.full_path())
 # sanitizer builds (-Db_sanitize=address,undefined) skip the valgrind suite
 test_env.set('SWINGOPT_SANITIZE', get_option('b_sanitize'))
+test_env.set('SWINGOPT_NATIVE', get_option('native') ? '1' : '0')
 # in that build: leaks inside fontconfig/pango/PLplot are not ours; any
 # undefined behaviour stops the program (the test then fails)
 test_env.set('LSAN_OPTIONS', 'suppressions=' + meson.project_source_root() / 'tests/sanitize/lsan.supp' + ':print_suppressions=0')

@@ -45,7 +45,11 @@ while IFS='|' read -r name args; do
         continue
     fi
     n=$((n + 1))
-    if diff -r "$here/expected/$name" "$out" > "$work/diff.$name" 2>&1; then
+    # -Dnative=true (SWINGOPT_NATIVE=1): numbers to numdiff.py's stated
+    # tolerance instead of digit for digit
+    if [ "${SWINGOPT_NATIVE:-0}" = 1 ]; then cmpr() { python3 "$here/numdiff.py" "$1" "$2"; }
+    else cmpr() { diff -r "$1" "$2"; }; fi
+    if cmpr "$here/expected/$name" "$out" > "$work/diff.$name" 2>&1; then
         echo "ok $n - $name"
     else
         fail=$((fail + 1)); echo "not ok $n - $name"; head -40 "$work/diff.$name" | sed 's/^/# /'

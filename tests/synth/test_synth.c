@@ -77,6 +77,14 @@ static double deriv_bound(const double *c, int H, double Tp, int r)
 }
 
 /* Closed forms of the fit on made-up tables. */
+/* -Dnative=true (SWINGOPT_NATIVE=1): fused multiply-adds change the
+ * rounding, and values whose exact value is zero come out as a different
+ * rounding residue (measured: |x| <= 2e-16 in deg or m, two values of the
+ * file), so there a difference up to NATIVE_ATOL counts as equal; every
+ * other value still agrees to the file's 10 digits. */
+#define NATIVE_ATOL 1e-12
+static int native;
+
 static void test_fit_closed_forms(void)
 {
     so_error err = {0};
@@ -513,6 +521,7 @@ static void test_data_file(const so_model *m)
             else lib = f * (part == 0 ? s->q[at] : part == 1 ? s->u[at] : s->udot[at]);
             double e = fabs(so_motion_get(mo, i, c) - lib) / (fabs(lib) + 1e-300);
             if (lib == 0.0) e = fabs(so_motion_get(mo, i, c));
+            if (native && fabs(so_motion_get(mo, i, c) - lib) <= NATIVE_ATOL) e = 0.0;
             worst = fmax(worst, e);
         }
     }
@@ -552,9 +561,10 @@ static void test_embedded(const so_model *m)
         /* 10 significant digits in the file; u, udot read from its columns */
         worst = 0.0;
         for (size_t i = 0; i < (size_t)s->n * (size_t)s->ndof; i++) {
-            worst = fmax(worst, fabs(d->q[i] - s->q[i]) / (fabs(s->q[i]) + 1e-9));
-            worst = fmax(worst, fabs(d->u[i] - s->u[i]) / (fabs(s->u[i]) + 1e-9));
-            worst = fmax(worst, fabs(d->udot[i] - s->udot[i]) / (fabs(s->udot[i]) + 1e-9));
+            double fl = native ? NATIVE_ATOL / 1e-9 : 1e-9; /* see NATIVE_ATOL */
+            worst = fmax(worst, fabs(d->q[i] - s->q[i]) / (fabs(s->q[i]) + fl));
+            worst = fmax(worst, fabs(d->u[i] - s->u[i]) / (fabs(s->u[i]) + fl));
+            worst = fmax(worst, fabs(d->udot[i] - s->udot[i]) / (fabs(s->udot[i]) + fl));
         }
         for (int i = 0; i < s->n; i++) worst = fmax(worst, fabs(d->t[i] - s->t[i]));
     }
@@ -643,6 +653,7 @@ static void test_bad_input(const so_model *m)
 
 int main(void)
 {
+    native = getenv("SWINGOPT_NATIVE") && !strcmp(getenv("SWINGOPT_NATIVE"), "1");
     spec = so_synth_default_spec();
     so_error err = {0};
     tap_ok(so_synth_check(spec, &err) == SO_OK, "built-in landmark table is valid (%s)", err.msg);

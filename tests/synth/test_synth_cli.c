@@ -3,6 +3,7 @@
 #include "../files.h"
 #include "../tap.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -19,8 +20,41 @@ static int run(const char *args)
     return run_in(tmpdir, "'%s' synth %s", exe, args);
 }
 
+/* -Dnative=true (SWINGOPT_NATIVE=1): the files agree number by number to
+ * 10 digits (the file's precision) or 1e-12 absolute where the exact value
+ * is zero (a rounding residue; measured 2e-16), instead of byte for byte.
+ * Returns the number of tokens that differ beyond that, -1 if the token
+ * counts differ. */
+static long numeric_diff(const char *x, const char *y)
+{
+    long bad = 0;
+    for (;;) {
+        while (*x == ' ' || *x == '\t' || *x == '\n' || *x == '\r') x++;
+        while (*y == ' ' || *y == '\t' || *y == '\n' || *y == '\r') y++;
+        if (!*x || !*y) return *x || *y ? -1 : bad;
+        size_t lx = strcspn(x, " \t\r\n"), ly = strcspn(y, " \t\r\n");
+        if (lx != ly || strncmp(x, y, lx)) {
+            char *ex, *ey;
+            double u = strtod(x, &ex), v = strtod(y, &ey);
+            if (ex != x + lx || ey != y + ly || !(fabs(u - v) <= 1e-9 * fabs(u) + 1e-12)) bad++;
+        }
+        x += lx;
+        y += ly;
+    }
+}
+
 static void same_file(const char *a, const char *b, const char *what)
 {
+    const char *nat = getenv("SWINGOPT_NATIVE");
+    if (nat && !strcmp(nat, "1")) {
+        char *x = slurp(a, NULL), *y = slurp(b, NULL);
+        long bad = x && y ? numeric_diff(x, y) : -1;
+        tap_ok(bad == 0, "%s: regenerated %s agrees with %s number by number (native build: 10 digits "
+               "or 1e-12 absolute; %ld differ)", what, a, b, bad);
+        free(x);
+        free(y);
+        return;
+    }
     long na = 0, nb = 0;
     char *x = slurp(a, &na), *y = slurp(b, &nb);
     long at = 0;
