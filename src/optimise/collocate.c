@@ -627,7 +627,13 @@ void so_colloc_defaults(so_colloc_opts *o)
 int so_colloc_ordering_used(const so_colloc_opts *o)
 {
     if (o->mumps_ordering != SO_COLLOC_ORDER_DEFAULT) return o->mumps_ordering;
-    return SO_COLLOC_ORDER_AUTO; /* TODO by measurement */
+    /* Approximate minimum degree at every size, by measurement
+     * (bench/bench_mumps.c; bench/README.md, "MUMPS ordering"): against
+     * MUMPS's own choice (auto) it took 0.70-1.04 of the CPU time from
+     * N = 201 to 6401 (median 0.83), and no other ordering was faster by
+     * more than the machine's noise at more than one size.  The ordering
+     * changes only rounding: the objective agrees to 1e-12. */
+    return SO_COLLOC_ORDER_AMD;
 }
 
 const char *so_colloc_scheme_name(so_colloc_scheme s)
