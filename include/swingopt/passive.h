@@ -217,6 +217,14 @@ int so_passive(const so_model *m, const so_traj *swing, const so_passive_opts *o
                so_passive_result *res, so_error *err);
 void so_passive_result_free(so_passive_result *res);
 
+/* What stopped a search, in words, for reports: from the NLopt result's
+ * name (nlopt_result_to_string, e.g. "XTOL_REACHED") and whether the
+ * search's own Gauss-Newton step test stopped it (NLopt then says
+ * FORCED_STOP, which is no failure), e.g. "the Gauss-Newton step fell
+ * below --step-tol" or "the change of the initial velocities fell below
+ * xtol".  Never NULL; static text (an unknown name is returned as is). */
+const char *so_passive_stop_words(const char *nlopt_result_name, int stopped_by_step);
+
 /* The objective and its gradient at one point (for tests and tools):
  * p has model->ndof entries (rad/s), of which those at the free
  * coordinates of o are used; grad (nfree entries, may be NULL: no

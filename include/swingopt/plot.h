@@ -105,6 +105,21 @@ int so_plot_angles(const char *path, const so_motion *const *mo,
                    const char *const *labels, int n,
                    const so_plot_opts *opts, so_error *err);
 
+/* Axis text.  so_plot_panels draws a panel whose values are below 0.1 or
+ * from 1e4 on (PLplot would put an "(x10^e)" above the axis, into the
+ * panel above) scaled by 10^-e, e = so_plot_y_exponent(largest |y|), a
+ * multiple of 3 (0: no scaling), and writes 10^e into the y label's unit:
+ * so_plot_scaled_label gives "hip error (10^-3 deg)" as PLplot text (with
+ * #u #d superscript escapes, '#' of the label doubled) for
+ * "hip error (deg)" and e = -3. */
+int so_plot_y_exponent(double amax);
+void so_plot_scaled_label(char *dst, size_t n, const char *label, int e);
+/* The label of a generalized force at coordinate coord: a force in N
+ * along a translation, a moment in N m about a rotation (OpenSim's
+ * *_force and *_moment), underscores as spaces: "pelvis tx force (N)",
+ * "pelvis rotation moment (N m)". */
+void so_plot_force_label(char *dst, size_t n, const char *coord, int rotation);
+
 /* Pay the plotting libraries' one-time start-up (driver, fonts) now,
  * e.g. in a thread while a computation runs, so that the first PNG
  * afterwards is quicker.  Thread-safe; writes nothing. */

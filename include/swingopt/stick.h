@@ -21,7 +21,22 @@
  *   foot length 0.269 m = 0.152 H (same source), heel 0.050 m behind the
  *     ankle (an assumption: the malleoli sit about a fifth of the foot
  *     length in front of the heel), toe 0.219 m in front of it;
- * so heel = (-0.084, -0.049, 0) m and toe = (0.185, -0.049, 0) m. */
+ * so heel = (-0.084, -0.049, 0) m and toe = (0.185, -0.049, 0) m.
+ *
+ * The toes bend at the ball of the foot (the metatarsophalangeal joints)
+ * as the real foot does at push-off: drawn rigidly, the 0.219 m lever of
+ * a foot 55 deg plantar flexed to the floor at the built-in swing's
+ * toe-off put the toe tip 7.6 cm below the ground, although the pelvis
+ * height and the joint angles of the data are plausible (the heel is
+ * 2 cm above the ground at heel strike).  The ball lies 0.129 m in front
+ * of the ankle centre on the sole: the mtp_r joint of the shipped
+ * data/opensim-gait10dof/subject01.osim sits 0.1836 m in front of the
+ * calcaneus origin, which is 0.0543 m behind the ankle.  So ball =
+ * (0.095, -0.049, 0) m.  The toe segment, ball to toe tip, follows the
+ * foot unless the tip would go below the ground (y = 0); then it is turned
+ * up about the ball until the tip is on the ground (flat at the ball's
+ * height when the ball itself is lower).  The foot is drawn ankle - heel -
+ * ball - toe - ball - ankle. */
 #ifndef SWINGOPT_STICK_H
 #define SWINGOPT_STICK_H
 
@@ -39,6 +54,7 @@ extern "C" {
 /* Default foot points, calcn COM frame (m). */
 extern const double so_stick_heel_default[3];
 extern const double so_stick_toe_default[3];
+extern const double so_stick_ball_default[3];
 
 /* The points of one pose, in this order. */
 enum {
@@ -47,14 +63,15 @@ enum {
     SO_STICK_KNEE,
     SO_STICK_ANKLE,
     SO_STICK_HEEL,
-    SO_STICK_TOE,
+    SO_STICK_TOE,      /* toe tip, after the toes' bend at the ball */
+    SO_STICK_BALL,     /* ball of the foot (metatarsophalangeal joints) */
     SO_STICK_NPOINTS
 };
 
 /* Which bodies carry the segments, and the foot points. */
 typedef struct so_stick_geom {
     int pelvis, femur, tibia, foot;   /* body indices */
-    double heel[3], toe[3];           /* foot body's COM frame (m) */
+    double heel[3], toe[3], ball[3];  /* foot body's COM frame (m) */
 } so_stick_geom;
 
 /* Bodies named pelvis, femur, tibia, calcn (SO_EINPUT naming the missing
@@ -64,6 +81,10 @@ int so_stick_geometry(const so_model *m, so_stick_geom *g, so_error *err);
 /* Ground-frame x, y (m) of the points at coordinates q (SI). */
 void so_stick_points(const so_model *m, so_data *d, const so_stick_geom *g,
                      const double *q, double pts[SO_STICK_NPOINTS][2]);
+
+/* The lowest of heel, ball and toe tip of a pose (m; below 0: under the
+ * ground). */
+double so_stick_lowest(const double pts[SO_STICK_NPOINTS][2]);
 
 typedef struct so_stick_opts {
     int width;            /* pixels (default 1200); the height follows from
@@ -93,7 +114,7 @@ typedef struct so_stick_info {
     double xmin, xmax, ymin, ymax;  /* world window (m) */
     double px_per_m_x, px_per_m_y;  /* scales of the plot box (pixels per m) */
     int width, height;              /* image size (pixels) */
-    double lowest_foot[2];          /* lowest heel or toe height of each
+    double lowest_foot[2];          /* lowest heel, ball or toe height of each
                                        swing over all its samples (m) */
 } so_stick_info;
 

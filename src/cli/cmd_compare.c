@@ -28,7 +28,12 @@ static void help(void)
            "  --from T0        window start (s; default: where both files have data)\n"
            "  --to T1          window end (s)\n"
            "  --side r|l       side of OpenSim names (default r)\n"
-           "  --plot FILE      overlay plot, one panel per column (.png, .svg or .pdf)\n"
+           "  --plot FILE      overlay plot, one panel per column (.png, .svg or .pdf;\n"
+           "                   default and none: no plot, compare writes only what\n"
+           "                   it is asked for; at most 12 panels: the first 12\n"
+           "                   matched columns, choose others with --columns)\n"
+           "  --labels A,B     legend texts of A and B, e.g. 'swingopt inverse,OpenSim\n"
+           "                   ID' (default: the file names)\n"
            "  --summary FILE   JSON summary: window, and per column (by A's label) rms_a,\n"
            "                   rms_b, rms_diff, rms_diff_percent_of_b, max_diff,\n"
            "                   t_max_diff, correlation, column_b, unit\n"
@@ -77,7 +82,9 @@ int cmd_compare(int argc, char **argv)
         {"to", required_argument, 0, 't'},      {"side", required_argument, 0, 'S'},
         {"plot", required_argument, 0, 'p'},    {"summary", required_argument, 0, 's'},
         {"quiet", no_argument, 0, 'q'},         {"help", no_argument, 0, 'h'},
-        {0, 0, 0, 0}};
+        {"labels", required_argument, 0, 'L'},  {0, 0, 0, 0}};
+    char labbuf[512] = "";
+    const char *lab_a = NULL, *lab_b = NULL;
     const char *cmd = "compare", *plot = NULL, *summary = NULL;
     so_compare_opts o = {0};
     int c, rc;
@@ -99,8 +106,17 @@ int cmd_compare(int argc, char **argv)
                 return cli_usage(cmd, "--side '%s': expected r or l", optarg);
             o.side = optarg[0];
             break;
-        case 'p': plot = optarg; break;
+        case 'p': plot = strcmp(optarg, "none") ? optarg : NULL; break;
         case 's': summary = optarg; break;
+        case 'L': {
+            snprintf(labbuf, sizeof labbuf, "%s", optarg);
+            char *comma = strchr(labbuf, ',');
+            if (!comma || strchr(comma + 1, ',') || comma == labbuf || !comma[1])
+                return cli_usage(cmd, "--labels '%s': expected two labels A,B", optarg);
+            *comma = '\0';
+            lab_a = labbuf, lab_b = comma + 1;
+            break;
+        }
         case 'q': cli_quiet = 1; break;
         case 'h': help(); return 0;
         default: return cli_usage(cmd, "unknown or incomplete option '%s'", argv[optind - 1]);
@@ -122,7 +138,8 @@ int cmd_compare(int argc, char **argv)
     if (!rc) rc = so_motion_read(fb, NULL, &B, &err);
     if (!rc) rc = so_compare(A, B, &o, &r, &err);
     const char *ba = strrchr(fa, '/'), *bb = strrchr(fb, '/');
-    if (!rc && plot) rc = so_compare_plot(plot, &r, ba ? ba + 1 : fa, bb ? bb + 1 : fb, &err);
+    if (!rc && plot)
+        rc = so_compare_plot(plot, &r, lab_a ? lab_a : ba ? ba + 1 : fa, lab_b ? lab_b : bb ? bb + 1 : fb, &err);
     if (!rc && summary) rc = write_summary(summary, fa, fb, &r, &err);
     if (!rc && !cli_quiet) {
         printf("%s vs %s: %d rows of A, %.4f to %.4f s\n", fa, fb, r.n, r.t0, r.t1);

@@ -15,7 +15,7 @@ static void help(void)
 {
     printf(
         "usage: swingopt sweep SWEEP.ini [--jobs N] [--shard K/N] [--out FILE.csv]\n"
-        "                      [--restart] [--plot FILE | --no-plot] [--plot-only]\n"
+        "                      [--restart] [--plot FILE|none] [--plot-only]\n"
         "                      [--dry-run] [--quiet]\n\n"
         "Run a problem (see swingopt run --help) at every point of a parameter grid and\n"
         "write one CSV row per point: index, the parameters, status (ok, not_converged,\n"
@@ -59,8 +59,8 @@ static void help(void)
         "  --out FILE     result CSV (default: the [sweep] out or results/<stem>.csv)\n"
         "  --restart      discard the rows of an earlier, interrupted run\n"
         "  --plot FILE    draw the figure to FILE (PNG/SVG/PDF) after the run\n"
-        "  --no-plot      do not draw it (default: drawn when [plot] exists and the run\n"
-        "                 is complete and not a shard)\n"
+        "  --plot none    do not draw it (the same as --no-plot; default: drawn when\n"
+        "                 [plot] exists and the run is complete and not a shard)\n"
         "  --plot-only    only redraw the figure from an existing CSV\n"
         "  --dry-run      list the points and exit\n"
         "  --max-points N stop after N new points, as if interrupted (for tests)\n"
@@ -181,7 +181,11 @@ int cmd_sweep(int argc, char **argv)
         }
         case 'o': so.out = optarg; break;
         case 'r': so.restart = 1; break;
-        case 'p': plot = optarg; break;
+        case 'p':
+            /* --plot none, as every command that plots takes it */
+            if (!strcmp(optarg, "none")) no_plot = 1;
+            else plot = optarg;
+            break;
         case 'n': no_plot = 1; break;
         case 'P': plot_only = 1; break;
         case 'd': dry = 1; break;

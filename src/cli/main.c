@@ -24,7 +24,7 @@ static const struct {
     {"track", cmd_track, "forward dynamics that tracks the data (computed-torque feedback)"},
     {"prepare", cmd_prepare, "filter an IK trial, find a swing from the GRF, write .mot/.dat"},
     {"compare", cmd_compare, "compare two motion files column by column (RMS, max, r, plot)"},
-    {"plot", cmd_plot, "plot torques or joint angles from motion files (PNG/SVG)"},
+    {"plot", cmd_plot, "plot torques, joint angles or a stick figure (PNG/SVG/PDF)"},
     {"model", cmd_model, "write a model scaled to another subject (--mass, --height)"},
     {"synth", cmd_synth, "regenerate the built-in synthetic reference swing"},
     {"run", cmd_run, "run a problem file (problems/*.ini): model, data, task, options"},
@@ -44,7 +44,12 @@ static void usage(FILE *fp)
             "swing (data/gait_swing.mot).\n\ncommands:\n");
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         fprintf(fp, "  %-10s %s\n", commands[i].name, commands[i].what);
-    fprintf(fp, "\nexit status: 0 success, 1 numerical failure, 2 bad input or usage\n");
+    /* issue 15 item 6: every exit status a command can return */
+    fprintf(fp, "\nexit status: 0 success, 1 numerical failure, 2 bad input or usage,\n"
+                "  3 interrupted (SIGINT/SIGTERM; the best result so far is written),\n"
+                "  4 environment (disk full, permission)\n"
+                "Commands that write a result file draw its figure beside it by default\n"
+                "(--plot none: no figure).\n");
 }
 
 int main(int argc, char **argv)

@@ -64,6 +64,12 @@ static const char *P(lab *L, const char *file)
 
 static int oom(so_error *err) { return so_error_set(err, SO_ENUMERIC, "out of memory"); }
 
+/* The legend text of the data: what the curve is, not its file. */
+static const char *data_label(const lab *L)
+{
+    return L->data_from && !strcmp(L->data_from, "builtin") ? "data (synthetic)" : "measured";
+}
+
 /* The trajectory of step k's result, NULL when it has none. */
 static const so_traj *traj_of(const lab *L, int k)
 {
@@ -233,6 +239,11 @@ static int step_model(lab *L, so_summary *js, so_error *err)
         so_data *d = so_data_create(m);
         if (!d) return oom(err);
         so_stick_points(m, d, &g, q, p);
+        /* the rigid foot (the pose has the pelvis origin at y = 0, so the
+         * drawing would bend the toes up at the ground) */
+        double tip[3];
+        so_body_point(m, d, q, g.foot, g.toe, tip);
+        p[SO_STICK_TOE][0] = tip[0], p[SO_STICK_TOE][1] = tip[1];
         so_data_free(d);
         so_summary_set_number(js, "segments_m.pelvis_origin_to_hip", dist2(p[SO_STICK_PELVIS], p[SO_STICK_HIP]), err);
         so_summary_set_number(js, "segments_m.thigh_hip_to_knee", dist2(p[SO_STICK_HIP], p[SO_STICK_KNEE]), err);
@@ -391,7 +402,9 @@ static int plot_pelvis(lab *L, const double *ne, so_error *err)
         }
         lines[p][0] = (so_plot_line){s->t, a, s->n, "inverse dynamics", 0, 3.5};
         lines[p][1] = (so_plot_line){s->t, b, s->n, "Newton-Euler check", 2, 2.0};
-        snprintf(yl[p], sizeof yl[p], "%s (%s)", m->dof_name[i], m->dof_kind[i] == SO_AXIS_ROT ? "N m" : "N");
+        /* a generalized force is a force in N along a translation and a
+         * moment in N m about a rotation (OpenSim's *_force, *_moment) */
+        so_plot_force_label(yl[p], sizeof yl[p], m->dof_name[i], m->dof_kind[i] == SO_AXIS_ROT);
         pan[p] = (so_plot_panel){NULL, "time (s)", yl[p], lines[p], 2, p == 0, 0, 0};
     }
     so_plot_opts po = {0};
@@ -533,7 +546,7 @@ static int plot_forward(lab *L, so_error *err)
     static const char *const lab_[3] = {"sampled torques", "consistent torques",
                                         "pelvis+ankle prescribed"};
     const so_motion *tabs[4] = {L->data_mo};
-    const char *labels[4] = {"data (inv_swing.mot)"};
+    const char *labels[4] = {data_label(L)};
     so_motion *mos[3] = {0};
     int nt = 1, rc = SO_OK;
     for (int w = 0; w < 3; w++)
@@ -595,7 +608,7 @@ static int stick_pair(lab *L, const char *file, const so_traj *tr, const char *l
                       so_summary *js, so_error *err)
 {
     const so_traj *pair[2] = {L->s, tr};
-    const char *labels[2] = {"data", label};
+    const char *labels[2] = {data_label(L), label};
     so_stick_opts so;
     so_stick_defaults(&so);
     so.title = title;
@@ -648,8 +661,8 @@ static int extra_passive(lab *L, const so_task_result *r, so_summary *js, so_err
     so_motion *mo = so_task_motion(r, err);
     if (!mo) return err->code;
     const so_motion *tabs[2] = {L->data_mo, mo};
-    const char *labels[2] = {"data (inv_swing.mot)", so_task_state(r) == SO_RUN_OK ? "passive (for_pass_swing.mot)"
-                                                                                    : "passive, NOT CONVERGED"};
+    const char *labels[2] = {data_label(L), so_task_state(r) == SO_RUN_OK ? "passive (zero hip and knee torque)"
+                                                                           : "passive, NOT CONVERGED"};
     so_plot_opts popt = {0};
     popt.title = "Passive swing and the data";
     popt.width = 1000;
@@ -675,7 +688,7 @@ static int extra_passive_ligament(lab *L, const so_task_result *r, so_summary *j
     /* the three passive variants together */
     static const char *const lab_[3] = {"passive", "passive, free ankle", "passive, knee ligament"};
     const so_motion *tabs[4] = {L->data_mo};
-    const char *labels[4] = {"data"};
+    const char *labels[4] = {data_label(L)};
     so_motion *mos[3] = {0};
     int nt = 1;
     for (int w = 0; w < 3 && !rc; w++) {
@@ -700,7 +713,7 @@ static int extra_track(lab *L, const so_task_result *r, so_summary *js, so_error
     (void)js;
     const so_model *m = L->m;
     const so_track_result *tr = so_task_track_result(r);
-    static const char *const yl[3] = {"hip (N m)", "knee (N m)", "ankle (N m)"};
+    static const char *const yl[3] = {"hip torque (N m)", "knee torque (N m)", "ankle torque (N m)"};
     double *buf = malloc(sizeof(double) * 6 * (size_t)tr->n);
     so_plot_line lines[3][2];
     so_plot_panel pan[3];

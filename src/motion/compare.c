@@ -251,7 +251,8 @@ fail:
 int so_compare_plot(const char *path, const so_compare_result *r, const char *label_a,
                     const char *label_b, so_error *err)
 {
-    int np = r->ncol;
+    /* so_plot_panels draws at most 12 panels: the first 12 columns */
+    int np = r->ncol < 12 ? r->ncol : 12;
     so_plot_panel *p = calloc((size_t)np, sizeof *p);
     so_plot_line *l = calloc((size_t)np * 2, sizeof *l);
     char (*yl)[300] = calloc((size_t)np, sizeof *yl);
@@ -264,8 +265,16 @@ int so_compare_plot(const char *path, const so_compare_result *r, const char *la
         const so_compare_column *cc = &r->col[c];
         l[2 * c] = (so_plot_line){r->t, r->a + (size_t)c * r->n, r->n, label_a, 0, 0};
         l[2 * c + 1] = (so_plot_line){r->t, r->b + (size_t)c * r->n, r->n, label_b, 1, 0};
-        snprintf(yl[c], sizeof yl[c], "%s%s%s%s", cc->key, cc->unit[0] ? " (" : "", cc->unit,
-                 cc->unit[0] ? ")" : "");
+        /* generalized forces: a force (N) along a translation, a moment
+         * (N m) about a rotation */
+        if (!strcmp(cc->unit, "N") || !strcmp(cc->unit, "N m")) {
+            so_plot_force_label(yl[c], sizeof yl[c], cc->key, !strcmp(cc->unit, "N m"));
+        } else {
+            snprintf(yl[c], sizeof yl[c], "%s%s%s%s", cc->key, cc->unit[0] ? " (" : "", cc->unit,
+                     cc->unit[0] ? ")" : "");
+            for (char *u = yl[c]; *u; u++)
+                if (*u == '_') *u = ' ';
+        }
         snprintf(ti[c], sizeof ti[c], "%s: RMS diff %.3g %s (%.0f %%), r %.3f", cc->name_b,
                  cc->rms_diff, cc->unit, cc->rms_b > 0 ? 100.0 * cc->rms_diff / cc->rms_b : NAN,
                  cc->corr);

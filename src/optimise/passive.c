@@ -815,6 +815,28 @@ static void run_parallel(void *(*fn)(void *), void *jobs, size_t size, int njob,
 
 /* ---- the search --------------------------------------------------------- */
 
+const char *so_passive_stop_words(const char *name, int stopped_by_step)
+{
+    static const struct { const char *name, *words; } tab[] = {
+        {"SUCCESS", "NLopt reported success"},
+        {"STOPVAL_REACHED", "the error reached the stop value"},
+        {"FTOL_REACHED", "the change of the error fell below ftol"},
+        {"XTOL_REACHED", "the change of the initial velocities fell below xtol"},
+        {"MAXEVAL_REACHED", "the simulation budget (--maxeval) ran out"},
+        {"MAXTIME_REACHED", "the time limit ran out"},
+        {"ROUNDOFF_LIMITED", "integration noise stopped further progress (roundoff limited)"},
+        {"FORCED_STOP", "the search was stopped (interrupted)"},
+        {"FAILURE", "NLopt failed"},
+        {"INVALID_ARGS", "NLopt rejected its arguments"},
+        {"OUT_OF_MEMORY", "NLopt ran out of memory"},
+    };
+    if (stopped_by_step) return "the Gauss-Newton step fell below --step-tol";
+    if (!name) return "no search ran";
+    for (size_t i = 0; i < sizeof tab / sizeof tab[0]; i++)
+        if (!strcmp(name, tab[i].name)) return tab[i].words;
+    return name;
+}
+
 void so_passive_result_free(so_passive_result *res)
 {
     if (!res) return;
@@ -1073,9 +1095,10 @@ static int local_stage(const pctx *c, int nt, double (*starts)[NF_MAX + 1], int 
         if (usable) usable = add_minimum(c, w, res);
         worker_free(w);
         if (usable)
-            progress(o, "local search %d/%d (%s, rtol %g): %.4f deg RMS after %d simulations, %s", k + 1, nstart,
-                     nlopt_algorithm_to_string((nlopt_algorithm)o->algorithm), o->rtol_coarse,
-                     sqrt(w->result_f) * DEG, w->sims, nlopt_result_to_string((nlopt_result)w->nlopt_result));
+            progress(o, "local search %d/%d (%s, rtol %g): %.4f deg RMS after %d simulations, stopped: %s", k + 1,
+                     nstart, nlopt_algorithm_to_string((nlopt_algorithm)o->algorithm), o->rtol_coarse,
+                     sqrt(w->result_f) * DEG, w->sims,
+                     so_passive_stop_words(nlopt_result_to_string((nlopt_result)w->nlopt_result), w->stopped_by_step));
     }
     free(jobs);
     return SO_OK;
@@ -1092,9 +1115,9 @@ static void polish_stage(const pctx *c, worker *pw, const double *polish_start, 
      * reported as such */
     if (!pw->stopped_by_step && !pw->failed && isfinite(pw->best_f) && pw->best_has_grad && !cancelled(c) &&
         pw->nlopt_result != NLOPT_MAXEVAL_REACHED && pw->nlopt_result != NLOPT_MAXTIME_REACHED) {
-        progress(o, "polish: NLopt stopped with %s short of the step test; quasi-Newton steps on the exact "
+        progress(o, "polish: NLopt stopped (%s) short of the step test; quasi-Newton steps on the exact "
                     "gradient from its best point",
-                 nlopt_result_to_string((nlopt_result)pw->nlopt_result));
+                 so_passive_stop_words(nlopt_result_to_string((nlopt_result)pw->nlopt_result), 0));
         res->gn_steps = gauss_newton_refine(pw, c->step_tol, 4, 0);
         if (!pw->stopped_by_step && !pw->failed) {
             /* stalled: the integration noise of the gradient is above the
@@ -1184,9 +1207,10 @@ static int finish(const pctx *c, worker *pw, int lfailed, const so_error *lerr, 
     else if (lfailed)
         snprintf(res->note, sizeof res->note, "a local search from the grid failed (%.150s); the others agree",
                  lerr->msg);
-    progress(o, "polish (rtol %g): %.5f deg RMS after %d simulations in %.1f ms, %s, Gauss-Newton step %.2g rad/s",
+    progress(o, "polish (rtol %g): %.5f deg RMS after %d simulations in %.1f ms, stopped: %s, Gauss-Newton step "
+                "%.2g rad/s",
              o->rtol, res->objective_rms * DEG, res->sim_polish, 1e3 * (so_wall_seconds() - wall_polish),
-             res->nlopt_result_name, res->newton_step);
+             so_passive_stop_words(res->nlopt_result_name, res->stopped_by_step), res->newton_step);
     res->wall_seconds = so_wall_seconds() - wall0;
     if (res->interrupted)
         return so_error_set(err, SO_EINTERRUPT, "the passive search was %s", res->note);

@@ -7,6 +7,7 @@
 #include <plplot.h>
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -185,8 +186,103 @@ static void panels_layout_of(const so_plot_panel *panels, int npanel, const so_p
     L->ph = (L->top - L->bottom - L->gap * (npanel - 1)) / npanel;
 }
 
+/* The power of ten, a multiple of 3, that brings a panel whose largest
+ * |y| is amax into [1, 1000) when PLplot would otherwise write its own
+ * "(x10^e)" above the axis (where it runs into the panel above and the
+ * label): below 0.1 or from 1e4 on.  0: no scaling. */
+int so_plot_y_exponent(double amax)
+{
+    if (!(amax > 0) || !isfinite(amax) || (amax >= 0.1 && amax < 1e4)) return 0;
+    return 3 * (int)floor(log10(amax) / 3.0);
+}
+
+void so_plot_force_label(char *dst, size_t n, const char *coord, int rotation)
+{
+    if (!n) return;
+    snprintf(dst, n, "%s %s", coord ? coord : "", rotation ? "moment (N m)" : "force (N)");
+    for (char *u = dst; *u; u++)
+        if (*u == '_') *u = ' ';
+}
+
+/* Label text for PLplot (escaped) with the panel's scale 10^e put into the
+ * unit: "hip error (deg)" -> "hip error (10^-3 deg)", or appended when
+ * the label has no unit in parentheses. */
+void so_plot_scaled_label(char *dst, size_t n, const char *label, int e)
+{
+    char esc[1024];
+    so_plot_text(esc, sizeof esc, label);
+    if (!e) {
+        snprintf(dst, n, "%s", esc);
+        return;
+    }
+    const size_t len = strlen(esc);
+    const char *open = strrchr(esc, '(');
+    /* the exponent's sign as a real minus (U+2212): a hyphen is lost at
+     * superscript size */
+    char pw[32];
+    snprintf(pw, sizeof pw, "10#u%s%d#d", e < 0 ? "\xe2\x88\x92" : "", e < 0 ? -e : e);
+    if (open && len && esc[len - 1] == ')')
+        snprintf(dst, n, "%.*s%s %s", (int)(open - esc + 1), esc, pw, open + 1);
+    else
+        snprintf(dst, n, "%s (%s)", esc, pw);
+}
+
+/* Text length estimate for the cairo sans font: 0.8 character heights per
+ * character (measured: "ankle angle (deg)" is 0.78 per character). */
+#define TEXT_WIDTH_PER_CHAR 0.8
+
+/* Characters of PLplot text as drawn: escapes (#u, #d, ##) and UTF-8
+ * continuation bytes not counted. */
+static size_t visible_len(const char *t, size_t n)
+{
+    size_t v = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (t[i] == '#' && i + 1 < n) { i++; if (t[i] == '#') v++; continue; }
+        if (((unsigned char)t[i] & 0xc0) != 0x80) v++;
+    }
+    return v;
+}
+
+/* A y label along the left of the current viewport that never runs past
+ * its panel (height ph, page fraction): one line if it fits, else two
+ * lines split at the space nearest the middle, shrunk if they still do
+ * not fit (one line shrunk when there is no space to split at). */
+static void draw_ylabel(const char *text, double ph, double cy, double fs)
+{
+    const size_t len = strlen(text), vis = visible_len(text, len);
+    const double room = 0.95 * ph, per = TEXT_WIDTH_PER_CHAR * cy;
+    if (per * (double)vis <= room) {
+        plmtex("l", 5.6, 0.5, 0.5, text);
+        return;
+    }
+    /* the split: a space outside PLplot escapes, nearest the middle */
+    size_t best = 0;
+    int depth = 0;
+    for (size_t i = 0; i < len; i++) {
+        if (text[i] == '#' && i + 1 < len && (text[i + 1] == 'u' || text[i + 1] == 'd')) depth ^= 1;
+        if (text[i] != ' ' || depth) continue;
+        const double d = fabs((double)i - 0.5 * (double)len), db = fabs((double)best - 0.5 * (double)len);
+        if (!best || d < db) best = i;
+    }
+    const size_t va = visible_len(text, best), vb = best ? visible_len(text + best + 1, len - best - 1) : vis;
+    const size_t longest = best ? (va > vb ? va : vb) : vis;
+    /* two lines, shrunk if even they are too long */
+    const double shrink = fmin(1.0, fmax(0.5, room / (per * (double)longest)));
+    if (shrink < 1.0) plschr(0.0, fs * shrink);
+    if (best) {
+        char a[1024];
+        snprintf(a, sizeof a, "%.*s", (int)best, text);
+        plmtex("l", 7.6 / shrink, 0.5, 0.5, a);
+        plmtex("l", 5.6 / shrink, 0.5, 0.5, text + best + 1);
+    } else {
+        plmtex("l", 5.6 / shrink, 0.5, 0.5, text);
+    }
+    if (shrink < 1.0) plschr(0.0, fs);
+}
+
 /* Panel k: its y range, grid, series, frame and labels (the x axis and
- * label on the last panel only). */
+ * label on the last panel only).  Values too small or too large for plain
+ * tick labels are drawn scaled by a power of ten named in the y label. */
 static void draw_panel(const so_plot_panel *p, int k, int last, const panels_layout *L)
 {
     const double cy = L->cy, ph = L->ph, fs = L->fs, xlo = L->xlo, xhi = L->xhi;
@@ -201,8 +297,10 @@ static void draw_panel(const so_plot_panel *p, int k, int last, const panels_lay
         if (!any) { ylo = -1; yhi = 1; }
         pad_range(&ylo, &yhi, 0.06);
     }
+    const int e = so_plot_y_exponent(fmax(fabs(ylo), fabs(yhi)));
+    const double scale = pow(10.0, -e);
     plvpor(L->left, L->right, y0, y1);
-    plwind(xlo, xhi, ylo, yhi);
+    plwind(xlo, xhi, scale * ylo, scale * yhi);
 
     /* Grid under the data, light grey; zero line a little darker. */
     plcol0(SO_PLOT_COL_GRID);
@@ -217,23 +315,23 @@ static void draw_panel(const so_plot_panel *p, int k, int last, const panels_lay
     for (int i = 0; i < p->nseries; i++) {
         const so_plot_line *s = &p->series[i];
         so_plot_pen(s->style >= 0 ? s->style : i, s->width);
-        so_plot_polyline(s->x, s->y, s->n);
+        double *ys = e && s->n > 0 ? malloc((size_t)s->n * sizeof *ys) : NULL;
+        if (ys) {
+            for (int j = 0; j < s->n; j++) ys[j] = scale * s->y[j];
+            so_plot_polyline(s->x, ys, s->n);
+            free(ys);
+        } else if (!e) {
+            so_plot_polyline(s->x, s->y, s->n);
+        }
     }
     pllsty(1);
     plwidth(1.0);
     plcol0(SO_PLOT_COL_FG);
     plbox(last ? "bcnst" : "bcst", 0.0, 0, "bcnstv", 0.0, 0);
-    char buf[1024];
+    char buf[1100];
     if (p->ylabel && *p->ylabel) {
-        /* Shrink a label longer than its panel (estimated at 0.6
-         * character heights per character) so stacked labels never
-         * run into each other. */
-        so_plot_text(buf, sizeof buf, p->ylabel);
-        const double need = 0.6 * cy * (double)strlen(p->ylabel);
-        const double shrink = need > 0.97 * ph ? fmax(0.5, 0.97 * ph / need) : 1.0;
-        if (shrink < 1.0) plschr(0.0, fs * shrink);
-        plmtex("l", 5.6 / shrink, 0.5, 0.5, buf);
-        if (shrink < 1.0) plschr(0.0, fs);
+        so_plot_scaled_label(buf, sizeof buf, p->ylabel, e);
+        draw_ylabel(buf, ph, cy, fs);
     }
     if (p->title && *p->title) {
         so_plot_text(buf, sizeof buf, p->title);

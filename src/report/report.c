@@ -1,6 +1,7 @@
 /* The lab report: report.md and a self-contained report.html written from
  * the JSON summaries of one `swingopt lab` run (src/lab/lab.c).  Every number in
  * the text and the tables is read from those files. */
+#include "swingopt/passive.h"
 #include "swingopt/report.h"
 #include "swingopt/summary.h"
 
@@ -693,6 +694,17 @@ static void passive_table(rep *R, const so_summary *S, int nj)
     doc_table_end(d);
 }
 
+/* What stopped the passive search, in words (a converged search that
+ * NLopt reports as FORCED_STOP was stopped by its own step test). */
+static const char *stop_words(const so_summary *S)
+{
+    const char *name = S ? so_summary_get_string(S, "search.nlopt_result") : NULL;
+    const char *status = S ? so_summary_get_string(S, "status") : NULL;
+    if (!name) return "-";
+    const int by_step = status && !strcmp(status, "converged") && !strcmp(name, "FORCED_STOP");
+    return so_passive_stop_words(name, by_step);
+}
+
 static void sec_passive(rep *R)
 {
     doc *d = &R->d;
@@ -703,21 +715,24 @@ static void sec_passive(rep *R)
           "Hip and knee torques off, pelvis and ankle prescribed from the data; the initial hip and knee angular "
           "velocities are searched to minimise the mean square hip and knee angle error over the swing: a "
           "%s-point grid over [%s, %s] deg/s, NLopt %s local searches from its lowest points (gradients from "
-          "CVODES sensitivities), a polish at rtol %s. Search: **%s** (NLopt result %s, Gauss-Newton step %s rad/s; "
+          "CVODES sensitivities), a polish at rtol %s. Search: **%s** (stopped: %s; Gauss-Newton step %s rad/s; "
           "%s simulations, %s s).",
           fx(&R->nr, num(S, "search.grid_points"), 0), fx(&R->nr, num(S, "search.bounds_deg_s.lower"), 0),
           fx(&R->nr, num(S, "search.bounds_deg_s.upper"), 0), str(S, "search.algorithm"), sg(&R->nr, num(S, "search.rtol")),
-          str(S, "status"), str(S, "search.nlopt_result"), sg(&R->nr, num(S, "search.gauss_newton_step_rad_s")),
+          str(S, "status"), stop_words(S), sg(&R->nr, num(S, "search.gauss_newton_step_rad_s")),
           fx(&R->nr, num(S, "simulations"), 0), fx(&R->nr, num(S, "wall_seconds"), 2));
     passive_table(R, S, 2);
     doc_fig(d, "pass_angles.png", "Passive swing (for_pass_swing.mot) against the data (inv_swing.mot).");
     doc_fig(d, "stick_passive.png",
             "Stick figure, data (black) and passive swing (vermillion) at the same instants: pelvis origin to hip, "
-            "thigh, shank, foot (ankle, heel, toe); equal scales; ground line y = 0.");
+            "thigh, shank, foot (ankle, heel, ball, toes bent up at the ball where they meet the ground); equal "
+            "scales; ground line y = 0.");
     const double hr = num(S, "rms_error_deg.hip_angle"), kr = num(S, "rms_error_deg.knee_angle");
     const double fwd = max3(R->S[SO_LAB_FORWARD_PRESCRIBED], "max_error_deg");
     char below[400] = "";
-    if (num(S, "stick.lowest_foot_m.data") < 0)
+    /* more than 1 cm under the ground (the drawn foot's accuracy; the toes
+     * bend at the ball, see stick.h) */
+    if (num(S, "stick.lowest_foot_m.data") < -0.01)
         snprintf(below, sizeof below,
                  "; the data's own foot dips below the ground line because the model's leg (pelvis origin %s m "
                  "above the sole standing) is longer than the data's pelvis height allows (pelvis_ty %s to %s m)",
@@ -726,7 +741,7 @@ static void sec_passive(rep *R)
     doc_p(d,
           "**How good?** The best passive swing follows the data with an RMS error of %s deg at the hip and %s deg "
           "at the knee; the largest errors are %s deg (hip, t = %s s) and %s deg (knee, t = %s s), against %s deg "
-          "for the torque-driven run of Section 5. The lowest point of the foot (heel or toe) over the swing is at "
+          "for the torque-driven run of Section 5. The lowest point of the foot (heel, ball or toe) over the swing is at "
           "y = %s m in the data and %s m in the passive swing (ground line y = 0)%s. %s",
           fx(&R->nr, hr, 2), fx(&R->nr, kr, 2), fx(&R->nr, num(S, "max_error_deg.hip_angle"), 2), fx(&R->nr, num(S, "max_error_time_s.hip_angle"), 3),
           fx(&R->nr, num(S, "max_error_deg.knee_angle"), 2), fx(&R->nr, num(S, "max_error_time_s.knee_angle"), 3), sg(&R->nr, fwd),

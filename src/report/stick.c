@@ -12,6 +12,7 @@
 /* See stick.h for how these follow from the calcn geometry. */
 const double so_stick_heel_default[3] = {-0.084, -0.049, 0.0};
 const double so_stick_toe_default[3] = {0.185, -0.049, 0.0};
+const double so_stick_ball_default[3] = {0.095, -0.049, 0.0};
 
 /* Layout in pixels around the plot box. */
 #define MARGIN_LEFT 120
@@ -51,6 +52,7 @@ int so_stick_geometry(const so_model *m, so_stick_geom *g, so_error *err)
     g->foot = idx[3];
     memcpy(g->heel, so_stick_heel_default, sizeof g->heel);
     memcpy(g->toe, so_stick_toe_default, sizeof g->toe);
+    memcpy(g->ball, so_stick_ball_default, sizeof g->ball);
     return SO_OK;
 }
 
@@ -68,8 +70,22 @@ void so_stick_points(const so_model *m, so_data *d, const so_stick_geom *g, cons
     pts[SO_STICK_ANKLE][0] = p[0], pts[SO_STICK_ANKLE][1] = p[1];
     so_body_point(m, d, q, g->foot, g->heel, p);
     pts[SO_STICK_HEEL][0] = p[0], pts[SO_STICK_HEEL][1] = p[1];
+    so_body_point(m, d, q, g->foot, g->ball, p);
+    const double bx = p[0], by = p[1];
+    pts[SO_STICK_BALL][0] = bx, pts[SO_STICK_BALL][1] = by;
     so_body_point(m, d, q, g->foot, g->toe, p);
+    /* the toes bend up at the ball rather than go into the ground */
+    if (p[1] < 0.0) {
+        const double len = hypot(p[0] - bx, p[1] - by), dir = p[0] >= bx ? 1.0 : -1.0;
+        if (by > 0.0 && by < len) p[0] = bx + dir * sqrt(len * len - by * by), p[1] = 0.0;
+        else if (by <= 0.0) p[0] = bx + dir * len, p[1] = by;
+    }
     pts[SO_STICK_TOE][0] = p[0], pts[SO_STICK_TOE][1] = p[1];
+}
+
+double so_stick_lowest(const double pts[SO_STICK_NPOINTS][2])
+{
+    return fmin(pts[SO_STICK_HEEL][1], fmin(pts[SO_STICK_BALL][1], pts[SO_STICK_TOE][1]));
 }
 
 /* The poses of one swing: nf frames at times tf, plus the toe path at the
@@ -109,7 +125,7 @@ static int track_build(const so_model *m, so_data *d, const so_stick_geom *g, co
         so_stick_points(m, d, g, s->q + (size_t)k * s->ndof, pts);
         t->toe_x[k] = pts[SO_STICK_TOE][0] + belt * (s->t[k] - t0);
         t->toe_y[k] = pts[SO_STICK_TOE][1];
-        *lowest = fmin(*lowest, fmin(pts[SO_STICK_TOE][1], pts[SO_STICK_HEEL][1]));
+        *lowest = fmin(*lowest, so_stick_lowest(pts));
     }
     for (int f = 0; f < nf; f++) {
         so_swing_eval(s, tf[f], q, NULL, NULL);
@@ -129,10 +145,10 @@ static void extend(double *lo, double *hi, double v)
 
 static void draw_pose(double p[SO_STICK_NPOINTS][2])
 {
-    static const int chain[] = {SO_STICK_PELVIS, SO_STICK_HIP, SO_STICK_KNEE, SO_STICK_ANKLE,
-                                SO_STICK_HEEL, SO_STICK_TOE, SO_STICK_ANKLE};
+    static const int chain[] = {SO_STICK_PELVIS, SO_STICK_HIP, SO_STICK_KNEE, SO_STICK_ANKLE, SO_STICK_HEEL,
+                                SO_STICK_BALL,   SO_STICK_TOE, SO_STICK_BALL, SO_STICK_ANKLE};
     const int n = (int)(sizeof chain / sizeof chain[0]);
-    double x[8], y[8];
+    double x[10], y[10];
     for (int i = 0; i < n; i++) {
         x[i] = p[chain[i]][0];
         y[i] = p[chain[i]][1];

@@ -48,8 +48,8 @@ static const so_task_option opts[] = {
     SO_TASK_OUTPUT_ROWS3("q, q_vel, q_acc, q_torque at the collocation points (SIMM\n"
                          "motion file; default results/collocate_swing.mot)",
                          "torques against inverse dynamics and angles against the\n"
-                         "data (PNG/SVG/PDF; default results/collocate_swing.png;\n"
-                         "'none' for no plot)",
+                         "data (PNG, SVG or PDF by the extension; default: --out\n"
+                         "with .png; none: no figure)",
                          "JSON: status, iterations, objective, constraint_violation,\n"
                          "rms_error_deg, peak_torque_nm, torque_rms_nm, nodes,\n"
                          "scheme, wall_seconds, ..."),
@@ -291,7 +291,7 @@ const so_task_def so_task_collocate_def = {
                 "SIGINT/SIGTERM: Ipopt stops at its next iteration and the best iterate is\n"
                 "written, labelled INTERRUPTED (a second signal stops at once)\n",
     .default_out = "results/collocate_swing.mot",
-    .default_plot = "results/collocate_swing.png",
+    .default_plot = "",
     .defaults = defaults,
     .set = set,
     .check = check,

@@ -19,7 +19,11 @@ static const so_task_option opts[] = {
      "              results/inv_swing.mot, linearly interpolated\n"
      "  consistent  inverse dynamics evaluated at every integrator\n"
      "              step from the smooth interpolant of the data\n"
-     "              (Risher et al. 1997)"},
+     "              (Risher et al. 1997)\n"
+     "Why the default differs from swingopt track's (consistent):\n"
+     "forward reproduces the lab, whose question is how far the\n"
+     "sampled torques drift; track's error dynamics are exactly\n"
+     "e'' + Kd e' + Kp e = 0 only with consistent feedforward."},
     {"prescribe", "LIST", SO_OPT_BOTH, NULL, "problem",
      "coordinates that follow the data (q, u, udot), e.g.\n"
      "pelvis_tx,pelvis_ty,pelvis_rotation,ankle_angle (default none)"},
@@ -31,7 +35,9 @@ static const so_task_option opts[] = {
     SO_TASK_LIG_ROWS(SO_OPT_INI, SO_OPT_INI),
     SO_TASK_OUTPUT_ROWS3("output (default results/for_swing.mot): the simulated q, u,\n"
                          "udot and <q>_torque",
-                         "hip/knee/ankle angles, data against simulation (PNG/SVG)",
+                         "hip/knee/ankle angles, data against simulation\n"
+                         "(PNG, SVG or PDF by the extension; default: --out with\n"
+                         ".png; none: no figure)",
                          "JSON: status, rms_error_deg, max_error_deg, rhs_evaluations,\n"
                          "steps, wall_seconds"),
 };
@@ -178,7 +184,11 @@ static void report(const so_task_result *r, FILE *f)
 
 static int plot(const so_task_result *r, const char *path, so_error *err)
 {
-    return so_task_plot_angles(r, motion(r), r->spec->out[0] ? r->spec->out : "forward", path, err);
+    /* the legend says what the curve is, not which file holds it */
+    char label[64];
+    snprintf(label, sizeof label, "forward dynamics, %s torques",
+             r->spec->fwd_drive == 2 ? "given" : torques_name(r->spec));
+    return so_task_plot_angles(r, motion(r), label, path, err);
 }
 
 const so_task_def so_task_forward_def = {
@@ -197,6 +207,7 @@ const so_task_def so_task_forward_def = {
     .epilogue = "exit status 1 if the integrator fails (the message says when and what was tried),\n"
                 "2 on bad input\n",
     .default_out = "results/for_swing.mot",
+    .default_plot = "",
     .silent_summary = 1,
     .defaults = defaults,
     .set = set,

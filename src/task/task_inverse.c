@@ -11,7 +11,8 @@
 static const so_task_option opts[] = {
     SO_TASK_OUTPUT_ROWS3("output SIMM motion file: q, u, udot and the <q>_torque\n"
                          "columns (default results/inv_swing.mot)",
-                         "joint torque plot (PNG, SVG or PDF by extension)",
+                         "joint torques against time (PNG, SVG or PDF by the\n"
+                         "extension; default: --out with .png; none: no figure)",
                          "JSON summary (peak and RMS torques per joint)"),
 };
 
@@ -138,7 +139,9 @@ static int plot(const so_task_result *r, const char *path, so_error *err)
 {
     so_motion *mo = motion(r);
     if (!mo) return so_error_set(err, SO_ENUMERIC, "out of memory");
-    int rc = so_plot_torques(path, mo, NULL, err);
+    so_plot_opts po = {0};
+    po.title = "Joint torques, inverse dynamics";
+    int rc = so_plot_torques(path, mo, &po, err);
     so_motion_free(mo);
     return rc;
 }
@@ -150,7 +153,7 @@ const so_task_def so_task_inverse_def = {
     .metrics = metrics,
     .nmetrics = (int)(sizeof metrics / sizeof *metrics),
     .usage = "usage: swingopt inverse [--data FILE] [--model FILE.sd] [--out FILE.mot]\n"
-             "                        [--plot FILE.png|svg] [--summary FILE.json]",
+             "                        [--plot FILE.png|svg|pdf|none] [--summary FILE.json]",
     .description =
         "Inverse dynamics (recursive Newton-Euler) of the swing at every sample: the\n"
         "generalized forces pelvis_tx_torque, pelvis_ty_torque (N), pelvis_rotation_torque,\n"
@@ -159,7 +162,7 @@ const so_task_def so_task_inverse_def = {
         "that the rest of the body (and the ground) must apply to the leg.",
     .epilogue = "exit status: 0 ok; 1 numerical failure; 2 bad input\n",
     .default_out = "results/inv_swing.mot",
-    .default_plot = NULL,
+    .default_plot = "",
     .silent_summary = 1,
     .defaults = defaults,
     .set = set,

@@ -22,7 +22,8 @@ static const so_task_option opts[] = {
                         "forces; ligament moments at free joints)\n"
                         "(default results/for_pass_swing.mot)",
                         "overlay of passive and measured hip, knee and ankle angles\n"
-                        "(default: --out with .png; 'none' for no plot)"),
+                        "(PNG, SVG or PDF by the extension; default: --out with\n"
+                        ".png; none: no figure)"),
     {"free", "LIST", SO_OPT_BOTH, NULL, "problem",
      "passive joints whose initial velocity is searched\n"
      "(hip,knee; --free hip,knee,ankle frees the ankle too)"},
@@ -347,11 +348,13 @@ static void report(const so_task_result *r, FILE *f)
     }
     if (r->state == SO_RUN_OK) {
         if (res->gn_steps)
-            fprintf(f, "  converged: Gauss-Newton step %.2g rad/s <= %.2g (NLopt %s, then %d quasi-Newton step%s)\n",
-                    res->newton_step, res->step_tol, res->nlopt_result_name, res->gn_steps, res->gn_steps == 1 ? "" : "s");
+            fprintf(f, "  converged: Gauss-Newton step %.2g rad/s <= %.2g (NLopt stopped: %s; then %d quasi-Newton step%s)\n",
+                    res->newton_step, res->step_tol, so_passive_stop_words(res->nlopt_result_name, 0), res->gn_steps,
+                    res->gn_steps == 1 ? "" : "s");
         else
-            fprintf(f, "  converged: Gauss-Newton step %.2g rad/s <= %.2g (NLopt %s%s)\n", res->newton_step, res->step_tol,
-                    res->nlopt_result_name, res->stopped_by_step ? ", stopped by that step test" : "");
+            fprintf(f, "  converged: Gauss-Newton step %.2g rad/s <= %.2g (%s%s)\n", res->newton_step, res->step_tol,
+                    res->stopped_by_step ? "the search stopped at this step test" : "NLopt stopped: ",
+                    res->stopped_by_step ? "" : so_passive_stop_words(res->nlopt_result_name, 0));
     } else {
         fprintf(f, "  %s: %s; the best point found is written\n", state, res->note);
     }
@@ -366,7 +369,7 @@ const so_task_def so_task_passive_def = {
     .metrics = metrics,
     .nmetrics = (int)(sizeof metrics / sizeof *metrics),
     .usage = "usage: swingopt passive [--data FILE] [--model FILE.sd] [--out FILE.mot]\n"
-             "                        [--plot FILE.png|svg|none] [--summary FILE.json] [options]",
+             "                        [--plot FILE.png|svg|pdf|none] [--summary FILE.json] [options]",
     .description =
         "The lab's passive swing: pelvis (tx, ty, rotation) and ankle follow the data\n"
         "(positions, speeds and accelerations at every integrator step, as sdpres and\n"

@@ -24,7 +24,11 @@ static const so_task_option opts[] = {
      "              the smooth interpolant of the data (default)\n"
      "  sampled     inverse dynamics at the data samples, linearly\n"
      "              interpolated (the lab's torques); the feedback\n"
-     "              then removes their drift"},
+     "              then removes their drift\n"
+     "Why the default differs from swingopt forward's (sampled):\n"
+     "the feedback design (e'' + Kd e' + Kp e = 0 exactly) needs\n"
+     "consistent feedforward; forward reproduces the lab's sampled\n"
+     "torques and the drift they cause."},
     {"prescribe", "LIST", SO_OPT_BOTH, NULL, "problem",
      "coordinates that follow the data exactly, e.g.\n"
      "pelvis_tx,pelvis_ty,pelvis_rotation,ankle_angle; the others are\n"
@@ -35,13 +39,16 @@ static const so_task_option opts[] = {
     SO_TASK_INTEGRATOR_ROWS,
     SO_TASK_OUTPUT_ROWS3("tracked motion with total <q>_torque and feedback\n"
                          "<q>_feedback_torque columns (default results/track_swing.mot)",
-                         "hip/knee/ankle angles, data against the tracked motion",
+                         "hip/knee/ankle angles, data against the tracked motion\n"
+                         "(PNG, SVG or PDF by the extension; default: --out with\n"
+                         ".png; none: no figure)",
                          "JSON: status, rms_error_deg, max_error_deg,\n"
                          "feedback_torque_rms_nm, torque_rms_nm, feedback_share,\n"
                          "bandwidth_hz, damping, kp, kd, rhs_evaluations, steps,\n"
                          "wall_seconds"),
     {"plot-torques", "FILE", SO_OPT_BOTH, NULL, "input and output",
-     "hip/knee/ankle total and feedback torques"},
+     "hip/knee/ankle total and feedback torques, a second\n"
+     "figure drawn only when asked for (PNG, SVG or PDF)"},
 };
 
 static const char *const metrics[] = {
@@ -211,7 +218,7 @@ static int plot(const so_task_result *r, const char *path, so_error *err)
 /* Total and feedback torques of hip, knee and ankle. */
 static int plot_torques(const so_task_result *r, const char *path, so_error *err)
 {
-    static const char *yl[3] = {"hip (N m)", "knee (N m)", "ankle (N m)"};
+    static const char *yl[3] = {"hip torque (N m)", "knee torque (N m)", "ankle torque (N m)"};
     const so_model *m = r->spec->m;
     const so_track_result *res = &r->trk;
     int n = m->ndof, np = 0, hka[3];
@@ -228,8 +235,8 @@ static int plot_torques(const so_task_result *r, const char *path, so_error *err
             tot[k] = res->sim.traj.tau[(size_t)k * n + i];
             fb[k] = res->tau_fb[(size_t)k * n + i];
         }
-        lines[np][0] = (so_plot_line){res->sim.traj.t, tot, res->n, "total", 0, 0};
-        lines[np][1] = (so_plot_line){res->sim.traj.t, fb, res->n, "feedback", 2, 0};
+        lines[np][0] = (so_plot_line){res->sim.traj.t, tot, res->n, "total torque", 0, 0};
+        lines[np][1] = (so_plot_line){res->sim.traj.t, fb, res->n, "feedback part", 2, 0};
         panels[np] = (so_plot_panel){NULL, "time (s)", yl[j], lines[np], 2, np == 0, 0, 0};
         np++;
     }
@@ -260,6 +267,7 @@ const so_task_def so_task_track_def = {
         "e'' + Kd e' + Kp e = 0 (decoupled, whatever the inertias).",
     .epilogue = "exit status 1 if the integrator fails, 2 on bad input\n",
     .default_out = "results/track_swing.mot",
+    .default_plot = "",
     .silent_summary = 1,
     .defaults = defaults,
     .set = set,

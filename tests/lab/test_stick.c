@@ -102,11 +102,15 @@ int main(void)
     for (int trial = 0; trial < 50; trial++) {
         for (int i = 0; i < m->ndof; i++) q[i] = (rand() / (double)RAND_MAX - 0.5) * 3.0;
         so_stick_points(m, d, &g, q, p);
-        const double L[4] = {hypot(p[0][0] - p[1][0], p[0][1] - p[1][1]) - hypot(0.0707, 0.0661),
+        /* the foot: heel to ball 0.179 m, ball to toe tip 0.090 m (the
+         * toes may bend at the ball, never stretch) */
+        const int H = SO_STICK_HEEL, B = SO_STICK_BALL, T = SO_STICK_TOE;
+        const double L[5] = {hypot(p[0][0] - p[1][0], p[0][1] - p[1][1]) - hypot(0.0707, 0.0661),
                              hypot(p[1][0] - p[2][0], p[1][1] - p[2][1]) - 0.43365,
                              hypot(p[2][0] - p[3][0], p[2][1] - p[3][1]) - 0.43154,
-                             hypot(p[4][0] - p[5][0], p[4][1] - p[5][1]) - 0.269};
-        for (int k = 0; k < 4; k++) worst = fmax(worst, fabs(L[k]));
+                             hypot(p[H][0] - p[B][0], p[H][1] - p[B][1]) - 0.179,
+                             hypot(p[B][0] - p[T][0], p[B][1] - p[T][1]) - 0.090};
+        for (int k = 0; k < 5; k++) worst = fmax(worst, fabs(L[k]));
     }
     tap_ok(worst < 1e-12, "segment lengths fixed in 50 random poses (worst %.2g m)", worst);
 
@@ -115,6 +119,31 @@ int main(void)
     if (!scratch(dir, sizeof dir, "stick")) return tap_ok(0, "scratch"), tap_done();
     so_traj *s = NULL, *s2 = NULL;
     if (so_swing_default(m, &s, &err)) return tap_ok(0, "default swing: %s", err.msg), tap_done();
+    /* issue 15 item 5: the foot on the ground at the swing's contacts.  At
+     * toe-off (first sample) the ball of the foot, the lowest point, and at
+     * heel strike (last sample) the heel are within 1 cm and 2.5 cm of the
+     * ground: the synthetic landmarks are readings good to ~2 deg, and 2 deg
+     * of hip flexion alone moves the heel 1.3 cm at heel strike.  The
+     * rigid toe tip of the old drawing was 7.6 cm under the ground. */
+    {
+        double pt[SO_STICK_NPOINTS][2], tip[3];
+        so_stick_points(m, d, &g, s->q, pt);
+        const double to = so_stick_lowest(pt);
+        tap_ok(fabs(to) < 0.01, "toe-off: lowest foot point %.4f m, within 1 cm of the ground", to);
+        tap_ok(fabs(pt[SO_STICK_BALL][1] - to) < 1e-12, "toe-off: the lowest point is the ball (%.4f m)",
+               pt[SO_STICK_BALL][1]);
+        tap_ok(fabs(pt[SO_STICK_TOE][1] - fmin(0.0, pt[SO_STICK_BALL][1])) < 1e-12,
+               "toe-off: the toes bend at the ball, tip on the ground or flat at the ball (%.4f m)",
+               pt[SO_STICK_TOE][1]);
+        tap_ok(fabs(hypot(pt[SO_STICK_TOE][0] - pt[SO_STICK_BALL][0], pt[SO_STICK_TOE][1] - pt[SO_STICK_BALL][1]) -
+                    0.090) < 1e-9, "toe-off: the bent toes keep their 0.090 m length");
+        so_body_point(m, d, s->q, g.foot, g.toe, tip);
+        tap_ok(tip[1] < -0.07, "toe-off: a rigid toe tip would be %.4f m under the ground", tip[1]);
+        so_stick_points(m, d, &g, s->q + (size_t)(s->n - 1) * s->ndof, pt);
+        const double hs = so_stick_lowest(pt);
+        tap_ok(fabs(hs) < 0.025, "heel strike: lowest foot point %.4f m, within 2.5 cm of the ground", hs);
+        tap_ok(fabs(pt[SO_STICK_HEEL][1] - hs) < 1e-12, "heel strike: the lowest point is the heel");
+    }
     s2 = traj_dup(s);
     for (int k = 0; k < s2->n; k++) s2->q[(size_t)k * s2->ndof + hip] += 10 * M_PI / 180;
     char one[400], two[400];

@@ -64,6 +64,36 @@ int main(void)
     so_error err = {0};
     unsigned w = 0, h = 0;
 
+    /* issue 15 item 5: axis text.  Generalized forces in N and N m; the
+     * panel scale against PLplot's own exponents: 10^e with e a multiple
+     * of 3 bringing the largest value into [1, 1000), written into the
+     * unit (U+2212 minus in the superscript). */
+    {
+        char lab[256];
+        so_plot_force_label(lab, sizeof lab, "pelvis_rotation", 1);
+        tap_ok(!strcmp(lab, "pelvis rotation moment (N m)"), "moment label '%s' in N m", lab);
+        so_plot_force_label(lab, sizeof lab, "pelvis_tx", 0);
+        tap_ok(!strcmp(lab, "pelvis tx force (N)"), "force label '%s' in N", lab);
+        const struct { double amax; int e; } ex[] = {
+            {0.0043, -3}, {0.099, -3}, {0.1, 0}, {57.8, 0}, {9999, 0}, {1e4, 3}, {2.5e5, 3}, {3e-7, -9}, {0, 0}};
+        int bad = 0;
+        for (size_t i = 0; i < sizeof ex / sizeof ex[0]; i++) {
+            const int e = so_plot_y_exponent(ex[i].amax);
+            const double scaled = ex[i].amax * pow(10.0, -e);
+            if (e != ex[i].e || (ex[i].amax > 0 && !(scaled >= 0.1 && scaled < 1e4))) {
+                bad++;
+                printf("# amax %g: exponent %d, want %d\n", ex[i].amax, e, ex[i].e);
+            }
+        }
+        tap_ok(!bad, "panel exponents: multiples of 3, scaled values plain");
+        so_plot_scaled_label(lab, sizeof lab, "hip error (deg)", -3);
+        tap_ok(!strcmp(lab, "hip error (10#u\xe2\x88\x92" "3#d deg)"), "scaled label '%s'", lab);
+        so_plot_scaled_label(lab, sizeof lab, "count", 3);
+        tap_ok(!strcmp(lab, "count (10#u3#d)"), "scaled label without unit '%s'", lab);
+        so_plot_scaled_label(lab, sizeof lab, "a#b (N)", 0);
+        tap_ok(!strcmp(lab, "a##b (N)"), "unscaled label escaped '%s'", lab);
+    }
+
     so_motion *inv = make_table("inv_swing", 101, 0.0, 1, 1);
     so_motion *fwd = make_table("for_swing", 101, 0.15, 0, 1);
     so_motion *pas = make_table("for_pass_swing", 81, -0.2, 0, 1);
