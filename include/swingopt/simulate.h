@@ -64,6 +64,18 @@ typedef struct so_sim_opts {
      * never. */
     so_cancel_fn cancel;
     void *cancel_user;
+    /* When set, called at every output time instead of storing the
+     * trajectory (res->traj then has no rows: n = 0, arrays NULL; dq_dp,
+     * du_dp NULL): k the output index (0 .. nout - 1), row the swing row
+     * of that time (-1 without a swing), y the state of the free
+     * coordinates (their q in coordinate order, then their u), yS[j] its
+     * derivative with respect to sensitivity parameter j (same layout;
+     * NULL without sensitivities).  For a caller that only needs a sum
+     * over the samples (the passive search's error): the cost per sample
+     * is then one interpolation of the integrator's dense output. */
+    void (*sample)(int k, int nout, int row, double t, const double *y,
+                   const double *const *yS, void *user);
+    void *sample_user;
 } so_sim_opts;
 
 void so_sim_defaults(so_sim_opts *o);

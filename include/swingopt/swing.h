@@ -97,6 +97,12 @@ const char *so_swing_default_text(void);
  * NULL. */
 void so_swing_eval(const so_traj *s, double t, double *q, double *u,
                    double *udot);
+/* The same values, with *cursor (start at 0; one per caller and thread)
+ * remembering the sample interval of the last call: O(1) per call when
+ * successive times are close, as an integrator asks for them; NULL: a
+ * bisection, O(log n). */
+void so_swing_eval_at(const so_traj *s, int *cursor, double t, double *q, double *u,
+                      double *udot);
 
 /* The generalized forces in a table's <q>_torque columns (as swingopt
  * inverse writes them), one per model coordinate: *t (nrow) and *tau

@@ -111,13 +111,41 @@ int so_swing_read(const so_model *m, const char *path, const so_map_opts *opts, 
     return rc;
 }
 
+/* The interval [t_lo, t_lo+1] holding t (t_0 < t < t_n-1): t_lo <= t <
+ * t_lo+1, the same interval a bisection finds.  Guess and walk: start at
+ * *cursor (the interval of the previous call), step to a neighbour while t
+ * lies beyond it, and bisect only the rest if t is more than a few
+ * intervals away; an integrator asks for times a fraction of a step apart,
+ * so this costs O(1) per call whatever the number of rows.  *cursor is
+ * updated. */
+static int swing_interval(const so_traj *s, int *cursor, double t)
+{
+    int n = s->n, lo = cursor ? *cursor : 0;
+    if (lo < 0 || lo > n - 2) lo = 0;
+    int walk = 0;
+    while (walk < 4 && lo < n - 2 && s->t[lo + 1] <= t) lo++, walk++;
+    while (walk < 4 && lo > 0 && s->t[lo] > t) lo--, walk++;
+    if (s->t[lo] > t || s->t[lo + 1] <= t) {
+        /* bisect between the bracket the walk left and the end it faces */
+        int a = 0, b = n - 1;
+        if (s->t[lo] <= t) a = lo; else b = lo;
+        while (b - a > 1) {
+            int mid = a + (b - a) / 2;
+            if (s->t[mid] <= t) a = mid; else b = mid;
+        }
+        lo = a;
+    }
+    if (cursor) *cursor = lo;
+    return lo;
+}
+
 /* Quintic Hermite on [t_i, t_i+1]: with s = (t - t_i)/h the polynomial
  * p(s) = sum c_k s^k matches q, h u and h^2 udot at both ends; the
  * coefficients follow from the six basis functions
  *   H0 = 1 - 10s^3 + 15s^4 - 6s^5,  H1 = s - 6s^3 + 8s^4 - 3s^5,
  *   H2 = (s^2 - 3s^3 + 3s^4 - s^5)/2, H3 = (s^3 - 2s^4 + s^5)/2,
  *   H4 = -4s^3 + 7s^4 - 3s^5,       H5 = 10s^3 - 15s^4 + 6s^5. */
-void so_swing_eval(const so_traj *s, double t, double *q, double *u, double *udot)
+void so_swing_eval_at(const so_traj *s, int *cursor, double t, double *q, double *u, double *udot)
 {
     int n = s->n, nd = s->ndof;
     if (n == 1 || t <= s->t[0] || t >= s->t[n - 1]) {
@@ -129,11 +157,7 @@ void so_swing_eval(const so_traj *s, double t, double *q, double *u, double *udo
         }
         return;
     }
-    int lo = 0, hi = n - 1;
-    while (hi - lo > 1) {
-        int mid = (lo + hi) / 2;
-        if (s->t[mid] <= t) lo = mid; else hi = mid;
-    }
+    int lo = swing_interval(s, cursor, t);
     double h = s->t[lo + 1] - s->t[lo];
     double x = (t - s->t[lo]) / h;
     const double *q0 = s->q + (size_t)lo * nd, *q1 = q0 + nd;
@@ -152,4 +176,9 @@ void so_swing_eval(const so_traj *s, double t, double *q, double *u, double *udo
         if (udot)
             udot[i] = (2.0 * c2 + x * (6.0 * c3 + x * (12.0 * c4 + x * 20.0 * c5))) / (h * h);
     }
+}
+
+void so_swing_eval(const so_traj *s, double t, double *q, double *u, double *udot)
+{
+    so_swing_eval_at(s, NULL, t, q, u, udot);
 }

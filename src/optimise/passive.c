@@ -133,6 +133,44 @@ static void objective_of(const pctx *c, const so_sim_result *r, double *f, doubl
         for (int j = 0; j < nf * nf; j++) H[j] = HH[j] / c->wsum;
 }
 
+/* objective_of's sums, accumulated at each output time while the
+ * integrator runs (so_sim_opts.sample) instead of from a stored
+ * trajectory: the same terms in the same order, so the same bits.  The
+ * output times are the swing's rows, where so_swing_eval gives the row's
+ * q exactly, so the data are read, not interpolated.  State layout: the
+ * free coordinates (= c->fd, in coordinate order) are the simulation's
+ * free coordinates. */
+typedef struct objsum {
+    const pctx *c;
+    int grad;
+    double F, G[NF_MAX], HH[NF_MAX * NF_MAX];
+} objsum;
+
+static void objective_sample(int k, int N, int row, double t, const double *y, const double *const *yS,
+                             void *user)
+{
+    (void)t;
+    objsum *o = user;
+    const pctx *c = o->c;
+    const int n = c->m->ndof, nf = c->nf;
+    const double wk = 1.0 / N + (k == N - 1 ? c->o->end_weight : 0.0);
+    const double *qd = c->s->q + (size_t)row * n;
+    for (int f = 0; f < nf; f++) {
+        int i = c->fd[f];
+        if (c->w[i] == 0.0) continue;
+        double e = y[f] - qd[i];
+        double a = c->w[i] * wk;
+        o->F += a * e * e;
+        if (!o->grad) continue;
+        double S[NF_MAX];
+        for (int j = 0; j < nf; j++) S[j] = yS[j][f];
+        for (int j = 0; j < nf; j++) {
+            o->G[j] += 2.0 * a * e * S[j];
+            for (int l = 0; l < nf; l++) o->HH[j * nf + l] += 2.0 * a * S[j] * S[l];
+        }
+    }
+}
+
 /* One simulation at p.  Returns 0, or the so_simulate error (w->err). */
 static int evaluate(worker *w, const double *p, double rtol, int sens, double *f, double *g, double *H,
                     so_sim_result *keep)
@@ -149,11 +187,31 @@ static int evaluate(worker *w, const double *p, double rtol, int sens, double *f
     so_sim_result r;
     w->sims++;
     if (sens) w->sens_sims++;
+    objsum acc;
+    if (!keep) {
+        /* only the sums are needed: no trajectory is stored */
+        memset(&acc, 0, sizeof acc);
+        acc.c = c;
+        acc.grad = sens;
+        so.sample = objective_sample;
+        so.sample_user = &acc;
+    }
     int rc = so_simulate(c->m, c->s, &so, &r, &w->err);
-    if (rc) return rc;
-    objective_of(c, &r, f, sens ? g : NULL, sens ? H : NULL);
-    if (keep) *keep = r;
-    else so_sim_result_free(&r);
+    if (rc) {
+        so_sim_result_free(&r);
+        return rc;
+    }
+    if (keep) {
+        objective_of(c, &r, f, sens ? g : NULL, sens ? H : NULL);
+        *keep = r;
+        return 0;
+    }
+    so_sim_result_free(&r);
+    *f = acc.F / c->wsum;
+    if (sens) {
+        for (int j = 0; j < c->nf; j++) g[j] = acc.G[j] / c->wsum;
+        for (int j = 0; j < c->nf * c->nf; j++) H[j] = acc.HH[j] / c->wsum;
+    }
     return 0;
 }
 

@@ -36,6 +36,7 @@ typedef struct sim_ctx {
     int fi[SO_MAX_DOF];     /* their indices */
     int pres[SO_MAX_DOF];
     int sampled_last;       /* interpolation cursor */
+    int cursor;             /* the swing's: so_swing_eval_at */
     long nrhs;
     int user_stop;
     char cvmsg[512];
@@ -49,7 +50,7 @@ static void drive_torque(sim_ctx *c, double t, double *tau)
     for (int i = 0; i < m->ndof; i++) tau[i] = 0.0;
     if (o->drive == SO_DRIVE_CONSISTENT) {
         double q[SO_MAX_DOF], u[SO_MAX_DOF], a[SO_MAX_DOF];
-        so_swing_eval(c->swing, t, q, u, a);
+        so_swing_eval_at(c->swing, &c->cursor, t, q, u, a);
         so_inverse(m, c->d, q, u, a, tau);
     } else if (o->drive == SO_DRIVE_SAMPLED) {
         const double *ts = o->tau_t;
@@ -72,7 +73,7 @@ static void drive_torque(sim_ctx *c, double t, double *tau)
 static void assemble(sim_ctx *c, double t, const double *y, double *q, double *u, double *a)
 {
     const so_model *m = c->m;
-    if (c->swing) so_swing_eval(c->swing, t, q, u, a);
+    if (c->swing) so_swing_eval_at(c->swing, &c->cursor, t, q, u, a);
     else
         for (int i = 0; i < m->ndof; i++) q[i] = u[i] = a[i] = 0.0;
     for (int k = 0; k < c->nf; k++) {
@@ -315,11 +316,12 @@ int so_simulate(const so_model *m, const so_traj *swing, const so_sim_opts *o,
     if (!rc0) rc0 = sim_output_times(swing, o, &t0, &t1, &nout, err);
     if (rc0) return rc0;
 
-    int traj_rc = so_traj_alloc(&res->traj, nout, n, 1);
+    int traj_rc = o->sample ? SO_OK : so_traj_alloc(&res->traj, nout, n, 1);
+    res->traj.ndof = n;
     so_traj_label(&res->traj, m);
     snprintf(res->traj.source, sizeof res->traj.source, "simulation");
     res->nsens = o->nsens;
-    if (o->nsens) {
+    if (o->nsens && !o->sample) {
         res->dq_dp = calloc((size_t)nout * o->nsens * n, sizeof(double));
         res->du_dp = calloc((size_t)nout * o->nsens * n, sizeof(double));
     }
@@ -327,12 +329,12 @@ int so_simulate(const so_model *m, const so_traj *swing, const so_sim_opts *o,
     c.dc = so_data_cs_create(m);
     SUNContext sunctx = NULL;
     void *cv = NULL;
-    N_Vector y = NULL, *yS = NULL;
+    N_Vector y = NULL, *yS = NULL, ydense = NULL, *ySdense = NULL;
     SUNMatrix A = NULL;
     SUNLinearSolver LS = NULL;
     int rc = SO_OK;
     if (traj_rc || !c.d || !c.dc ||
-        (o->nsens && (!res->dq_dp || !res->du_dp))) {
+        (o->nsens && !o->sample && (!res->dq_dp || !res->du_dp))) {
         rc = so_error_set(err, SO_ENUMERIC, "out of memory");
         goto done;
     }
@@ -385,37 +387,89 @@ int so_simulate(const so_model *m, const so_traj *swing, const so_sim_opts *o,
             goto done;
         }
     }
-    int k = 0;
+    /* The integrator takes the steps the dynamics need (CV_ONE_STEP, up to
+     * the stop time t1); after each step, every output time it passed is
+     * interpolated from its dense output (CVodeGetDky, CVodeGetSensDky:
+     * the Nordsieck history of the last step, order <= 12), so the number
+     * of samples costs one interpolation each and never a step.  The
+     * first call's tout is the first output time after t0, as when the
+     * loop stopped at every sample (CV_NORMAL): CVODES bounds its initial
+     * step by it, and with the same first step the steps and the
+     * interpolated values are the same as before, bit for bit.
+     * max_steps keeps its meaning, steps between two output times
+     * (CVODES's mxstep counts steps per CV_NORMAL call). */
+    ydense = N_VClone(y);
+    if (o->nsens) ySdense = N_VCloneVectorArray(o->nsens, y);
+    if (!ydense || (o->nsens && !ySdense)) {
+        rc = so_error_set(err, SO_ENUMERIC, "out of memory");
+        goto done;
+    }
+    int k = 0, s = 0, ns = swing ? swing->n : nout, first = 1, at_end = 0;
+    long since_output = 0;
     double t = t0;
-    for (int s = 0; s < (swing ? swing->n : nout); s++) {
-        double ts = swing ? swing->t[s] : t0 + (t1 - t0) * s / (nout - 1);
-        if (swing && (ts < t0 - 1e-12 || ts > t1 + 1e-12)) continue;
+    const double *yS_at[SO_SIM_MAX_SENS] = {0};
+    for (;;) {
+        /* the output times the integrator has passed */
+        double ts = 0;
+        for (; s < ns; s++) {
+            ts = swing ? swing->t[s] : t0 + (t1 - t0) * s / (nout - 1);
+            if (swing && (ts < t0 - 1e-12 || ts > t1 + 1e-12)) continue;
+            /* before the first step: t0 (within rounding) from the
+             * initial state; at the stop time: the times within 1e-12 of
+             * t1 from the state at t1 */
+            if (first ? ts > t + 1e-14 * (1 + fabs(ts)) : !at_end && ts > t) break;
+            N_Vector yo = y, *ySo = yS;
+            if (!first) {
+                double ti = ts < t ? ts : t;
+                CVodeGetDky(cv, ti, 0, ydense);
+                yo = ydense;
+                if (o->nsens) {
+                    CVodeGetSensDky(cv, ti, 0, ySdense);
+                    ySo = ySdense;
+                }
+            }
+            if (o->sample) {
+                for (int j = 0; j < o->nsens; j++) yS_at[j] = N_VGetArrayPointer(ySo[j]);
+                o->sample(k++, nout, swing ? s : -1, ts, N_VGetArrayPointer(yo), o->nsens ? yS_at : NULL,
+                          o->sample_user);
+            } else {
+                record(&c, res, k++, ts, N_VGetArrayPointer(yo), ySo);
+            }
+            since_output = 0;
+        }
+        if (s >= ns) break;
         if (o->cancel && o->cancel(o->cancel_user)) {
-            res->traj.n = k;
+            res->traj.n = o->sample ? 0 : k;
             rc = so_error_set(err, SO_EINTERRUPT, "simulation interrupted at t = %.6g s "
-                              "(%d outputs kept)", t, k);
+                              "(%d outputs kept)", t, o->sample ? 0 : k);
             goto done;
         }
-        if (ts > t + 1e-14 * (1 + fabs(ts))) {
-            int flag = CVode(cv, ts, y, &t, CV_NORMAL);
-            if (flag < 0) {
-                double tc = t;
-                CVodeGetCurrentTime(cv, &tc);
-                if (c.user_stop)
-                    rc = so_error_set(err, SO_ENUMERIC,
-                                      "simulation stopped by the torque model at t = %.6g s", tc);
-                else
-                    rc = so_error_set(err, SO_ENUMERIC,
-                                      "CVODES failed at t = %.6g s (of %.6g..%.6g) with Adams-Newton, "
-                                      "rtol %g, atol %g, max %ld steps: %s",
-                                      tc, t0, t1, o->rtol, o->atol, o->max_steps, c.cvmsg);
-                goto done;
-            }
-            if (o->nsens) CVodeGetSens(cv, &t, yS);
+        long mxstep = o->max_steps > 0 ? o->max_steps : 200000;
+        int flag = 0;
+        if (since_output >= mxstep) {
+            snprintf(c.cvmsg, sizeof c.cvmsg, "CVode: At t = %g, mxstep steps taken before reaching tout.", t);
+            flag = -1;
+        } else {
+            flag = CVode(cv, first ? ts : t1, y, &t, CV_ONE_STEP);
+            first = 0;
+            since_output++;
+            at_end = flag == CV_TSTOP_RETURN;
         }
-        record(&c, res, k++, ts, yv, yS);
+        if (flag < 0) {
+            double tc = t;
+            CVodeGetCurrentTime(cv, &tc);
+            if (c.user_stop)
+                rc = so_error_set(err, SO_ENUMERIC,
+                                  "simulation stopped by the torque model at t = %.6g s", tc);
+            else
+                rc = so_error_set(err, SO_ENUMERIC,
+                                  "CVODES failed at t = %.6g s (of %.6g..%.6g) with Adams-Newton, "
+                                  "rtol %g, atol %g, max %ld steps: %s",
+                                  tc, t0, t1, o->rtol, o->atol, o->max_steps, c.cvmsg);
+            goto done;
+        }
     }
-    res->traj.n = k;
+    res->traj.n = o->sample ? 0 : k;
     long nst = 0, nfe = 0, nfse = 0;
     CVodeGetNumSteps(cv, &nst);
     CVodeGetNumRhsEvals(cv, &nfe);
@@ -425,6 +479,8 @@ int so_simulate(const so_model *m, const so_traj *swing, const so_sim_opts *o,
     res->sens_rhs_evals = nfse;
 done:
     if (yS) N_VDestroyVectorArray(yS, o->nsens);
+    if (ySdense) N_VDestroyVectorArray(ySdense, o->nsens);
+    if (ydense) N_VDestroy(ydense);
     if (cv) CVodeFree(&cv);
     if (LS) SUNLinSolFree(LS);
     if (A) SUNMatDestroy(A);
