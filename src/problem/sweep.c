@@ -409,8 +409,19 @@ const char *so_sweep_default_out(const so_sweep *s) { return s->out; }
 
 /* ---- one point ------------------------------------------------------------------- */
 
+static char *point_row(const so_sweep *s, int i, const char *note);
+
 /* The CSV row of point i (malloc'd, with the newline). */
 static char *run_point(const so_sweep *s, int i)
+{
+    return point_row(s, i, NULL);
+}
+
+char *so__sweep_run_point(const so_sweep *s, int i) { return run_point(s, i); }
+char *so__sweep_failed_row(const so_sweep *s, int i, const char *note) { return point_row(s, i, note); }
+
+/* Point i's row: computed, or (note not NULL) failed with that note. */
+static char *point_row(const so_sweep *s, int i, const char *note)
 {
     const char *values[SO_SWEEP_MAX_PARAMS];
     so_sweep_point(s, i, values);
@@ -423,7 +434,9 @@ static char *run_point(const so_sweep *s, int i)
     r.nmetric = nm;
     for (int k = 0; k < nm; k++) r.metric[k] = NAN;
     r.state = SO_RUN_FAILED;
-    if (build_point(s, i, &p, &err) == SO_OK) {
+    if (note) {
+        snprintf(r.note, sizeof r.note, "%.500s", note);
+    } else if (build_point(s, i, &p, &err) == SO_OK) {
         so_problem_run(p, 0, &r, &err);
         so_problem_free(p);
     } else {
@@ -460,6 +473,8 @@ typedef struct pool {
     int ntodo;
     atomic_int next;
     atomic_int finished_workers;
+    atomic_int slots;         /* worker threads started (their slot numbers) */
+    so_sweep_procs *procs;    /* worker processes, or NULL: points in the threads */
     int limit;
     int fd;
     pthread_mutex_t mu;
@@ -496,6 +511,7 @@ static int row_state(const so_sweep *s, const char *row)
 static void *worker(void *arg)
 {
     pool *P = arg;
+    int slot = atomic_fetch_add(&P->slots, 1);
     for (;;) {
         if (P->o->cancel && P->o->cancel(P->o->cancel_user)) break;
         int k = atomic_fetch_add(&P->next, 1);
@@ -505,7 +521,10 @@ static void *worker(void *arg)
         pthread_mutex_unlock(&P->mu);
         if (bad) break;
         int idx = P->todo[k];
-        char *row = run_point(P->s, idx);
+        int intr = 0;
+        char *row = P->procs ? so__sweep_procs_point(P->procs, slot, idx, P->o->cancel, P->o->cancel_user, &intr)
+                             : run_point(P->s, idx);
+        if (intr) break;
         if (!row) {
             pthread_mutex_lock(&P->mu);
             P->write_failed = 1;
@@ -681,6 +700,14 @@ static int run_pool(pool *P, double t0, int resumed, int nmine, so_error *err)
     int nt = P->o->jobs < P->ntodo ? P->o->jobs : P->ntodo;
     pthread_t *th = calloc((size_t)nt, sizeof *th);
     if (!th) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    /* Ipopt points in worker processes (sweep_pool.c says why) */
+    if (nt > 1 && so__sweep_uses_ipopt(P->s)) {
+        P->procs = so__sweep_procs_start(P->s, nt, err);
+        if (!P->procs) {
+            free(th);
+            return SO_ENUMERIC;
+        }
+    }
     /* signals go to this thread, which only watches */
     sigset_t old_mask;
     block_stop_signals(&old_mask);
@@ -691,6 +718,8 @@ static int run_pool(pool *P, double t0, int resumed, int nmine, so_error *err)
     pthread_sigmask(SIG_SETMASK, &old_mask, NULL);
     if (started == 0) {
         free(th);
+        so__sweep_procs_stop(P->procs);
+        P->procs = NULL;
         return so_error_set(err, SO_ENUMERIC, "cannot start worker threads");
     }
     /* wake for the progress line every half second, or when the last
@@ -712,6 +741,8 @@ static int run_pool(pool *P, double t0, int resumed, int nmine, so_error *err)
     pthread_mutex_unlock(&P->mu);
     for (int k = 0; k < started; k++) pthread_join(th[k], NULL);
     free(th);
+    so__sweep_procs_stop(P->procs);
+    P->procs = NULL;
     return SO_OK;
 }
 

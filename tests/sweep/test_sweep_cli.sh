@@ -216,4 +216,42 @@ done
 for f in sweep_foot_mass sweep_track_weight sweep_landscape; do
     (cd "$src" && "$exe" sweep "problems/$f.ini" --dry-run > "$tmp/$f.txt"); ok $? "problems/$f.ini reads and checks"
 done
+# issue 17 item 2: collocation (Ipopt) points run in worker processes with
+# --jobs > 1; the CSV is byte-identical to --jobs 1, and a worker killed
+# with SIGKILL is a failed point saying so, not a hung sweep
+cat > coll.ini <<'EOF'
+[sweep]
+weight = list 1e2, 1e3, 1e4, 1e5, 1e6, 1e7
+[problem]
+task = collocate
+[collocate]
+nodes = 41
+track-weight = ${weight}
+free = hip,knee
+plot = none
+EOF
+"$exe" sweep coll.ini --jobs 1 --out c1.csv --quiet --no-plot > /dev/null; r1=$?
+"$exe" sweep coll.ini --jobs 2 --out c2.csv --quiet --no-plot > /dev/null; r2=$?
+[ $r1 -eq 0 ] && [ $r2 -eq 0 ] && [ "$(rows c1.csv)" -eq 6 ] && [ "$(grep -c ',ok,' c1.csv)" -eq 6 ]
+ok $? "collocation sweep with --jobs 1 and --jobs 2 (6 points, all ok)"
+cmp -s c1.csv c2.csv; ok $? "collocation: --jobs 1 and --jobs 2 (worker processes) byte-identical"
+"$exe" sweep coll.ini --jobs 2 --out ck.csv --quiet --no-plot > /dev/null 2>&1 &
+pid=$!
+child=""
+for _ in $(seq 1 200); do
+    child=$(pgrep -P $pid | head -1)
+    [ -n "$child" ] && break
+    sleep 0.02
+done
+[ -n "$child" ]; ok $? "--jobs 2 on a collocation sweep starts worker processes"
+[ -n "$child" ] && kill -KILL "$child"
+wait $pid; r=$?
+nfail=$(grep -c ',failed,' ck.csv 2>/dev/null)
+[ $r -eq 0 ] && [ "$(rows ck.csv)" -eq 6 ] && [ "$nfail" -eq 1 ] \
+    && grep ',failed,' ck.csv | grep -q "killed by signal 9"
+ok $? "a worker killed with SIGKILL: the sweep completes, its point failed with the signal named"
+# every other row is the uninterrupted run's
+failed_ix=$(grep ',failed,' ck.csv | cut -d, -f1)
+[ "$(grep -v ',failed,' ck.csv | tail -n +3)" = "$(grep -v "^$failed_ix," c1.csv | tail -n +3)" ]
+ok $? "the other 5 rows equal --jobs 1's"
 done_testing
