@@ -1,4 +1,5 @@
-so_sources += files('util/error.c', 'util/outfile.c', 'util/files.c', 'util/options.c')
+so_sources += files('util/error.c', 'util/outfile.c', 'util/files.c', 'util/options.c',
+                    'util/lazy_load.c', 'util/lazy_libs.c')
 subdir('model')
 subdir('dynamics')
 subdir('motion')
