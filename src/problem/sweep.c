@@ -417,8 +417,7 @@ static char *run_point(const so_sweep *s, int i)
     return point_row(s, i, NULL);
 }
 
-char *so__sweep_run_point(const so_sweep *s, int i) { return run_point(s, i); }
-char *so__sweep_failed_row(const so_sweep *s, int i, const char *note) { return point_row(s, i, note); }
+static char *failed_row(const so_sweep *s, int i, const char *note) { return point_row(s, i, note); }
 
 /* Point i's row: computed, or (note not NULL) failed with that note. */
 static char *point_row(const so_sweep *s, int i, const char *note)
@@ -700,9 +699,10 @@ static int run_pool(pool *P, double t0, int resumed, int nmine, so_error *err)
     int nt = P->o->jobs < P->ntodo ? P->o->jobs : P->ntodo;
     pthread_t *th = calloc((size_t)nt, sizeof *th);
     if (!th) return so_error_set(err, SO_ENUMERIC, "out of memory");
-    /* Ipopt points in worker processes (sweep_pool.c says why) */
-    if (nt > 1 && so__sweep_uses_ipopt(P->s)) {
-        P->procs = so__sweep_procs_start(P->s, nt, err);
+    /* points that call Ipopt (collocation) in worker processes
+     * (sweep_pool.c says why) */
+    if (nt > 1 && P->s->task == SO_TASK_COLLOCATE) {
+        P->procs = so__sweep_procs_start(P->s, nt, run_point, failed_row, err);
         if (!P->procs) {
             free(th);
             return SO_ENUMERIC;

@@ -62,23 +62,19 @@ typedef struct so_csv_rows {
 int so_csv_rows_read(const char *path, int ncol, so_csv_rows *r, so_error *err);
 void so_csv_rows_free(so_csv_rows *r);
 
-/* The CSV row of point i (malloc'd, with the newline; NULL: out of
- * memory), as one worker computes it (sweep.c). */
-char *so__sweep_run_point(const so_sweep *s, int i);
-/* The row of point i as a failed point with this note (sweep.c). */
-char *so__sweep_failed_row(const so_sweep *s, int i, const char *note);
-
 /* Worker processes (sweep_pool.c; why: see there).  start forks n workers
- * from the calling thread (before any worker thread runs); point has the
- * worker of slot k compute point i and returns its row (NULL: out of
- * memory, or *interrupted when cancel said stop while it waited: the
- * worker is killed, the point is not done); a worker that dies gives a
- * failed row saying how.  stop ends and reaps the workers. */
+ * from the calling thread (before any worker thread runs); each computes
+ * rows with run(s, i) (the CSV row of point i, malloc'd, NULL: out of
+ * memory); failed(s, i, note) makes point i's row as a failed point.
+ * point has the worker of slot k compute point i and returns its row
+ * (NULL: out of memory, or *interrupted when cancel said stop while it
+ * waited: the worker is killed, the point is not done); a worker that dies
+ * gives a failed row saying how.  stop ends and reaps the workers. */
+typedef char *(*so_sweep_row_fn)(const so_sweep *s, int i);
+typedef char *(*so_sweep_failed_fn)(const so_sweep *s, int i, const char *note);
 typedef struct so_sweep_procs so_sweep_procs;
-/* 1 when the sweep's points call Ipopt (collocation): then --jobs N > 1
- * runs them in worker processes. */
-int so__sweep_uses_ipopt(const so_sweep *s);
-so_sweep_procs *so__sweep_procs_start(const so_sweep *s, int n, so_error *err);
+so_sweep_procs *so__sweep_procs_start(const so_sweep *s, int n, so_sweep_row_fn run,
+                                      so_sweep_failed_fn failed, so_error *err);
 char *so__sweep_procs_point(so_sweep_procs *pp, int k, int i, so_cancel_fn cancel, void *cu,
                             int *interrupted);
 void so__sweep_procs_stop(so_sweep_procs *pp);

@@ -12,7 +12,7 @@
  * library would depend on finding its own executable).  Forking is simpler
  * and cannot change a result: each worker is a copy of this process with
  * the sweep already read, it runs exactly the code --jobs 1 runs
- * (so__sweep_run_point), and only the finished row's bytes come back; the
+ * (the run function sweep.c gives), and only the finished row's bytes come back; the
  * parent writes the journal and the CSV as with threads, so the CSV is
  * byte-identical.
  *
@@ -58,15 +58,12 @@ typedef struct slot {
 
 struct so_sweep_procs {
     const so_sweep *s;
+    so_sweep_row_fn run;
+    so_sweep_failed_fn failed;
     int n;
     slot *slot;
     pthread_mutex_t mu;       /* held while a socket is made and a worker forked */
 };
-
-int so__sweep_uses_ipopt(const so_sweep *s)
-{
-    return s->task == SO_TASK_COLLOCATE;
-}
 
 static int write_all(int fd, const void *buf, size_t n)
 {
@@ -94,7 +91,7 @@ static int read_all(int fd, void *buf, size_t n)
     return 0;
 }
 
-static void worker_main(const so_sweep *s, int fd, pid_t parent)
+static void worker_main(const so_sweep_procs *pp, int fd, pid_t parent)
 {
     signal(SIGINT, SIG_IGN);
     signal(SIGTERM, SIG_IGN);
@@ -106,7 +103,7 @@ static void worker_main(const so_sweep *s, int fd, pid_t parent)
     for (;;) {
         int32_t i;
         if (read_all(fd, &i, sizeof i)) _exit(0);
-        char *row = so__sweep_run_point(s, i);
+        char *row = pp->run(pp->s, i);
         uint32_t len = row ? (uint32_t)strlen(row) : 0;
         if (write_all(fd, &len, sizeof len) || (len && write_all(fd, row, len))) _exit(0);
         free(row);
@@ -130,7 +127,7 @@ static int spawn(so_sweep_procs *pp, int k)
         for (int j = 0; j < pp->n; j++)
             if (pp->slot[j].fd >= 0) close(pp->slot[j].fd);
         close(sv[0]);
-        worker_main(pp->s, sv[1], parent);
+        worker_main(pp, sv[1], parent);
         _exit(0);
     }
     close(sv[1]);
@@ -159,7 +156,8 @@ static void reap(so_sweep_procs *pp, int k, int kill_it, int *status)
     if (status) *status = st;
 }
 
-so_sweep_procs *so__sweep_procs_start(const so_sweep *s, int n, so_error *err)
+so_sweep_procs *so__sweep_procs_start(const so_sweep *s, int n, so_sweep_row_fn run,
+                                      so_sweep_failed_fn failed, so_error *err)
 {
     so_sweep_procs *pp = calloc(1, sizeof *pp);
     if (pp) pp->slot = calloc((size_t)n, sizeof *pp->slot);
@@ -169,6 +167,8 @@ so_sweep_procs *so__sweep_procs_start(const so_sweep *s, int n, so_error *err)
         return NULL;
     }
     pp->s = s;
+    pp->run = run;
+    pp->failed = failed;
     pp->n = n;
     for (int k = 0; k < n; k++) pp->slot[k].fd = -1;
     pthread_mutex_init(&pp->mu, NULL);
@@ -223,7 +223,7 @@ static char *died_row(so_sweep_procs *pp, int k, int i, pid_t pid, int kill_it)
     else
         snprintf(note, sizeof note, "the worker process (pid %d) computing this point stopped answering",
                  (int)pid);
-    return so__sweep_failed_row(pp->s, i, note);
+    return pp->failed(pp->s, i, note);
 }
 
 char *so__sweep_procs_point(so_sweep_procs *pp, int k, int i, so_cancel_fn cancel, void *cu,
@@ -238,7 +238,7 @@ char *so__sweep_procs_point(so_sweep_procs *pp, int k, int i, so_cancel_fn cance
         if (bad) {
             char note[256];
             snprintf(note, sizeof note, "cannot start a worker process: %s", strerror(errno));
-            return so__sweep_failed_row(pp->s, i, note);
+            return pp->failed(pp->s, i, note);
         }
     }
     pid_t pid = sl->pid;

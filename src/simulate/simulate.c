@@ -291,6 +291,60 @@ static int sim_output_times(const so_traj *swing, const so_sim_opts *o, double *
     return SO_OK;
 }
 
+/* The last step's interpolant as a Taylor polynomial about tn: c[k] =
+ * y^(k)(tn) / k!, k = 0..q (q the order of the step), for the state and
+ * each sensitivity.  When a step passed many output times, one such
+ * expansion (q + 1 CVodeGetDky calls per vector) and a Horner sum of 2 nf
+ * numbers per output replace a CVodeGetDky per output (a linear
+ * combination of q + 1 N_Vectors each); the two are the same polynomial,
+ * so they differ by rounding only. */
+#define DENSE_BATCH 8           /* outputs in one step from which it pays */
+typedef struct taylor {
+    int q, ny, ns;
+    double tn;
+    double c[13][2 * SO_MAX_DOF];
+    double cs[13][SO_SIM_MAX_SENS][2 * SO_MAX_DOF];
+} taylor;
+
+static int taylor_make(void *cv, double tn, int ny, int ns, N_Vector tmp, N_Vector *tmpS, taylor *T)
+{
+    int q = 0;
+    if (CVodeGetLastOrder(cv, &q) || q < 0 || q > 12) return -1;
+    T->q = q;
+    T->ny = ny;
+    T->ns = ns;
+    T->tn = tn;
+    double fact = 1.0;
+    for (int k = 0; k <= q; k++) {
+        if (k > 0) fact *= k;
+        if (CVodeGetDky(cv, tn, k, tmp)) return -1;
+        const double *v = N_VGetArrayPointer(tmp);
+        for (int i = 0; i < ny; i++) T->c[k][i] = v[i] / fact;
+        if (ns && CVodeGetSensDky(cv, tn, k, tmpS)) return -1;
+        for (int j = 0; j < ns; j++) {
+            const double *w = N_VGetArrayPointer(tmpS[j]);
+            for (int i = 0; i < ny; i++) T->cs[k][j][i] = w[i] / fact;
+        }
+    }
+    return 0;
+}
+
+static void taylor_eval(const taylor *T, double t, double *y, double *const *yS)
+{
+    const double dt = t - T->tn;
+    for (int i = 0; i < T->ny; i++) {
+        double v = T->c[T->q][i];
+        for (int k = T->q - 1; k >= 0; k--) v = v * dt + T->c[k][i];
+        y[i] = v;
+    }
+    for (int j = 0; j < T->ns; j++)
+        for (int i = 0; i < T->ny; i++) {
+            double v = T->cs[T->q][j][i];
+            for (int k = T->q - 1; k >= 0; k--) v = v * dt + T->cs[k][j][i];
+            yS[j][i] = v;
+        }
+}
+
 /* Long on purpose (~140 lines): the checks and the output times are their
  * own functions (sim_check, sim_output_times); what stays is the life of
  * the SUNDIALS objects -- context, state vector, CVODES memory, matrix,
@@ -330,6 +384,7 @@ int so_simulate(const so_model *m, const so_traj *swing, const so_sim_opts *o,
     SUNContext sunctx = NULL;
     void *cv = NULL;
     N_Vector y = NULL, *yS = NULL, ydense = NULL, *ySdense = NULL;
+    taylor *T = NULL;           /* the last step's expansion, when used */
     SUNMatrix A = NULL;
     SUNLinearSolver LS = NULL;
     int rc = SO_OK;
@@ -408,9 +463,24 @@ int so_simulate(const so_model *m, const so_traj *swing, const so_sim_opts *o,
     long since_output = 0;
     double t = t0;
     const double *yS_at[SO_SIM_MAX_SENS] = {0};
+    int use_taylor = 0;
     for (;;) {
-        /* the output times the integrator has passed */
+        /* the output times the integrator has passed: many of them, from
+         * the step's Taylor expansion */
         double ts = 0;
+        use_taylor = 0;
+        if (!first && !at_end) {
+            int m = 0;
+            for (int s2 = s; s2 < ns && m < DENSE_BATCH; s2++) {
+                double t2 = swing ? swing->t[s2] : t0 + (t1 - t0) * s2 / (nout - 1);
+                if (t2 > t) break;
+                m++;
+            }
+            if (m >= DENSE_BATCH) {
+                if (!T) T = malloc(sizeof *T);
+                use_taylor = T && !taylor_make(cv, t, ny, o->nsens, ydense, ySdense, T);
+            }
+        }
         for (; s < ns; s++) {
             ts = swing ? swing->t[s] : t0 + (t1 - t0) * s / (nout - 1);
             if (swing && (ts < t0 - 1e-12 || ts > t1 + 1e-12)) continue;
@@ -419,7 +489,13 @@ int so_simulate(const so_model *m, const so_traj *swing, const so_sim_opts *o,
              * t1 from the state at t1 */
             if (first ? ts > t + 1e-14 * (1 + fabs(ts)) : !at_end && ts > t) break;
             N_Vector yo = y, *ySo = yS;
-            if (!first) {
+            if (use_taylor) {
+                double *yp[SO_SIM_MAX_SENS];
+                for (int j = 0; j < o->nsens; j++) yp[j] = N_VGetArrayPointer(ySdense[j]);
+                taylor_eval(T, ts, N_VGetArrayPointer(ydense), yp);
+                yo = ydense;
+                ySo = ySdense;
+            } else if (!first) {
                 double ti = ts < t ? ts : t;
                 CVodeGetDky(cv, ti, 0, ydense);
                 yo = ydense;
@@ -481,6 +557,7 @@ done:
     if (yS) N_VDestroyVectorArray(yS, o->nsens);
     if (ySdense) N_VDestroyVectorArray(ySdense, o->nsens);
     if (ydense) N_VDestroy(ydense);
+    free(T);
     if (cv) CVodeFree(&cv);
     if (LS) SUNLinSolFree(LS);
     if (A) SUNMatDestroy(A);
