@@ -11,8 +11,8 @@ bench_c_args = ['-DBENCH_MJCF="' + meson.current_source_dir() / 'leg.xml' + '"',
 # To add a benchmark: put bench/bench_<name>.c here and add '<name>' to this
 # list (extra dependencies, if any, go into bench_extra_deps).  run.sh runs
 # every bench_* executable it finds in the build directory.
-bench_programs = ['dynamics', 'collocate', 'passive', 'passive_rows', 'sweep']
-bench_extra_deps = {}
+bench_programs = ['dynamics', 'collocate', 'passive', 'passive_rows', 'spin', 'sweep']
+bench_extra_deps = {'spin' : [thread_dep]}
 
 foreach name : bench_programs
   executable('bench_' + name, 'bench_' + name + '.c',
