@@ -461,7 +461,7 @@ int so_simulate(const so_model *m, const so_traj *swing, const so_sim_opts *o,
     }
     int k = 0, s = 0, ns = swing ? swing->n : nout, first = 1, at_end = 0;
     long since_output = 0;
-    double t = t0;
+    double t = t0, tlast = t0;  /* the integrator's time, the last output's */
     const double *yS_at[SO_SIM_MAX_SENS] = {0};
     int use_taylor = 0;
     for (;;) {
@@ -488,6 +488,13 @@ int so_simulate(const so_model *m, const so_traj *swing, const so_sim_opts *o,
              * initial state; at the stop time: the times within 1e-12 of
              * t1 from the state at t1 */
             if (first ? ts > t + 1e-14 * (1 + fabs(ts)) : !at_end && ts > t) break;
+            /* polled at every output time (so_sim_opts.cancel) */
+            if (o->cancel && o->cancel(o->cancel_user)) {
+                res->traj.n = o->sample ? 0 : k;
+                rc = so_error_set(err, SO_EINTERRUPT, "simulation interrupted at t = %.6g s "
+                                  "(%d outputs kept)", tlast, o->sample ? 0 : k);
+                goto done;
+            }
             N_Vector yo = y, *ySo = yS;
             if (use_taylor) {
                 double *yp[SO_SIM_MAX_SENS];
@@ -512,14 +519,9 @@ int so_simulate(const so_model *m, const so_traj *swing, const so_sim_opts *o,
                 record(&c, res, k++, ts, N_VGetArrayPointer(yo), ySo);
             }
             since_output = 0;
+            tlast = ts;
         }
         if (s >= ns) break;
-        if (o->cancel && o->cancel(o->cancel_user)) {
-            res->traj.n = o->sample ? 0 : k;
-            rc = so_error_set(err, SO_EINTERRUPT, "simulation interrupted at t = %.6g s "
-                              "(%d outputs kept)", t, o->sample ? 0 : k);
-            goto done;
-        }
         long mxstep = o->max_steps > 0 ? o->max_steps : 200000;
         int flag = 0;
         if (since_output >= mxstep) {

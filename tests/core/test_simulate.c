@@ -2,6 +2,10 @@
  * central differences. */
 #include "swingopt/dynamics.h"
 #include "swingopt/simulate.h"
+#include "swingopt/swing.h"
+#include "swingopt/traj.h"
+
+#include <string.h>
 #include "../tap.h"
 
 static void test_energy(void)
@@ -107,9 +111,100 @@ static void test_sensitivity(void)
     so_model_free(m);
 }
 
+/* Issue 17 item 1: outputs from the dense output.  A passive swing with
+ * pelvis and ankle prescribed, on the built-in swing resampled at 4001
+ * rows (many outputs per CVODES step: the Taylor path) and at its own 101
+ * rows (one CVodeGetDky per output); both integrate the same motion to
+ * rtol 1e-10, so at the common times they agree to the integration error
+ * (bound 1e-7 rad, against hip and knee excursions of about 1 rad).  The
+ * sample callback gets exactly what the stored trajectory holds. */
+typedef struct seen {
+    int n, bad;
+    const so_sim_result *ref;
+    const int *fi;
+    int nf;
+} seen;
+
+static void on_sample(int k, int nout, int row, double t, const double *y, const double *const *yS,
+                      void *user)
+{
+    (void)yS;
+    seen *s = user;
+    s->n++;
+    const so_traj *tr = &s->ref->traj;
+    if (k >= tr->n || nout != tr->n || row != k || t != tr->t[k]) {
+        s->bad++;
+        return;
+    }
+    for (int f = 0; f < s->nf; f++)
+        if (y[f] != tr->q[(size_t)k * tr->ndof + s->fi[f]] || y[s->nf + f] != tr->u[(size_t)k * tr->ndof + s->fi[f]])
+            s->bad++;
+}
+
+static void test_dense_output(void)
+{
+    so_error err = {0};
+    so_model *m = so_model_default(&err);
+    so_traj *s = NULL;
+    if (!tap_ok(m && !so_swing_default(m, &s, &err), "default model and swing (%s)", err.msg)) return;
+    const int R = 4001, nd = m->ndof;
+    so_traj dense;
+    so_traj_alloc(&dense, R, nd, 0);
+    for (int k = 0; k < R; k++) {
+        dense.t[k] = k == R - 1 ? s->t[s->n - 1] : s->t[0] + (s->t[s->n - 1] - s->t[0]) * k / (R - 1);
+        so_swing_eval(s, dense.t[k], dense.q + (size_t)k * nd, dense.u + (size_t)k * nd, dense.udot + (size_t)k * nd);
+    }
+    so_sim_opts o;
+    so_sim_defaults(&o);
+    o.drive = SO_DRIVE_ZERO;
+    int fi[SO_MAX_DOF], nf = 0;
+    for (int i = 0; i < nd; i++) {
+        int hk = !strcmp(m->dof_name[i], "hip_angle") || !strcmp(m->dof_name[i], "knee_angle");
+        o.prescribed[i] = !hk;
+        o.passive[i] = hk;
+        if (hk) fi[nf++] = i;
+    }
+    o.rtol = 1e-10;
+    o.atol = 1e-12;
+    so_sim_result a, b;
+    int rc1 = so_simulate(m, &dense, &o, &a, &err);
+    int rc2 = so_simulate(m, s, &o, &b, &err);
+    if (!tap_ok(!rc1 && !rc2 && a.traj.n == R && b.traj.n == s->n, "4001- and 101-row simulations (%s)",
+                err.msg))
+        return;
+    double dmax = 0;
+    int common = 0;
+    for (int k = 0; k < s->n; k++) {
+        int j = 40 * k; /* 4001 = 40 * 100 + 1 rows: the same times */
+        if (fabs(a.traj.t[j] - b.traj.t[k]) > 1e-12) continue;
+        common++;
+        for (int f = 0; f < nf; f++)
+            dmax = fmax(dmax, fabs(a.traj.q[(size_t)j * nd + fi[f]] - b.traj.q[(size_t)k * nd + fi[f]]));
+    }
+    tap_ok(common == s->n && dmax < 1e-7,
+           "hip and knee at 4001 rows (%ld steps) vs 101 rows (%ld steps), %d common times: max diff %.3g rad (< 1e-7)",
+           a.steps, b.steps, common, dmax);
+    seen sn = {0, 0, &a, fi, nf};
+    so_sim_opts oc = o;
+    oc.sample = on_sample;
+    oc.sample_user = &sn;
+    so_sim_result c;
+    int rc3 = so_simulate(m, &dense, &oc, &c, &err);
+    tap_ok(!rc3 && sn.n == R && !sn.bad && c.traj.n == 0 && !c.traj.q,
+           "the sample callback gets every output time and exactly the stored state (%d calls, %d differences)",
+           sn.n, sn.bad);
+    so_sim_result_free(&a);
+    so_sim_result_free(&b);
+    so_sim_result_free(&c);
+    so_traj_free(&dense);
+    so_traj_delete(s);
+    so_model_free(m);
+}
+
 int main(void)
 {
     test_energy();
     test_sensitivity();
+    test_dense_output();
     return tap_done();
 }

@@ -364,6 +364,36 @@ static void test_default(const so_model *m)
     so_traj_delete(s);
 }
 
+/* so_swing_eval_at (a cursor, guess and walk) gives the bits of
+ * so_swing_eval (bisection) at times in any order: increasing in small
+ * steps, jumping far, outside the range. */
+static void test_eval_cursor(const so_model *m)
+{
+    so_error err = {0};
+    so_traj *s = NULL;
+    if (!tap_ok(!so_swing_default(m, &s, &err), "default swing (%s)", err.msg)) return;
+    int cur = 0, bad = 0, n = 0, nd = m->ndof;
+    double span = s->t[s->n - 1] - s->t[0];
+    unsigned x = 12345;
+    for (int k = 0; k < 5000; k++) {
+        double t;
+        if (k < 3000) t = s->t[0] - 0.01 + (span + 0.02) * k / 2999.0;
+        else {
+            x = x * 1103515245u + 12345u;
+            t = s->t[0] - 0.01 + (span + 0.02) * (x >> 8) / 16777216.0;
+        }
+        if (k % 97 == 0) t = s->t[(k / 97) % s->n]; /* exactly on a row */
+        double q1[SO_MAX_DOF], u1[SO_MAX_DOF], a1[SO_MAX_DOF], q2[SO_MAX_DOF], u2[SO_MAX_DOF], a2[SO_MAX_DOF];
+        so_swing_eval(s, t, q1, u1, a1);
+        so_swing_eval_at(s, &cur, t, q2, u2, a2);
+        n++;
+        if (memcmp(q1, q2, nd * sizeof *q1) || memcmp(u1, u2, nd * sizeof *u1) || memcmp(a1, a2, nd * sizeof *a1))
+            bad++;
+    }
+    tap_ok(bad == 0, "so_swing_eval_at with a cursor = so_swing_eval bit for bit at %d times (%d differ)", n, bad);
+    so_traj_delete(s);
+}
+
 int main(void)
 {
     so_error err = {0};
@@ -377,6 +407,7 @@ int main(void)
     tap_ok(names, "default model has the six SIMM coordinates");
     if (!names) return tap_done();
     test_mapping(m);
+    test_eval_cursor(m);
     test_differentiate(m);
     test_hermite();
     test_round_trip(m);
