@@ -51,6 +51,8 @@ swingopt_dep = declare_dependency(link_with : libswingopt,
 install_subdir('include/swingopt', install_dir : get_option('includedir'))
 
 subdir('src/cli')
+# the Python module (issue 16)
+subdir('python')
 subdir('tests')
 if get_option('bench')
   subdir('bench')

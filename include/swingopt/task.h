@@ -149,6 +149,9 @@ void so_task_set_side(so_task_spec *t, char side);
  * itself (copied; NULL: none).  The tasks on a given swing ignore it (the
  * swing was read with it).  SO_EINPUT if too long. */
 int so_task_set_map(so_task_spec *t, const char *map, so_error *err);
+/* A driver that takes the result in memory (the Python module) needs no
+ * out: prepare's check then does not ask for --out (default 0). */
+void so_task_set_out_optional(so_task_spec *t, int optional);
 /* Threads of one run when the option was not given (sweeps: 1). */
 void so_task_set_default_threads(so_task_spec *t, int threads);
 

@@ -292,6 +292,8 @@ int so_task_companion(const so_task_spec *t, char *buf, size_t n)
     return 0;
 }
 
+void so_task_set_out_optional(so_task_spec *t, int optional) { t->out_optional = optional; }
+
 void so_task_set_default_threads(so_task_spec *t, int threads)
 {
     if (!t->threads_set && threads > 0) t->pas.threads = threads;

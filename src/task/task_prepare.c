@@ -140,7 +140,7 @@ static int check(so_task_spec *t, const char *file, so_error *err)
         return check_fail(file, err, "--kinematics FILE is required", "kinematics = FILE is required");
     /* swingopt prepare writes its swing; a problem file or a sweep may
      * only want the events */
-    if (!file && !t->out[0]) return check_fail(file, err, "--out DIR/NAME.mot is required", "");
+    if (!file && !t->out[0] && !t->out_optional) return check_fail(file, err, "--out DIR/NAME.mot is required", "");
     if (!t->prep_grf[0] && !o->explicit_events)
         return check_fail(file, err, "give --grf FILE to find the swing, or --events T0,T1",
                           "give grf = FILE to find the swing, or events = T0,T1");
