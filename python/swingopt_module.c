@@ -751,7 +751,7 @@ static PyObject *py_run(PyObject *mod, PyObject *args, PyObject *kw)
     const char *fail = NULL;
     char msg[sizeof err.msg + 8];
     so_task_spec *t = so_task_create(task, m, s, &err);
-    if (!t) return Py_BuildValue("(Ois)", Py_None, err.code, err.msg);
+    if (!t) return Py_BuildValue("(OisO)", Py_None, err.code, err.msg, Py_None);
     RunObject *run = PyObject_New(RunObject, &RunType);
     if (!run) {
         so_task_free(t);
@@ -796,7 +796,7 @@ static PyObject *py_run(PyObject *mod, PyObject *args, PyObject *kw)
     }
     if (!fail && so_task_check(t, NULL, &err)) fail = err.msg;
     if (fail) {
-        PyObject *r = Py_BuildValue("(Ois)", Py_None, SO_EINPUT, fail);
+        PyObject *r = Py_BuildValue("(OisO)", Py_None, SO_EINPUT, fail, Py_None);
         Py_DECREF(run);
         return r;
     }

@@ -1,7 +1,9 @@
 """Count the TAP results of every test program in meson's testlog.json files
 (one per build: the plain and the sanitizer build) and print the closing line
 "N passed, N failed, N skipped" summed over them.  A test program that failed
-without a TAP failure line (crash, timeout) counts as one failure."""
+without a TAP failure line (crash, timeout) counts as one failure.  The
+pytest suite of the Python module (meson test "pytest") prints one TAP line
+per pytest test (python/tests/conftest.py), so its tests count one by one."""
 import json
 import re
 import sys

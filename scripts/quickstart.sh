@@ -19,7 +19,8 @@ build=${BUILD_DIR:-build}
 packages=(gcc pkg-config meson ninja-build python3
           libsundials-dev libnlopt-dev coinor-libipopt-dev libcjson-dev
           libplplot-dev plplot-driver-cairo libcairo2-dev libpng-dev
-          libinih-dev libxml2-dev)
+          libinih-dev libxml2-dev
+          python3-dev python3-numpy python3-pytest)   # the Python module (issue 16)
 if [ "$mode" = test ]; then
     packages+=(valgrind parallel clang libclang-rt-14-dev)
 fi
@@ -42,6 +43,12 @@ if [ ! -f "$build/build.ninja" ]; then
     meson setup "$build" ${MESON_ARGS:-} >/dev/null
 fi
 ninja -C "$build" >/dev/null
+# the Python module (issue 16): installed (only it: meson's install tag
+# python-runtime) so that `python3 -c "import swingopt"` works; Debian's
+# python3 finds /usr/local/lib/python3.X/dist-packages
+if [ "$(id -u)" -eq 0 ] && ls "$build"/python/swingopt/_swingopt*.so >/dev/null 2>&1; then
+    meson install -C "$build" --tags python-runtime --quiet >/dev/null
+fi
 
 case "$mode" in
 run)

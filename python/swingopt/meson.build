@@ -3,7 +3,8 @@
 swingopt_ext = py.extension_module('_swingopt', ext_sources,
   dependencies : [swingopt_dep, py_dep],
   include_directories : include_directories(numpy_inc),
-  subdir : 'swingopt',
+  install_dir : py_install_dir,
+  install_tag : 'python-runtime',
   install : true)
-py.install_sources('__init__.py', subdir : 'swingopt')
+install_data('__init__.py', install_dir : py_install_dir, install_tag : 'python-runtime')
 import('fs').copyfile('__init__.py')
