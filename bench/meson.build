@@ -11,7 +11,7 @@ bench_c_args = ['-DBENCH_MJCF="' + meson.current_source_dir() / 'leg.xml' + '"',
 # To add a benchmark: put bench/bench_<name>.c here and add '<name>' to this
 # list (extra dependencies, if any, go into bench_extra_deps).  run.sh runs
 # every bench_* executable it finds in the build directory.
-bench_programs = ['dynamics', 'collocate', 'passive', 'sweep']
+bench_programs = ['dynamics', 'collocate', 'passive', 'sweep', 'task_call']
 bench_extra_deps = {}
 
 foreach name : bench_programs
