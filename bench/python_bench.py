@@ -76,6 +76,7 @@ def strides(exe, jobs, tmp):
                         "--model", osim, "--out", path], check=True)
         files.append(path)
     ten = [files[i % 2] for i in range(10)]
+    names = [os.path.basename(f) for f in ten]  # inih's 198-character lines: the sweep runs in tmp
 
     t0 = time.perf_counter()
     motions = [swingopt.read_motion(model, f) for f in ten]
@@ -86,14 +87,15 @@ def strides(exe, jobs, tmp):
     ini = os.path.join(tmp, "strides.ini")
     with open(ini, "w") as f:
         f.write("[sweep]\nstride = list %s\nout = %s\n[problem]\ntask = passive\nmodel = %s\n"
-                "data = ${stride}\n" % (", ".join(ten), os.path.join(tmp, "strides.csv"), osim))
+                "data = ${stride}\n" % (", ".join(names), "strides.csv", osim))
     t0 = time.perf_counter()
-    subprocess.run([exe, "sweep", ini, "--jobs", str(jobs), "--quiet", "--no-plot"], check=True)
+    subprocess.run([exe, "sweep", ini, "--jobs", str(jobs), "--quiet", "--no-plot"], check=True, cwd=tmp)
     t_cli = time.perf_counter() - t0
     with open(os.path.join(tmp, "strides.csv")) as f:
-        rows = list(csv.DictReader(f))
-    col = next(c for c in rows[0] if c.startswith("objective"))
-    same = all(abs(float(row[col]) - r.summary["objective"]) <= 1e-9 * abs(r.summary["objective"])
+        rows = list(csv.DictReader(ln for ln in f if not ln.startswith("#")))
+    col = "objective"
+    # the CSV prints 9 significant digits
+    same = all(abs(float(row[col]) - r.summary["objective"]) <= 1e-8 * abs(r.summary["objective"])
                for row, r in zip(rows, results))
     return t_py, t_cli, col, same
 

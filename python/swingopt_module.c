@@ -33,6 +33,7 @@
 #include "swingopt/traj.h"
 
 #include <errno.h>
+#include <stddef.h>
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdio.h>
@@ -60,6 +61,14 @@ static int side_of(const char *side, char *out)
     return 0;
 }
 
+/* d[key] = v, stealing v (NULL: the error already set); -1 on failure. */
+static int put(PyObject *d, const char *key, PyObject *v)
+{
+    int rc = v ? PyDict_SetItemString(d, key, v) : -1;
+    Py_XDECREF(v);
+    return rc;
+}
+
 /* ---- Model ------------------------------------------------------------------- */
 
 typedef struct {
@@ -72,20 +81,10 @@ static void Model_dealloc(ModelObject *self)
     Py_TYPE(self)->tp_free((PyObject *)self);
 }
 
-static PyObject *Model_name(ModelObject *self, void *c)
+/* A text field of the model; closure: its offset in so_model. */
+static PyObject *Model_text(ModelObject *self, void *offset)
 {
-    (void)c;
-    return PyUnicode_FromString(self->m->name);
-}
-static PyObject *Model_source(ModelObject *self, void *c)
-{
-    (void)c;
-    return PyUnicode_FromString(self->m->source);
-}
-static PyObject *Model_note(ModelObject *self, void *c)
-{
-    (void)c;
-    return PyUnicode_FromString(self->m->note);
+    return PyUnicode_FromString((const char *)self->m + (size_t)offset);
 }
 static PyObject *Model_ndof(ModelObject *self, void *c)
 {
@@ -128,13 +127,10 @@ static PyObject *Model_roles(ModelObject *self, void *c)
     for (int r = SO_ROLE_NONE + 1; d && r < SO_ROLE_COUNT; r++) {
         int i = so_model_role_dof(self->m, (so_role)r);
         if (i < 0) continue;
-        PyObject *v = PyUnicode_FromString(self->m->dof_name[i]);
-        if (!v || PyDict_SetItemString(d, so_role_name((so_role)r), v)) {
-            Py_XDECREF(v);
+        if (put(d, so_role_name((so_role)r), PyUnicode_FromString(self->m->dof_name[i]))) {
             Py_DECREF(d);
             return NULL;
         }
-        Py_DECREF(v);
     }
     return d;
 }
@@ -152,13 +148,10 @@ static PyObject *Model_masses(ModelObject *self, void *c)
     (void)c;
     PyObject *d = PyDict_New();
     for (int i = 0; d && i < self->m->nbody; i++) {
-        PyObject *v = PyFloat_FromDouble(self->m->body[i].mass);
-        if (!v || PyDict_SetItemString(d, self->m->body[i].name, v)) {
-            Py_XDECREF(v);
+        if (put(d, self->m->body[i].name, PyFloat_FromDouble(self->m->body[i].mass))) {
             Py_DECREF(d);
             return NULL;
         }
-        Py_DECREF(v);
     }
     return d;
 }
@@ -181,9 +174,11 @@ static PyObject *Model_repr(ModelObject *self)
 }
 
 static PyGetSetDef Model_getset[] = {
-    {"name", (getter)Model_name, NULL, "the model's name (file stem)", NULL},
-    {"source", (getter)Model_source, NULL, "the file it was read from, or '<builtin>'", NULL},
-    {"note", (getter)Model_note, NULL, "the importer's notes (what an .osim import ignored, held, projected)", NULL},
+    {"name", (getter)Model_text, NULL, "the model's name (file stem)", (void *)offsetof(so_model, name)},
+    {"source", (getter)Model_text, NULL, "the file it was read from, or '<builtin>'",
+     (void *)offsetof(so_model, source)},
+    {"note", (getter)Model_text, NULL, "the importer's notes (what an .osim import ignored, held, projected)",
+     (void *)offsetof(so_model, note)},
     {"ndof", (getter)Model_ndof, NULL, "number of generalized coordinates", NULL},
     {"coordinates", (getter)Model_coordinates, NULL, "coordinate names, in the order of the arrays' columns", NULL},
     {"kinds", (getter)Model_kinds, NULL, "'rotation' (radians) or 'translation' (metres) per coordinate", NULL},
@@ -279,25 +274,10 @@ static PyObject *Traj_time(TrajObject *s, void *c)
     (void)c;
     return view(s, s->tr->t, s->tr->n, 0);
 }
-static PyObject *Traj_q(TrajObject *s, void *c)
+/* q, u, udot or tau; closure: the array pointer's offset in so_traj. */
+static PyObject *Traj_array(TrajObject *s, void *offset)
 {
-    (void)c;
-    return view(s, s->tr->q, s->tr->n, s->tr->ndof);
-}
-static PyObject *Traj_u(TrajObject *s, void *c)
-{
-    (void)c;
-    return view(s, s->tr->u, s->tr->n, s->tr->ndof);
-}
-static PyObject *Traj_udot(TrajObject *s, void *c)
-{
-    (void)c;
-    return view(s, s->tr->udot, s->tr->n, s->tr->ndof);
-}
-static PyObject *Traj_tau(TrajObject *s, void *c)
-{
-    (void)c;
-    return view(s, s->tr->tau, s->tr->n, s->tr->ndof);
+    return view(s, *(double **)((char *)s->tr + (size_t)offset), s->tr->n, s->tr->ndof);
 }
 static PyObject *Traj_source(TrajObject *s, void *c)
 {
@@ -314,10 +294,10 @@ static PyObject *Traj_names(TrajObject *s, void *c)
 
 static PyGetSetDef Traj_getset[] = {
     {"time", (getter)Traj_time, NULL, "sample times (s), shape (rows,)", NULL},
-    {"q", (getter)Traj_q, NULL, "coordinates, rows x coordinates (rad, m)", NULL},
-    {"u", (getter)Traj_u, NULL, "speeds (rad/s, m/s)", NULL},
-    {"udot", (getter)Traj_udot, NULL, "accelerations (rad/s^2, m/s^2)", NULL},
-    {"tau", (getter)Traj_tau, NULL, "generalized forces (N m, N), or None", NULL},
+    {"q", (getter)Traj_array, NULL, "coordinates, rows x coordinates (rad, m)", (void *)offsetof(so_traj, q)},
+    {"u", (getter)Traj_array, NULL, "speeds (rad/s, m/s)", (void *)offsetof(so_traj, u)},
+    {"udot", (getter)Traj_array, NULL, "accelerations (rad/s^2, m/s^2)", (void *)offsetof(so_traj, udot)},
+    {"tau", (getter)Traj_array, NULL, "generalized forces (N m, N), or None", (void *)offsetof(so_traj, tau)},
     {"names", (getter)Traj_names, NULL, "coordinate names of the columns", NULL},
     {"source", (getter)Traj_source, NULL, "where it came from", NULL},
     {NULL, NULL, NULL, NULL, NULL}};
@@ -566,13 +546,10 @@ static PyObject *Run_metrics(RunObject *self, PyObject *unused)
     so_task_metrics(self->res, x);
     PyObject *d = PyDict_New();
     for (int i = 0; d && i < n; i++) {
-        PyObject *v = PyFloat_FromDouble(x[i]);
-        if (!v || PyDict_SetItemString(d, names[i], v)) {
-            Py_XDECREF(v);
+        if (put(d, names[i], PyFloat_FromDouble(x[i]))) {
             Py_DECREF(d);
             return NULL;
         }
-        Py_DECREF(v);
     }
     return d;
 }

@@ -282,19 +282,23 @@ def test_threads_same_as_one_thread(leg, swing):
                 for r in one}) > 1
 
 
-def test_threads_overlap(leg, swing):
-    """The GIL is released: two threads' runs overlap in time."""
-    spans = []
+def test_gil_released(leg, swing):
+    """While a search runs in a worker thread, the main thread runs Python:
+    with the GIL held through the call it could not tick until the end."""
+    import time
+    state = {"in": False}
 
-    def run(_):
-        import time
-        t0 = time.monotonic()
-        swingopt.forward(leg, swing, rtol=1e-10)
-        spans.append((t0, time.monotonic()))
-    with concurrent.futures.ThreadPoolExecutor(2) as ex:
-        list(ex.map(run, range(2)))
-    (a0, a1), (b0, b1) = sorted(spans)
-    assert b0 < a1  # the second started before the first ended
+    def work():
+        state["in"] = True
+        return swingopt.passive(leg, swing, threads=1)
+    with concurrent.futures.ThreadPoolExecutor(1) as ex:
+        fut = ex.submit(work)
+        ticks = 0
+        while not fut.done():
+            time.sleep(0.01)
+            ticks += state["in"] and not fut.done()
+        assert fut.result().state == "ok"
+    assert ticks >= 5, ticks
 
 
 def test_ctrl_c_cancels(leg, swing):
