@@ -8,7 +8,8 @@
    times each, so ten searches) on its OpenSim model, run from Python in a
    thread pool of --jobs threads (one search thread each) against
    `swingopt sweep` over the same ten stride files with --jobs (which runs
-   each point with one thread, too).  Both give the same numbers (checked).
+   each point with one thread, too), in the order Python, sweep, sweep,
+   Python.  Both give the same numbers (checked).
 
 usage: PYTHONPATH=build/python python3 bench/python_bench.py
            [--exe build/src/cli/swingopt] [--bench-exe build-bench/bench/bench_task_call]
@@ -78,19 +79,32 @@ def strides(exe, jobs, tmp):
     ten = [files[i % 2] for i in range(10)]
     names = [os.path.basename(f) for f in ten]  # inih's 198-character lines: the sweep runs in tmp
 
-    t0 = time.perf_counter()
-    motions = [swingopt.read_motion(model, f) for f in ten]
-    with concurrent.futures.ThreadPoolExecutor(jobs) as pool:
-        results = list(pool.map(lambda m: swingopt.passive(model, m, threads=1), motions))
-    t_py = time.perf_counter() - t0
-
     ini = os.path.join(tmp, "strides.ini")
     with open(ini, "w") as f:
         f.write("[sweep]\nstride = list %s\nout = %s\n[problem]\ntask = passive\nmodel = %s\n"
                 "data = ${stride}\n" % (", ".join(names), "strides.csv", osim))
-    t0 = time.perf_counter()
-    subprocess.run([exe, "sweep", ini, "--jobs", str(jobs), "--quiet", "--no-plot"], check=True, cwd=tmp)
-    t_cli = time.perf_counter() - t0
+
+    def python_loop():
+        t0 = time.perf_counter()
+        motions = [swingopt.read_motion(model, f) for f in ten]
+        with concurrent.futures.ThreadPoolExecutor(jobs) as pool:
+            res = list(pool.map(lambda m: swingopt.passive(model, m, threads=1), motions))
+        return time.perf_counter() - t0, res
+
+    def cli_sweep():
+        for old in ("strides.csv", "strides.csv.part"):  # a complete CSV would be kept, not rerun
+            if os.path.exists(os.path.join(tmp, old)):
+                os.remove(os.path.join(tmp, old))
+        t0 = time.perf_counter()
+        subprocess.run([exe, "sweep", ini, "--jobs", str(jobs), "--quiet", "--no-plot"], check=True, cwd=tmp)
+        return time.perf_counter() - t0
+
+    # Python, command line, command line, Python: a drift in the machine's
+    # load hits both alike; the means of two are quoted
+    t_py1, results = python_loop()
+    t_cli = [cli_sweep(), cli_sweep()]
+    t_py2, _ = python_loop()
+    t_py = [t_py1, t_py2]
     with open(os.path.join(tmp, "strides.csv")) as f:
         rows = list(csv.DictReader(ln for ln in f if not ln.startswith("#")))
     col = "objective"
@@ -120,8 +134,11 @@ def main():
         return 0
     with tempfile.TemporaryDirectory() as tmp:
         t_py, t_cli, col, same = strides(a.exe, a.jobs, tmp)
-    print("10 passive searches, --jobs %d: Python thread pool %.2f s, swingopt sweep %.2f s "
-          "(ratio %.3f); %s equal: %s" % (a.jobs, t_py, t_cli, t_py / t_cli, col, same))
+    py, cl = statistics.mean(t_py), statistics.mean(t_cli)
+    print("10 passive searches, --jobs %d: Python thread pool %s s (mean %.2f), swingopt sweep %s s "
+          "(mean %.2f), ratio %.3f; %s equal: %s" % (
+              a.jobs, "/".join("%.2f" % t for t in t_py), py, "/".join("%.2f" % t for t in t_cli), cl,
+              py / cl, col, same))
     return 0 if same else 1
 
 
