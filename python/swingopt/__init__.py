@@ -10,7 +10,7 @@ task layer, driven from Python).
 Every task (inverse, forward, passive, track, collocate, prepare) is the
 library's so_task_run with the options of the command line's
 `swingopt TASK`: keyword arguments are named like the flags with '_' for
-'-' (max_steps=... is --max-steps), given as numbers, strings, lists
+'-' (max_steps=... is --max-steps; global_= is --global), given as numbers, strings, lists
 (joined by commas), dicts ({"hip_angle": 2} is hip_angle=2) or booleans
 for switches, and checked by the same option tables.  Arrays are rows x
 coordinates in SI units (radians, metres; tau in N m and N).
@@ -24,6 +24,7 @@ tasks in a concurrent.futures.ThreadPoolExecutor run in parallel (models
 and motions are read-only and may be shared).
 """
 import json as _json
+import keyword as _keyword
 import os as _os
 
 from . import _swingopt as _so
@@ -198,8 +199,19 @@ def _text(v):
     return _scalar(v)
 
 
+def _key(name):
+    """A keyword argument's option name: '_' for '-'; a trailing '_' (global_,
+    for the Python keyword) is dropped."""
+    return (name[:-1] if name.endswith("_") else name).replace("_", "-")
+
+
+def _pyname(key):
+    name = key.replace("-", "_")
+    return name + "_" if _keyword.iskeyword(name) else name
+
+
 def _options(kwargs):
-    return [(k.replace("_", "-"), _text(v)) for k, v in kwargs.items() if v is not None]
+    return [(_key(k), _text(v)) for k, v in kwargs.items() if v is not None]
 
 
 def _run(task, model, motion, kwargs, side="r", map=None):
@@ -266,7 +278,7 @@ collocate = _make("collocate")
 def options(task):
     """The option table of a task: [(name, argument, default, group, help)],
     name as the keyword argument (with '_')."""
-    return [(k.replace("-", "_"), arg, d, g, h) for k, arg, where, d, g, h in _so.options(task)]
+    return [(_pyname(k), arg, d, g, h) for k, arg, where, d, g, h in _so.options(task)]
 
 
 def _doc(task, head):
@@ -279,7 +291,7 @@ def _doc(task, head):
         if grp != group:
             lines += ["", "  %s:" % grp]
             group = grp
-        name = key.replace("-", "_") + ("=" + arg if arg else "=True")
+        name = _pyname(key) + ("=" + arg if arg else "=True")
         text = help_.replace("\n", " ")
         if default:
             text += " (default %s)" % default

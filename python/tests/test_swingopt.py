@@ -246,7 +246,7 @@ def test_unknown_option(leg, swing):
 
 
 def test_numerical_error_best_point(tmp_path, leg, swing):
-    args = {"maxeval": 2, "global": "none", "step_tol": 1e-9}
+    args = {"maxeval": 2, "global_": "none", "step_tol": 1e-9}
     rc, msg = cli_message("passive", "--maxeval", "2", "--global", "none", "--step-tol", "1e-9",
                           "--out", tmp_path / "nc.mot", "--summary", tmp_path / "nc.json")
     assert rc == 1
@@ -321,7 +321,7 @@ def test_help_lists_the_table():
         assert key in doc
         if default:
             assert "(default %s)" % default in doc
-    assert "max_starts=N" in doc and "(default 3)" in doc
+    assert "max_starts=N" in doc and "(default 3)" in doc and "global_=grid|none" in doc
     for f in (swingopt.load_model, swingopt.read_motion, swingopt.prepare, swingopt.inverse,
               swingopt.Motion.write, swingopt.Result.write, swingopt.Motion.to_dict):
         assert f.__doc__ and len(f.__doc__) > 40
