@@ -38,15 +38,26 @@ so_deps = [m_dep, thread_dep, sundials_deps, nlopt_dep, ipopt_dep, cjson_dep,
 subdir('src')
 
 # Only what include/swingopt/*.h declares is exported (the headers push
-# default visibility); tests/layering checks a shared build for strays.
-libswingopt = library('swingopt', so_sources,
+# default visibility); tests/layering checks the shared library for strays.
+# Installed as a shared and a static library with a pkg-config file
+# (README "Using the C library"); the programs built here link the static one.
+libswingopt = both_libraries('swingopt', so_sources,
   include_directories : inc,
   dependencies : so_deps,
   gnu_symbol_visibility : 'hidden',
+  version : meson.project_version(), soversion : '0',
   install : true)
 
-swingopt_dep = declare_dependency(link_with : libswingopt,
+swingopt_dep = declare_dependency(link_with : libswingopt.get_static_lib(),
   include_directories : inc, dependencies : so_deps)
+
+# swingopt.pc: Requires.private names the dependencies Debian ships a .pc
+# for; SUNDIALS (no .pc in Debian 12) and libm go to Libs.private.  The
+# build's meson-uninstalled/swingopt-uninstalled.pc serves tests/examples.
+pkgconfig = import('pkgconfig')
+pkgconfig.generate(libswingopt,
+  name : 'swingopt',
+  description : 'Swing-phase gait simulation and optimisation (planar four-link leg)')
 
 install_subdir('include/swingopt', install_dir : get_option('includedir'))
 

@@ -9,13 +9,10 @@ test('include_cycles', python3,
      protocol : 'tap', suite : 'layering')
 test('include_cycles_selftest', python3, args : [cycles, '--self-test'], suite : 'layering')
 
-# A shared libswingopt from the same objects (compiled with hidden
-# visibility): it may export only what include/swingopt declares, and the
-# CLI must link against it, i.e. use nothing but the public API.
-libswingopt_shared = shared_library('swingopt_shared',
-  objects : libswingopt.extract_all_objects(recursive : true),
-  dependencies : so_deps,
-  install : false)
+# The installed shared libswingopt (compiled with hidden visibility): it
+# may export only what include/swingopt declares, and the CLI must link
+# against it, i.e. use nothing but the public API.
+libswingopt_shared = libswingopt.get_shared_lib()
 executable('swingopt_shared_cli', cli_sources,
   include_directories : inc,
   link_with : libswingopt_shared,
@@ -25,3 +22,19 @@ test('exported_symbols', python3,
      args : [meson.project_source_root() / 'tools/exported_symbols.py', '--tap',
              libswingopt_shared.full_path(), meson.project_source_root() / 'include'],
      depends : libswingopt_shared, protocol : 'tap', suite : 'layering')
+
+# Every public header compiles alone as C++11/17 and C11 (-Wall -Wextra
+# -Werror -pedantic), and a C++ program links the library through the
+# uninstalled swingopt.pc (issue 15.4).
+san_flags = get_option('b_sanitize') == 'none' ? '' : '-fsanitize=' + get_option('b_sanitize')
+cxx_prog = find_program('g++', 'c++', required : false)
+if cxx_prog.found()
+  hdr_env = environment()
+  hdr_env.set('SANITIZE_FLAGS', san_flags)
+  hdr_env.set('LSAN_OPTIONS', 'suppressions=' + meson.project_source_root() / 'tests/sanitize/lsan.supp' + ':print_suppressions=0')
+  test('headers_cxx', find_program('bash'),
+       args : [files('headers_cxx.sh'), cxx_prog.full_path(), cc.cmd_array()[0],
+               meson.project_source_root() / 'include', meson.project_build_root()],
+       env : hdr_env, depends : libswingopt.get_shared_lib(),
+       protocol : 'tap', suite : 'layering', timeout : 300)
+endif
