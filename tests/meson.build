@@ -14,6 +14,7 @@ test_env.set('SWINGOPT_SHARED_DATA', meson.project_source_root() / 'data')
 
 subdir('core')
 subdir('layering')
+subdir('examples')
 subdir('synth')
 subdir('report')
 subdir('cli')
