@@ -8,9 +8,13 @@
 #                                       # address and undefined-behaviour
 #                                       # sanitizers (-Db_sanitize=address,undefined)
 #
+# Both modes install the build (meson install: swingopt, libswingopt,
+# include/swingopt, swingopt.pc) into PREFIX, /usr/local by default, when
+# run as root; `ninja -C build uninstall` removes it again.
+#
 # Environment: BUILD_DIR (default build), SANITIZE_BUILD_DIR (default
 # BUILD_DIR-sanitize; SANITIZE=0 skips that run), MESON_ARGS (extra meson
-# setup args).
+# setup args), PREFIX (install prefix of a new build dir; INSTALL=0: none).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode=${1:-run}
@@ -39,13 +43,28 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 if [ ! -f "$build/build.ninja" ]; then
-    meson setup "$build" ${MESON_ARGS:-} >/dev/null
+    meson setup "$build" ${PREFIX:+--prefix "$PREFIX"} ${MESON_ARGS:-} >/dev/null
 fi
 ninja -C "$build" >/dev/null
 
+# swingopt on the PATH: install into the prefix (/usr/local/bin, ...)
+so="$build/src/cli/swingopt"
+if [ "${INSTALL:-1}" = 0 ]; then
+    :
+elif [ "$(id -u)" -eq 0 ] || [ -n "${PREFIX:-}" ]; then
+    meson install -C "$build" --no-rebuild --quiet
+    [ "$(id -u)" -eq 0 ] && ldconfig
+    bindir=$(meson introspect "$build" --buildoptions |
+             python3 -c 'import json,sys; o={x["name"]: x["value"] for x in json.load(sys.stdin)}; print(o["prefix"] + "/" + o["bindir"])')
+    echo "quickstart: installed $bindir/swingopt (uninstall: ninja -C $build uninstall)"
+    case ":$PATH:" in *":$bindir:"*) so=swingopt ;; *) echo "quickstart: $bindir is not on the PATH" ;; esac
+else
+    echo "quickstart: not root: not installed (as root: meson install -C $build)"
+fi
+
 case "$mode" in
 run)
-    "$build/src/cli/swingopt" passive
+    "$so" passive
     ;;
 test)
     set +e
@@ -62,7 +81,7 @@ test)
             meson setup "$san" -Db_sanitize=address,undefined ${MESON_ARGS:-} >/dev/null || status=1
         fi
         ninja -C "$san" >/dev/null || status=1
-        meson test -C "$san" --num-processes 2 --print-errorlogs --no-suite fuzz --no-suite valgrind \
+        meson test -C "$san" --num-processes 2 --print-errorlogs --no-suite fuzz --no-suite valgrind --no-suite readme \
             > "$san/test-output.txt" 2>&1 || status=1
         tail -n 12 "$san/test-output.txt"
         logs+=("$san/meson-logs/testlog.json")

@@ -133,8 +133,13 @@ const so_traj *so_task_swing(const so_task_spec *t);
  * "summary"; NULL when none. */
 const char *so_task_output(const so_task_spec *t, const char *key);
 /* Defaults of the outputs when none is set (swingopt TASK sets them; a
- * sweep leaves them unset). */
+ * sweep leaves them unset): the table's results/NAME, or with a data file
+ * (so_task_set_data_file) results/<stem of the file>/NAME, so runs on
+ * different data do not replace each other's results. */
 void so_task_default_outputs(so_task_spec *t);
+/* The file the swing was read from (NULL or "": the built-in swing), for
+ * so_task_default_outputs. */
+void so_task_set_data_file(so_task_spec *t, const char *path);
 
 /* Polled by the solvers; a non-zero return stops the run at its next step
  * and keeps the best point so far (state SO_RUN_INTERRUPTED). */

@@ -84,6 +84,7 @@ static int build(so_task task, const so_model *m, const so_traj *s, const cli_in
     so_task_spec *t = so_task_create(task, m, s, &err);
     if (!t) return cli_fail(cmd, &err);
     so_task_set_side(t, in->map.side);
+    if (so_task_reads_swing(task)) so_task_set_data_file(t, in->data);
     const so_task_option *to;
     int n = so_task_options(task, &to);
     int rc = SO_OK;

@@ -40,7 +40,14 @@ typedef struct so_ptext {
  * earlier one); within one file a key may appear only once. */
 int so_ptext_read(so_ptext *t, const char *path, so_error *err);
 int so_ptext_parse(so_ptext *t, const char *text, const char *name, so_error *err);
-/* "SECTION.KEY=VALUE" (command-line override). */
+/* A file name in an entry read from a problem file in folder dir ("": the
+ * working directory) is relative to that folder: e->value becomes
+ * dir/value, normalised ("a/../b" -> "b").  Absolute names, values that
+ * start with ${ and values that are no file name (builtin, none,
+ * consistent, numbers) stay.  SO_EINPUT if the result does not fit. */
+int so_entry_resolve_path(so_entry *e, const char *dir);
+/* "SECTION.KEY=VALUE" (command-line override; values are relative to the
+ * working directory). */
 int so_ptext_override(so_ptext *t, const char *assignment, so_error *err);
 const so_entry *so_ptext_find(const so_ptext *t, const char *section, const char *key);
 void so_ptext_remove_section(so_ptext *t, const char *section);

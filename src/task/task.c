@@ -226,11 +226,29 @@ int so_task_set(so_task_spec *t, const char *key, const char *value, const char 
 
 int so_task_check(so_task_spec *t, const char *file, so_error *err) { return t->def->check(t, file, err); }
 
+void so_task_set_data_file(so_task_spec *t, const char *path)
+{
+    t->data_stem[0] = '\0';
+    if (path && path[0]) so_path_stem(path, t->data_stem, sizeof t->data_stem);
+    /* a stem that is no folder name ("", ".", ".."; "/" cannot occur) */
+    if (!strcmp(t->data_stem, ".") || !strcmp(t->data_stem, "..")) t->data_stem[0] = '\0';
+}
+
+/* A default path "results/NAME" of the table, for data file X under
+ * results/<stem of X>/NAME (the built-in swing: as it is). */
+static void default_path(const so_task_spec *t, const char *def, char *buf, size_t n)
+{
+    if (t->data_stem[0] && !strncmp(def, "results/", 8))
+        snprintf(buf, n, "results/%.255s/%.700s", t->data_stem, def + 8);
+    else
+        snprintf(buf, n, "%s", def);
+}
+
 void so_task_default_outputs(so_task_spec *t)
 {
-    if (!t->out[0] && t->def->default_out) snprintf(t->out, sizeof t->out, "%s", t->def->default_out);
+    if (!t->out[0] && t->def->default_out) default_path(t, t->def->default_out, t->out, sizeof t->out);
     if (!t->plot[0] && !t->plot_none && t->def->plot && t->def->default_plot && t->def->default_plot[0]) {
-        snprintf(t->plot, sizeof t->plot, "%s", t->def->default_plot);
+        default_path(t, t->def->default_plot, t->plot, sizeof t->plot);
     } else if (!t->plot[0] && !t->plot_none && t->def->plot && t->def->default_plot && t->out[0]) {
         char stem[SO_TASK_PATH_MAX];
         snprintf(stem, sizeof stem, "%s", t->out);

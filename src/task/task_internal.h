@@ -55,6 +55,9 @@ struct so_task_spec {
     char out[SO_TASK_PATH_MAX], summary[SO_TASK_PATH_MAX], plot[SO_TASK_PATH_MAX];
     char plot2[SO_TASK_PATH_MAX]; /* the def's second figure (plot2_key) */
     int plot_none;             /* plot = none given */
+    /* stem of the data file (so_task_set_data_file; "" for the built-in
+     * swing): the default outputs go to results/<stem>/ */
+    char data_stem[256];
     so_write_opts wfmt;        /* format of out (side: the data's) */
     /* run control */
     so_cancel_fn cancel;
