@@ -2,9 +2,13 @@
 #include "cli.h"
 #include "swingopt/lab.h"
 
+#include <dirent.h>
 #include <getopt.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <time.h>
 
 #define CMD "lab"
 
@@ -15,7 +19,7 @@ static void help(void)
         "                    [--map Q=COL,...] [--model FILE.sd] [--out-dir DIR] [--threads N]\n"
         "                    [--quiet]\n\n"
         "Runs every step of the lab on one swing and writes, into DIR (default\n"
-        "results/lab), the model file, every motion file, every plot, one JSON summary\n"
+        "results/lab; with --data or --kinematics X: results/<stem of X>/lab), the model file, every motion file, every plot, one JSON summary\n"
         "per step and a report (report.md, and report.html with the plots embedded)\n"
         "that answers the lab's questions with this run's numbers:\n"
         "   1 data                gait_swing.mot/.dat (the swing used)\n"
@@ -43,12 +47,33 @@ static void help(void)
         "  --side r|l         OpenSim column side (default r)\n"
         "  --map Q=COL,...    column overrides\n"
         "  --model FILE.sd    model (default: built-in problems/leg_model.sd)\n"
-        "  --out-dir DIR      output directory (default results/lab; created if missing)\n"
+        "  --out-dir DIR      output directory (default results/lab, or results/<stem of\n"
+        "                     the data>/lab; created if missing)\n"
         "  --threads N        threads of the passive searches (default 2; the range of\n"
         "                     swingopt passive --threads)\n"
-        "  --quiet            no progress on stderr (one line per step otherwise)\n\n"
+        "  --quiet            no progress on stderr (one line per step otherwise) and no\n"
+        "                     'wrote FILE' lines on stdout\n\n"
         "exit status: 0 every step ok; 1 a step failed or an optimiser did not converge\n"
         "(the report says which; the other steps still run); 2 bad input or usage\n");
+}
+
+/* "wrote DIR/NAME" on stdout for every file of dir changed since t0 (the
+ * lab writes one folder; the report lists what each file is). */
+static void print_written(const char *dir, const struct timespec *t0)
+{
+    struct dirent **names;
+    int n = scandir(dir, &names, NULL, alphasort);
+    for (int i = 0; i < n; i++) {
+        char path[4096];
+        struct stat st;
+        snprintf(path, sizeof path, "%s/%s", dir, names[i]->d_name);
+        if (stat(path, &st) == 0 && S_ISREG(st.st_mode) &&
+            (st.st_mtim.tv_sec > t0->tv_sec ||
+             (st.st_mtim.tv_sec == t0->tv_sec && st.st_mtim.tv_nsec >= t0->tv_nsec)))
+            printf("wrote %s\n", path);
+        free(names[i]);
+    }
+    if (n >= 0) free(names);
 }
 
 static void progress_line(const char *line, void *user)
@@ -68,7 +93,7 @@ int cmd_lab(int argc, char **argv)
         {0, 0, 0, 0}};
     so_lab_opts o;
     so_lab_defaults(&o);
-    int c, rc;
+    int c, rc, out_dir_given = 0;
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
@@ -83,7 +108,7 @@ int cmd_lab(int argc, char **argv)
             break;
         case 'M': o.map.map = optarg; break;
         case 'm': o.model = optarg; break;
-        case 'o': o.out_dir = optarg; break;
+        case 'o': o.out_dir = optarg; out_dir_given = 1; break;
         case 't':
             o.threads = optarg; /* checked by the passive task's setter (so_lab_run) */
             break;
@@ -98,12 +123,28 @@ int cmd_lab(int argc, char **argv)
     if (!o.kinematics != !o.grf) return cli_usage(CMD, "--kinematics and --grf go together");
     if (!o.out_dir[0]) return cli_usage(CMD, "--out-dir must not be empty");
     if (!cli_quiet) o.progress = progress_line;
+    /* a run on other data than the built-in swing: results/<stem>/lab */
+    char dir[1100];
+    const char *data = o.data ? o.data : o.kinematics;
+    if (data && !out_dir_given) {
+        char stem[1024];
+        so_path_stem(data, stem, sizeof stem);
+        if (stem[0] && strcmp(stem, ".") && strcmp(stem, "..")) {
+            snprintf(dir, sizeof dir, "results/%s/lab", stem);
+            o.out_dir = dir;
+        }
+    }
 
     so_lab_result res;
     so_error err = {0};
+    /* the file system's clock, coarse: a file written now has at least
+     * this mtime */
+    struct timespec t0;
+    clock_gettime(CLOCK_REALTIME_COARSE, &t0);
     rc = so_lab_run(&o, &res, &err);
     if (res.report_written && !cli_quiet)
         fprintf(stderr, "swingopt lab: %s, %s (%.2f s)\n", res.report_md, res.report_html, res.wall_seconds);
+    if (!cli_quiet) print_written(o.out_dir, &t0);
     if (rc) return cli_fail(CMD, &err);
     return 0;
 }

@@ -123,8 +123,7 @@ static int plot_stick(const char *const *files, int nfiles, const char *out, con
         rc = so_plot_stick(out, m, (const so_traj *const *)sw, label_ptr, nfiles, &so, &info, &err);
     }
     if (!rc && !cli_quiet)
-        fprintf(stderr, "swingopt plot: wrote %s (stick figure of %d file%s, %d poses every %.3f s, "
-                        "%.0f px per m)\n", out, nfiles, nfiles == 1 ? "" : "s", info.frames, info.dt,
+        printf("wrote %s (stick figure of %d file%s, %d poses every %.3f s, %.0f px per m)\n", out, nfiles, nfiles == 1 ? "" : "s", info.frames, info.dt,
                 info.px_per_m_x);
     for (int i = 0; i < 2; i++) {
         so_traj_delete(sw[i]);
@@ -283,7 +282,7 @@ static int plot_files(const plot_args *A, so_plot_kind kind, const plot_names *N
         so_plot_kind used = kind == SO_PLOT_AUTO ? so_plot_kind_for(tables, nfiles, &po) : kind;
         rc = so_plot_motions(A->out, used, tables, N->label_ptr, nfiles, &po, err);
         if (!rc && !cli_quiet)
-            fprintf(stderr, "swingopt plot: wrote %s (%s of %d file%s)\n", A->out,
+            printf("wrote %s (%s of %d file%s)\n", A->out,
                     used == SO_PLOT_TORQUES ? "torques" : "angles", nfiles,
                     nfiles == 1 ? "" : "s");
     }

@@ -104,12 +104,11 @@ int cmd_synth(int argc, char **argv)
         so_model_free(m);
         return cli_fail(cmd, &err);
     }
-    if (!cli_quiet)
-        fprintf(stderr,
-                "swingopt synth: wrote %s%s%s: %d rows, swing %.4f s (toe-off at %.0f %% of a "
-                "%.3f s stride)\n",
-                out, dat ? " and " : "", dat ? dat : "", rows, s->t[s->n - 1], spec->toe_off,
-                spec->stride_time);
+    if (!cli_quiet) {
+        printf("wrote %s: %d rows, swing %.4f s (toe-off at %.0f %% of a %.3f s stride)\n", out, rows,
+               s->t[s->n - 1], spec->toe_off, spec->stride_time);
+        if (dat) printf("wrote %s\n", dat);
+    }
     so_traj_delete(s);
     so_model_free(m);
     return SO_OK;

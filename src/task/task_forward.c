@@ -197,7 +197,6 @@ const so_task_def so_task_forward_def = {
     .epilogue = "exit status 1 if the integrator fails (the message says when and what was tried),\n"
                 "2 on bad input\n",
     .default_out = "results/for_swing.mot",
-    .silent_summary = 1,
     .defaults = defaults,
     .set = set,
     .check = check,

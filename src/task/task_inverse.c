@@ -160,7 +160,6 @@ const so_task_def so_task_inverse_def = {
     .epilogue = "exit status: 0 ok; 1 numerical failure; 2 bad input\n",
     .default_out = "results/inv_swing.mot",
     .default_plot = NULL,
-    .silent_summary = 1,
     .defaults = defaults,
     .set = set,
     .check = check,

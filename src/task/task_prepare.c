@@ -271,11 +271,13 @@ static void report(const so_task_result *r, FILE *f)
                       : o.smoother == SO_SMOOTH_OPENSIM ? "OpenSim (3rd-order IIR, quintic)"
                                                         : "Butterworth";
     char dat[SO_TASK_PATH_MAX];
-    if (t->out[0] && so_task_companion(t, dat, sizeof dat) == 0)
-        fprintf(f, "wrote %s and %s: ", t->out, dat);
+    const int wrote = t->out[0] && so_task_companion(t, dat, sizeof dat) == 0;
+    if (wrote)
+        fprintf(f, "wrote %s: ", t->out);
     else
         fprintf(f, "prepared swing: ");
     fprintf(f, "%d rows, %s smoothing at %g Hz (trial at %.4g Hz)\n", p->swing->n, how, o.cutoff_hz, p->fs);
+    if (wrote) fprintf(f, "wrote %s\n", dat);
 }
 
 /* NAME of NAME.mot (the motion's name line), or "prepared_swing". */

@@ -260,7 +260,6 @@ const so_task_def so_task_track_def = {
         "e'' + Kd e' + Kp e = 0 (decoupled, whatever the inertias).",
     .epilogue = "exit status 1 if the integrator fails, 2 on bad input\n",
     .default_out = "results/track_swing.mot",
-    .silent_summary = 1,
     .defaults = defaults,
     .set = set,
     .check = check,

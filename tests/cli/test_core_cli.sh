@@ -70,5 +70,35 @@ printf 'time hip_angle\n0 1\n' > bad.mot
 "$exe" model --mass 90 --height 1.9 --out scaled.sd > /dev/null; ok $? "model --mass 90 --height 1.9"
 "$exe" inverse --quiet --model scaled.sd --out inv90.mot; ok $? "inverse with the scaled model"
 "$exe" model --mass -3 2> err.txt; [ $? -eq 2 ]; ok $? "model --mass -3: exit 2"
+
+# ---- issue 15.3: default output folders, 'wrote' lines, problem-relative paths
+src=${SWINGOPT_SOURCE_ROOT:?}
+mkdir -p d15 && cd d15
+"$exe" inverse > out.txt; ok $? "inverse on the built-in data"
+[ -f results/inv_swing.mot ] && grep -qx 'wrote results/inv_swing.mot' out.txt; ok $? "built-in data: results/inv_swing.mot, reported as written"
+cp "$src/data/gait_swing.mot" mine.mot
+"$exe" inverse --data mine.mot --summary s.json > out.txt; ok $? "inverse --data mine.mot"
+[ -f results/mine/inv_swing.mot ] && grep -qx 'wrote results/mine/inv_swing.mot' out.txt &&
+    grep -qx 'wrote s.json' out.txt; ok $? "--data mine.mot: results/mine/inv_swing.mot and the summary, each on a wrote line"
+cmp -s <(tail -n +2 results/inv_swing.mot) <(tail -n +2 results/mine/inv_swing.mot); ok $? "the built-in run's file was not replaced (same data: same rows)"
+"$exe" passive --data mine.mot --global none > out.txt; ok $? "passive --data mine.mot"
+[ -f results/mine/for_pass_swing.mot ] && [ -f results/mine/for_pass_swing.png ] &&
+    [ "$(grep -c '^wrote results/mine/' out.txt)" -eq 2 ]; ok $? "passive: motion file and figure under results/mine/"
+"$exe" plot results/mine/inv_swing.mot --out t.png > out.txt 2> err.txt; r=$?
+[ $r -eq 0 ] && grep -q '^wrote t.png ' out.txt && ! grep -q wrote err.txt; ok $? "plot: its wrote line on stdout"
+"$exe" synth --out syn.mot > out.txt 2> err.txt; r=$?
+[ $r -eq 0 ] && grep -q '^wrote syn.mot: ' out.txt && grep -qx 'wrote syn.dat' out.txt; ok $? "synth: a wrote line for each of its two files"
+# a problem file elsewhere: its relative names are relative to its folder
+mkdir -p p/sub && cp mine.mot p/
+printf '[problem]\ntask = inverse\ndata = mine.mot\n[inverse]\nout = ../out/inv.mot\nsummary = sub/inv.json\n' > p/sub/../prob.ini
+mkdir -p elsewhere && (cd elsewhere && "$exe" run ../p/prob.ini > out.txt); ok $? "run ../p/prob.ini from another folder"
+[ -f out/inv.mot ] && [ -f p/sub/inv.json ] && grep -qx 'wrote ../out/inv.mot' elsewhere/out.txt; ok $? "problem-relative data, out and summary (wrote ../out/inv.mot)"
+(cd elsewhere && "$exe" run ../p/prob.ini --set inverse.out=here.mot --quiet) && [ -f elsewhere/here.mot ]; ok $? "--set values are relative to the working directory"
+(cd elsewhere && "$exe" sweep "$src/problems/sweep_track_weight.ini" --jobs 2 --quiet --out tw.csv --no-plot) &&
+    [ "$(grep -c '^[0-9]' elsewhere/tw.csv)" -eq 21 ]; ok $? "a shipped sweep runs from another folder"
+printf '[sweep]\nbase = prob.ini\nm = 0, 0.5\nout = ../out/sw.csv\n[model]\ncalcn.added-mass = ${m}\n' > p/sw.ini
+(cd elsewhere && "$exe" sweep ../p/sw.ini --jobs 1 --quiet --no-plot) && [ "$(grep -c '^[0-9]' out/sw.csv)" -eq 2 ]
+ok $? "a sweep's base and out are relative to the sweep file's folder"
+cd ..
 ls | grep -q '\.tmp\.' ; [ $? -ne 0 ]; ok $? "no temporary files left behind"
 done_testing
