@@ -323,7 +323,7 @@ int so_problem_read(const char *path, const char *const *overrides, int n, so_pr
 {
     *out = NULL;
     so_ptext t = {0};
-    int rc = so_ptext_read(&t, path, err);
+    int rc = so_ptext_read_file(&t, path, err);
     for (int i = 0; !rc && i < n; i++) rc = so_ptext_override(&t, overrides[i], err);
     if (!rc) {
         for (int i = 0; i < t.n; i++)

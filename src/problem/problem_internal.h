@@ -46,6 +46,9 @@ int so_ptext_parse(so_ptext *t, const char *text, const char *name, so_error *er
  * start with ${ and values that are no file name (builtin, none,
  * consistent, numbers) stay.  SO_EINPUT if the result does not fit. */
 int so_entry_resolve_path(so_entry *e, const char *dir);
+/* so_ptext_read, then so_entry_resolve_path on the file's entries with
+ * its folder: what the problem layer reads files with. */
+int so_ptext_read_file(so_ptext *t, const char *path, so_error *err);
 /* "SECTION.KEY=VALUE" (command-line override; values are relative to the
  * working directory). */
 int so_ptext_override(so_ptext *t, const char *assignment, so_error *err);

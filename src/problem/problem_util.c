@@ -55,7 +55,7 @@ static void join_normal(const char *dir, const char *rel, char *out, size_t n)
     char buf[2 * SO_VALUE_MAX + 2];
     snprintf(buf, sizeof buf, "%s/%s", dir, rel);
     const int absolute = buf[0] == '/';
-    const char *seg[SO_VALUE_MAX];
+    const char *seg[sizeof buf / 2 + 1]; /* segments are at least 1 byte and a slash */
     int ns = 0;
     char *save = NULL;
     for (char *tok = strtok_r(buf, "/", &save); tok; tok = strtok_r(NULL, "/", &save)) {
@@ -85,4 +85,19 @@ int so_entry_resolve_path(so_entry *e, const char *dir)
     if (strlen(out) + 1 >= sizeof e->value) return SO_EINPUT;
     snprintf(e->value, sizeof e->value, "%s", out);
     return SO_OK;
+}
+
+int so_ptext_read_file(so_ptext *t, const char *path, so_error *err)
+{
+    int rc = so_ptext_read(t, path, err);
+    char dir[SO_PATH_MAX] = "";
+    const char *slash = strrchr(path, '/');
+    if (slash) snprintf(dir, sizeof dir, "%.*s", slash == path ? 1 : (int)(slash - path), path);
+    /* the entries this file gave (later files replace earlier entries) */
+    for (int i = 0; !rc && i < t->n; i++)
+        if (!strcmp(t->e[i].file, path) && so_entry_resolve_path(&t->e[i], dir))
+            rc = so_error_at(err, SO_EINPUT, path, t->e[i].line,
+                             "%s: the file name relative to the problem file's folder is too long",
+                             t->e[i].key);
+    return rc;
 }

@@ -151,10 +151,7 @@ static const char *keep_name(so_ptext *t, const char *name)
     return c;
 }
 
-/* dir: the folder of the file (relative file names in it are resolved
- * against it), "" for none */
-static int parse_common(so_ptext *t, reader_state rd, const char *name, const char *dir,
-                        so_error *err)
+static int parse_common(so_ptext *t, reader_state rd, const char *name, so_error *err)
 {
     parse_state ps;
     memset(&ps, 0, sizeof ps);
@@ -179,13 +176,7 @@ static int parse_common(so_ptext *t, reader_state rd, const char *name, const ch
     } else if (r < 0) {
         rc = so_error_set(err, SO_EINPUT, "%s: cannot read", ps.file);
     }
-    for (int i = 0; !rc && i < ps.n; i++) {
-        if (so_entry_resolve_path(&ps.fresh[i], dir))
-            rc = so_error_at(err, SO_EINPUT, ps.file, ps.fresh[i].line,
-                             "%s: the file name relative to the problem file's folder is too long",
-                             ps.fresh[i].key);
-        if (!rc) rc = add_entry(t, &ps.fresh[i], err);
-    }
+    for (int i = 0; !rc && i < ps.n; i++) rc = add_entry(t, &ps.fresh[i], err);
     free(ps.fresh);
     return rc;
 }
@@ -196,11 +187,7 @@ int so_ptext_read(so_ptext *t, const char *path, so_error *err)
     if (!fp) return so_error_set(err, SO_EINPUT, "%s: cannot open: %s", path, strerror(errno));
     reader_state rd = {0};
     rd.fp = fp;
-    /* relative file names in the file are relative to its folder */
-    char dir[SO_PATH_MAX] = "";
-    const char *slash = strrchr(path, '/');
-    if (slash) snprintf(dir, sizeof dir, "%.*s", slash == path ? 1 : (int)(slash - path), path);
-    int rc = parse_common(t, rd, path, dir, err);
+    int rc = parse_common(t, rd, path, err);
     fclose(fp);
     return rc;
 }
@@ -209,7 +196,7 @@ int so_ptext_parse(so_ptext *t, const char *text, const char *name, so_error *er
 {
     reader_state rd = {0};
     rd.text = text;
-    return parse_common(t, rd, name, "", err);
+    return parse_common(t, rd, name, err);
 }
 
 int so_ptext_override(so_ptext *t, const char *a, so_error *err)

@@ -182,7 +182,7 @@ static int build_point(const so_sweep *s, int i, so_problem **p, so_error *err)
 static int read_text(so_sweep *s, const char *path, so_error *err)
 {
     so_ptext first = {0};
-    int rc = so_ptext_read(&first, path, err);
+    int rc = so_ptext_read_file(&first, path, err);
     const so_entry *be = rc ? NULL : so_ptext_find(&first, "sweep", "base");
     if (!rc && be) {
         char base[SO_PATH_MAX];
@@ -190,12 +190,12 @@ static int read_text(so_sweep *s, const char *path, so_error *err)
         int bl = be->line;
         if (so_has_ref(base))
             rc = so_error_at(err, SO_EINPUT, path, bl, "base cannot be a sweep parameter");
-        if (!rc) rc = so_ptext_read(&s->text, base, err);
+        if (!rc) rc = so_ptext_read_file(&s->text, base, err);
         for (int i = 0; !rc && i < s->text.n; i++)
             if (!strcmp(s->text.e[i].section, "sweep"))
                 rc = so_error_at(err, SO_EINPUT, s->text.e[i].file, s->text.e[i].line,
                                  "the base problem of a sweep cannot have a [sweep] section");
-        if (!rc) rc = so_ptext_read(&s->text, path, err);
+        if (!rc) rc = so_ptext_read_file(&s->text, path, err);
         so_ptext_free(&first);
     } else if (!rc) {
         s->text = first;

@@ -547,7 +547,8 @@ void so_task_print_help(so_task task, FILE *f)
         } else if (!strcmp(groups[g], "input and output")) {
             fprintf(f, "  --data FILE        swing kinematics with q, u, udot (.mot/.sto/.dat; default\n"
                        "                     the built-in synthetic swing data/gait_swing.mot), e.g.\n"
-                       "                     the output of swingopt prepare\n"
+                       "                     the output of swingopt prepare; the default outputs\n"
+                       "                     then go to results/<stem of FILE>/\n"
                        "  --side r|l         OpenSim column side (r)\n"
                        "  --map Q=COL,...    column overrides\n"
                        "  --model FILE       model, .sd (built-in problems/leg_model.sd)\n"

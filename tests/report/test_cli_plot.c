@@ -16,10 +16,13 @@ static int run(const char *args, char *err_text, size_t errsz)
     snprintf(outf, sizeof outf, "%s/stdout.txt", dir);
     snprintf(cmd, sizeof cmd, "'%s' plot %s >'%s' 2>'%s'", exe, args, outf, errf);
     int st = system(cmd);
+    /* stderr (messages), then stdout (the wrote line) */
     if (err_text && errsz) {
         err_text[0] = '\0';
-        char *t = slurp(errf, NULL);
-        if (t) { snprintf(err_text, errsz, "%s", t); free(t); }
+        char *t = slurp(errf, NULL), *o = slurp(outf, NULL);
+        snprintf(err_text, errsz, "%s%s", t ? t : "", o ? o : "");
+        free(t);
+        free(o);
     }
     remove(errf);
     remove(outf);

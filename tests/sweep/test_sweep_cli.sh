@@ -178,7 +178,7 @@ fi
 echo 4242
 SBATCH
 chmod +x fakebin/sbatch
-{ sed -n '1,/^\[problem\]/p' small.ini | sed '$d'; echo "out = results/small.csv"
+{ sed -n '1,/^\[problem\]/p' small.ini | sed '$d'; echo "out = ../results/small.csv"  # relative to the file (problems/)
   sed -n '/^\[problem\]/,/^\[plot\]/p' small.ini | sed '$d'; } > slurm/problems/small.ini
 (cd slurm && PATH="$tmp/fakebin:$PATH" SWINGOPT="$exe" bash "$src/problems/slurm_sweep.sh" problems/small.ini 3 > ../slurm.txt 2>&1)
 ok $? "problems/slurm_sweep.sh submits (a stand-in sbatch runs the jobs)"

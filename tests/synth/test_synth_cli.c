@@ -59,9 +59,10 @@ int main(void)
     same_file(out, ref_mot, ".mot");
     same_file(dat, ref_dat, ".dat (default name beside --out)");
     long n = 0;
-    char *err = slurp(strcat(strcpy(args, tmpdir), "/stderr"), &n);
-    tap_ok(err && strstr(err, "101 rows") && strstr(err, "swing 0."),
-           "summary on stderr names rows and swing duration: %s", err ? err : "(none)");
+    char *err = slurp(strcat(strcpy(args, tmpdir), "/stdout"), &n);
+    tap_ok(err && strstr(err, "101 rows") && strstr(err, "swing 0.") && strstr(err, "wrote ") &&
+               strstr(err, "gait_swing.dat\n"),
+           "wrote lines on stdout name both files, rows and swing duration: %s", err ? err : "(none)");
     free(err);
 
     /* --rows sets the sample count in the header; --no-dat writes no .dat */
