@@ -208,7 +208,6 @@ const so_task_def so_task_forward_def = {
                 "2 on bad input\n",
     .default_out = "results/for_swing.mot",
     .default_plot = "",
-    .silent_summary = 1,
     .defaults = defaults,
     .set = set,
     .check = check,

@@ -268,7 +268,6 @@ const so_task_def so_task_track_def = {
     .epilogue = "exit status 1 if the integrator fails, 2 on bad input\n",
     .default_out = "results/track_swing.mot",
     .default_plot = "",
-    .silent_summary = 1,
     .defaults = defaults,
     .set = set,
     .check = check,
