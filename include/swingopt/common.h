@@ -23,8 +23,15 @@ typedef enum so_status {
     SO_OK = 0,
     SO_ENUMERIC = 1,   /* integrator / optimiser / factorisation failure */
     SO_EINPUT = 2,     /* bad input file, bad option, usage */
-    SO_EINTERRUPT = 3  /* stopped by SIGINT/SIGTERM; completed work kept */
+    SO_EINTERRUPT = 3, /* stopped by SIGINT/SIGTERM; completed work kept */
+    SO_EENV = 4        /* the environment: disk full, read-only file system,
+                        * permission denied, out of memory, I/O error */
 } so_status;
+
+/* The status of a failed system call's errno: SO_EENV for ENOSPC, EROFS,
+ * EACCES, EPERM, ENOMEM, EDQUOT, EIO, EFBIG, EMFILE, ENFILE; else SO_EINPUT
+ * (e.g. ENOENT, ENOTDIR, EISDIR: a bad path). */
+int so_errno_status(int e);
 
 typedef struct so_error {
     int code;          /* an so_status */
@@ -48,13 +55,19 @@ double so_wall_seconds(void);
  * their next step (they keep their best point and say so). */
 typedef int (*so_cancel_fn)(void *user);
 
-/* Atomic output: open "path.tmp.PID" for writing; so_file_commit renames it
- * into place, so_file_abort removes it.  No half-written file ever appears
- * under the final name. */
+/* Atomic output: so_file_open creates a temporary file beside path (an
+ * unpredictable name ".so-XXXXXX-NAME" made by mkstemps, so never a planted
+ * symlink; mode 0666 less the umask) and so_file_commit renames it into
+ * place when every byte reached the disk (fflush, fsync, fclose checked);
+ * so_file_abort removes it.  No half-written file ever appears under the
+ * final name.  An existing path that is not a regular file (/dev/null, a
+ * FIFO, a terminal) is written in place (tmp ""), never renamed over.
+ * Errors of the environment (disk full, read-only, permission) are
+ * SO_EENV, of the path (no such directory, a directory) SO_EINPUT. */
 typedef struct so_outfile {
     void *fp;          /* FILE * */
     char path[4096];
-    char tmp[4160];
+    char tmp[4160];    /* "" when written in place */
 } so_outfile;
 int so_file_open(so_outfile *of, const char *path, so_error *err);
 int so_file_commit(so_outfile *of, so_error *err);
@@ -70,6 +83,46 @@ int so_read_file(const char *path, size_t max_bytes, char **text, size_t *len, s
 void so_path_stem(const char *path, char *out, size_t n);
 /* Create the parent directory of path if missing (like mkdir -p). */
 int so_make_parent_dirs(const char *path, so_error *err);
+/* A new empty temporary file beside path, named DIR/.so-XXXXXX-NAME (the
+ * name keeps path's extension, by which writers choose a format), created
+ * with O_EXCL (mkstemps) and given mode 0666 & ~umask; its name into tmp
+ * (n bytes).  Returns the open descriptor, or -1 with err set. */
+int so_temp_beside(const char *path, char *tmp, size_t n, so_error *err);
+/* 1 when path exists (following symlinks) and is not a regular file nor a
+ * directory: it is written in place (a device, FIFO, socket). */
+int so_path_is_special(const char *path);
+
+/* ---- output plans (src/util/outplan.c) ----------------------------------
+ * A command lists every file it reads and every file it will write before
+ * it reads or computes anything; so_outplan_check refuses an output that is
+ * the same file as an input (same device and inode, following symlinks; or,
+ * not yet existing, the same canonical directory and name) and two outputs
+ * that are the same file.  Then the outputs are staged: each is written
+ * under the temporary name so_outplan_stage returns and so_outplan_commit
+ * renames all of them into place only when all were written;
+ * so_outplan_abort (or so_outplan_free without commit) removes them, so a
+ * failure leaves every pre-existing output as it was. */
+typedef struct so_outplan so_outplan;
+so_outplan *so_outplan_create(void);
+/* Removes the staged files not committed. */
+void so_outplan_free(so_outplan *p);
+/* path (NULL or "" ignored) read by the command; what names it in
+ * messages (e.g. "--data"). */
+int so_outplan_input(so_outplan *p, const char *path, const char *what, so_error *err);
+int so_outplan_output(so_outplan *p, const char *path, const char *what, so_error *err);
+/* SO_EINPUT naming both paths when an output is an input or two outputs
+ * are one file; SO_EINPUT too for an output that is a directory. */
+int so_outplan_check(const so_outplan *p, so_error *err);
+/* The name to write output path under (a new temporary file, or path
+ * itself when it is a device or FIFO); NULL with err set on failure.
+ * path must have been added with so_outplan_output. */
+const char *so_outplan_stage(so_outplan *p, const char *path, so_error *err);
+/* Rename every staged output into place (SO_EINTERRUPT, nothing renamed,
+ * when cancel(user) became non-zero since the plan was created). */
+int so_outplan_commit(so_outplan *p, so_error *err);
+void so_outplan_abort(so_outplan *p);
+/* Stop the commit when cancel(user) turns non-zero after this call. */
+void so_outplan_set_cancel(so_outplan *p, int (*cancel)(void *), void *user);
 
 /* Cancellation of a long computation.  A solver whose options hold
  * `so_cancel_fn cancel; void *cancel_user;` calls cancel(cancel_user) at

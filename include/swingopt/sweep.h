@@ -121,6 +121,13 @@ int so_sweep_merge(const char *const *inputs, int n, const char *out, int allow_
  * passive search) is run here to mark its result. */
 int so_sweep_plot(const so_sweep *s, const char *csv, const char *path, char *written, size_t n,
                   so_error *err);
+/* The figure's path so_sweep_plot writes (path, csv as there) into out (n
+ * bytes), without drawing: the command plans its outputs with it. */
+int so_sweep_plot_path(const so_sweep *s, const char *csv, const char *path, char *out, size_t n,
+                       so_error *err);
+/* The problem files the sweep read (the sweep file, its base problems):
+ * up to max into paths; returns the count. */
+int so_sweep_inputs(const so_sweep *s, const char **paths, int max);
 /* 1 if the sweep file has a [plot] section. */
 int so_sweep_has_plot(const so_sweep *s);
 

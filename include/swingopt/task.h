@@ -136,6 +136,20 @@ const char *so_task_output(const so_task_spec *t, const char *key);
  * sweep leaves them unset). */
 void so_task_default_outputs(so_task_spec *t);
 
+/* A file the driver read for this spec (the model, the data, a problem
+ * file; what names it in messages, e.g. "--data"): so_task_run refuses
+ * to run when an output is the same file (SO_EINPUT, nothing read or
+ * written).  At most 8; SO_EINPUT past that or when too long. */
+int so_task_add_input(so_task_spec *t, const char *path, const char *what, so_error *err);
+/* Add every input and output of the spec (the files the task reads
+ * itself, those of so_task_add_input, out and its companion, plot, the
+ * second figure, summary) to plan. */
+int so_task_plan(const so_task_spec *t, so_outplan *plan, so_error *err);
+/* so_task_plan and so_outplan_check: SO_EINPUT naming both paths when an
+ * output is an input or two outputs are one file.  so_task_run calls it
+ * first. */
+int so_task_check_outputs(const so_task_spec *t, so_error *err);
+
 /* Polled by the solvers; a non-zero return stops the run at its next step
  * and keeps the best point so far (state SO_RUN_INTERRUPTED). */
 void so_task_set_cancel(so_task_spec *t, so_cancel_fn cancel, void *user);

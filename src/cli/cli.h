@@ -37,6 +37,17 @@ int cmd_compare(int argc, char **argv);
 void cli_interrupt_install(const char *message);
 int cli_cancelled(void *user);
 
+/* The output plan of a command outside the task layer (swingopt/common.h):
+ * cli_plan_begin makes one; cli_plan_io adds an input (out 0) or output
+ * (out 1); cli_plan_check checks it (prints the message, frees the plan
+ * and returns the exit status on failure; 0 when fine).  All of them take
+ * and return rc so calls chain: rc = cli_plan_io(cmd, p, rc, ...). */
+so_outplan *cli_plan_begin(void);
+int cli_plan_io(so_outplan *p, int rc, int out, const char *path, const char *what, so_error *err);
+int cli_plan_check(const char *cmd, so_outplan **p, int rc, so_error *err);
+/* The staged name of output path (NULL: error in err). */
+const char *cli_plan_stage(so_outplan *p, const char *path, so_error *err);
+
 /* Print "swingopt CMD: message" to stderr and return err->code. */
 int cli_fail(const char *cmd, const so_error *err);
 /* Usage error: prints the message and a hint to --help, returns 2. */

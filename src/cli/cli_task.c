@@ -92,6 +92,8 @@ static int build(so_task task, const so_model *m, const so_traj *s, const cli_in
     if (!so_task_reads_swing(task) && so_task_set_map(t, in->map.map, &err)) rc = cli_usage(cmd, "--%s", err.msg);
     for (int i = 0; !rc && i < n; i++)
         if (g->value[i] && so_task_set(t, to[i].key, g->value[i], NULL, 0, &err)) rc = cli_option_error(cmd, &err);
+    if (!rc && (so_task_add_input(t, in->data, "--data", &err) || so_task_add_input(t, in->model, "--model", &err)))
+        rc = cli_fail(cmd, &err);
     if (!rc) {
         so_task_default_outputs(t);
         if (so_task_check(t, NULL, &err)) rc = cli_usage(cmd, "%s", err.msg);

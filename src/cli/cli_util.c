@@ -16,6 +16,37 @@ int cli_fail(const char *cmd, const so_error *err)
     return err->code ? err->code : 1;
 }
 
+so_outplan *cli_plan_begin(void)
+{
+    so_outplan *p = so_outplan_create();
+    if (p) so_outplan_set_cancel(p, cli_cancelled, NULL);
+    return p;
+}
+
+int cli_plan_io(so_outplan *p, int rc, int out, const char *path, const char *what, so_error *err)
+{
+    if (rc) return rc;
+    if (!p) return so_error_set(err, SO_EENV, "out of memory");
+    return out ? so_outplan_output(p, path, what, err) : so_outplan_input(p, path, what, err);
+}
+
+int cli_plan_check(const char *cmd, so_outplan **p, int rc, so_error *err)
+{
+    if (!rc && !*p) rc = so_error_set(err, SO_EENV, "out of memory");
+    if (!rc) rc = so_outplan_check(*p, err);
+    if (rc) {
+        so_outplan_free(*p);
+        *p = NULL;
+        return cli_fail(cmd, err);
+    }
+    return SO_OK;
+}
+
+const char *cli_plan_stage(so_outplan *p, const char *path, so_error *err)
+{
+    return path ? so_outplan_stage(p, path, err) : NULL;
+}
+
 int cli_usage(const char *cmd, const char *fmt, ...)
 {
     va_list ap;

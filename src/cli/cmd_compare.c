@@ -40,7 +40,7 @@ static int write_summary(const char *path, const char *fa, const char *fb,
                          const so_compare_result *r, so_error *err)
 {
     so_summary *js = so_summary_create();
-    if (!js) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!js) return so_error_set(err, SO_EENV, "out of memory");
     int rc = so_summary_set_string(js, "command", "compare", err);
     if (!rc) rc = so_summary_set_string(js, "a", fa, err);
     if (!rc) rc = so_summary_set_string(js, "b", fb, err);
@@ -116,14 +116,25 @@ int cmd_compare(int argc, char **argv)
         return cli_usage(cmd, "--plot '%s': cannot tell the plot format from the extension "
                          "(use .png, .svg or .pdf)", plot);
     so_error err = {0};
+    so_outplan *plan = cli_plan_begin();
+    rc = cli_plan_io(plan, 0, 0, fa, "A", &err);
+    rc = cli_plan_io(plan, rc, 0, fb, "B", &err);
+    rc = cli_plan_io(plan, rc, 1, plot, "--plot", &err);
+    rc = cli_plan_io(plan, rc, 1, summary, "--summary", &err);
+    if ((rc = cli_plan_check(cmd, &plan, rc, &err))) return rc;
     so_motion *A = NULL, *B = NULL;
     so_compare_result r = {0};
     rc = so_motion_read(fa, NULL, &A, &err);
     if (!rc) rc = so_motion_read(fb, NULL, &B, &err);
     if (!rc) rc = so_compare(A, B, &o, &r, &err);
     const char *ba = strrchr(fa, '/'), *bb = strrchr(fb, '/');
-    if (!rc && plot) rc = so_compare_plot(plot, &r, ba ? ba + 1 : fa, bb ? bb + 1 : fb, &err);
-    if (!rc && summary) rc = write_summary(summary, fa, fb, &r, &err);
+    const char *tmp;
+    if (!rc && plot)
+        rc = (tmp = cli_plan_stage(plan, plot, &err)) ? so_compare_plot(tmp, &r, ba ? ba + 1 : fa, bb ? bb + 1 : fb, &err)
+                                                      : err.code;
+    if (!rc && summary) rc = (tmp = cli_plan_stage(plan, summary, &err)) ? write_summary(tmp, fa, fb, &r, &err) : err.code;
+    if (!rc) rc = so_outplan_commit(plan, &err);
+    so_outplan_free(plan);
     if (!rc && !cli_quiet) {
         printf("%s vs %s: %d rows of A, %.4f to %.4f s\n", fa, fb, r.n, r.t0, r.t1);
         printf("  %-24s %-24s %-7s %10s %10s %10s %8s %10s %9s %7s\n", "column A", "column B",

@@ -47,7 +47,13 @@ int cmd_merge(int argc, char **argv)
         if (!strcmp(argv[i], out))
             return cli_usage(CMD, "--out %s is also an input", out);
     so_error err = {0};
-    int rc = so_sweep_merge((const char *const *)(argv + optind), argc - optind, out, partial, &err);
+    so_outplan *plan = cli_plan_begin();
+    int rc = 0;
+    for (int i = optind; i < argc; i++) rc = cli_plan_io(plan, rc, 0, argv[i], "the input", &err);
+    rc = cli_plan_io(plan, rc, 1, out, "--out", &err);
+    if ((rc = cli_plan_check(CMD, &plan, rc, &err))) return rc;
+    so_outplan_free(plan);
+    rc = so_sweep_merge((const char *const *)(argv + optind), argc - optind, out, partial, &err);
     if (rc) return cli_fail(CMD, &err);
     if (!cli_quiet) printf("wrote %s from %d file%s\n", out, argc - optind, argc - optind == 1 ? "" : "s");
     return SO_OK;

@@ -90,6 +90,11 @@ int cmd_model(int argc, char **argv)
     }
     if (optind < argc) return cli_usage("model", "unexpected argument '%s'", argv[optind]);
     so_error err = {0};
+    so_outplan *plan = cli_plan_begin();
+    rc = cli_plan_io(plan, 0, 0, osim, "--osim", &err);
+    rc = cli_plan_io(plan, rc, 1, out, "--out", &err);
+    if ((rc = cli_plan_check("model", &plan, rc, &err))) return rc;
+    so_outplan_free(plan);
     if (osim) return import_osim(osim, side, out);
     char *text = so_model_scaled_text(mass, height, &err);
     if (!text) return cli_fail("model", &err);

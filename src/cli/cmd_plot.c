@@ -299,6 +299,13 @@ int cmd_plot(int argc, char **argv)
     plot_args A;
     int rc = parse_args(cmd, argc, argv, &A);
     if (rc) return rc < 0 ? 0 : rc;
+    so_error perr = {0};
+    so_outplan *plan = cli_plan_begin();
+    for (int i = 0; i < A.nfiles; i++) rc = cli_plan_io(plan, rc, 0, A.files[i], "the input", &perr);
+    rc = cli_plan_io(plan, rc, 0, A.model_path, "--model", &perr);
+    rc = cli_plan_io(plan, rc, 1, A.out, "--out", &perr);
+    if ((rc = cli_plan_check(cmd, &plan, rc, &perr))) return rc;
+    so_outplan_free(plan);
     if (A.stick)
         return plot_stick(A.files, A.nfiles, A.out, A.title, A.labels_s, A.model_path, A.width,
                           A.frames, A.belt);

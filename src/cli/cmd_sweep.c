@@ -212,12 +212,31 @@ int cmd_sweep(int argc, char **argv)
         out = outbuf;
         so.out = out;
     }
+    /* the outputs planned before anything runs: the CSV and the figure
+     * must not be an input nor one file */
+    int draw = !no_plot && (plot || plot_only || (so.nshard <= 1 && so_sweep_has_plot(s)));
+    {
+        so_outplan *pl = cli_plan_begin();
+        const char *ins[16];
+        int nin = so_sweep_inputs(s, ins, 16);
+        rc = 0;
+        for (int i = 0; i < nin; i++) rc = cli_plan_io(pl, rc, 0, ins[i], "the sweep file", &err);
+        if (plot_only) rc = cli_plan_io(pl, rc, 0, out, "the sweep result", &err);
+        else rc = cli_plan_io(pl, rc, 1, out, "--out", &err);
+        char figp[4096];
+        if (!rc && draw && !(rc = so_sweep_plot_path(s, out, plot, figp, sizeof figp, &err)))
+            rc = cli_plan_io(pl, rc, 1, figp, plot ? "--plot" : "the figure", &err);
+        if ((rc = cli_plan_check(CMD, &pl, rc, &err))) {
+            so_sweep_free(s);
+            return rc;
+        }
+        so_outplan_free(pl);
+    }
     if (!plot_only && (rc = run_points(s, &so, out, &err))) {
         so_sweep_free(s);
         return rc;
     }
     /* the figure: asked for, or described by [plot] for a whole sweep */
-    int draw = !no_plot && (plot || plot_only || (so.nshard <= 1 && so_sweep_has_plot(s)));
     if (draw) {
         char fig[4096];
         rc = so_sweep_plot(s, out, plot, fig, sizeof fig, &err);

@@ -90,15 +90,28 @@ int cmd_synth(int argc, char **argv)
     if (dat && !strcmp(dat, out))
         return cli_usage(cmd, "--dat: same file as --out (%s)", out);
 
+    so_error err = {0};
+    so_outplan *plan = cli_plan_begin();
+    int rc = cli_plan_io(plan, 0, 0, model_path, "--model", &err);
+    rc = cli_plan_io(plan, rc, 1, out, "--out", &err);
+    rc = cli_plan_io(plan, rc, 1, dat, "--dat", &err);
+    if ((rc = cli_plan_check(cmd, &plan, rc, &err))) return rc;
     so_model *m = NULL;
-    int rc = cli_load_model(cmd, model_path, 0, &m);
-    if (rc) return rc;
+    rc = cli_load_model(cmd, model_path, 0, &m);
+    if (rc) {
+        so_outplan_free(plan);
+        return rc;
+    }
 
     const so_synth_spec *spec = so_synth_default_spec();
-    so_error err = {0};
     so_traj *s = NULL;
     rc = so_synth_swing(spec, m, rows, &s, &err);
-    if (!rc) rc = so_synth_write(spec, m, s, out, dat, &err);
+    const char *tout = NULL, *tdat = NULL;
+    if (!rc && (!(tout = cli_plan_stage(plan, out, &err)) || (dat && !(tdat = cli_plan_stage(plan, dat, &err)))))
+        rc = err.code;
+    if (!rc) rc = so_synth_write(spec, m, s, tout, tdat, &err);
+    if (!rc) rc = so_outplan_commit(plan, &err);
+    so_outplan_free(plan);
     if (rc) {
         so_traj_delete(s);
         so_model_free(m);

@@ -44,7 +44,8 @@ static void usage(FILE *fp)
             "swing (data/gait_swing.mot).\n\ncommands:\n");
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         fprintf(fp, "  %-10s %s\n", commands[i].name, commands[i].what);
-    fprintf(fp, "\nexit status: 0 success, 1 numerical failure, 2 bad input or usage\n");
+    fprintf(fp, "\nexit status: 0 success, 1 numerical failure, 2 bad input or usage, 3 interrupted,\n"
+                "4 environment (disk full, read-only file system, permission denied, out of memory)\n");
 }
 
 int main(int argc, char **argv)

@@ -21,11 +21,15 @@
 #include "swingopt/track.h"
 
 #include <cjson/cJSON.h>
+#include <dirent.h>
+#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #define DEG (180.0 / M_PI)
 
@@ -40,7 +44,9 @@ void so_lab_defaults(so_lab_opts *o)
 typedef struct lab {
     const so_lab_opts *o;
     so_lab_result *res;
-    char dir[4096];
+    char dir[4096];               /* where the files are written: a new
+                                   * staging directory in final */
+    char final[4096];             /* the out-dir */
     char path[4300];              /* scratch for P() */
     so_model *m;
     so_traj *s;
@@ -62,7 +68,7 @@ static const char *P(lab *L, const char *file)
     return L->path;
 }
 
-static int oom(so_error *err) { return so_error_set(err, SO_ENUMERIC, "out of memory"); }
+static int oom(so_error *err) { return so_error_set(err, SO_EENV, "out of memory"); }
 
 /* The trajectory of step k's result, NULL when it has none. */
 static const so_traj *traj_of(const lab *L, int k)
@@ -864,7 +870,7 @@ static int write_lab_json(lab *L, so_error *err)
     so_summary_set_string(js, "status", worst == SO_LAB_OK ? "ok" : "incomplete", err);
     so_summary_set_string(js, "command", "lab", err);
     so_summary_set_string(js, "version", SO_VERSION, err);
-    so_summary_set_string(js, "out_dir", L->dir, err);
+    so_summary_set_string(js, "out_dir", L->final, err);
     so_summary_set_string(js, "model", L->m->source, err);
     so_summary_set_string(js, "data_from", L->data_from ? L->data_from : "", err);
     cJSON *arr = cJSON_AddArrayToObject(so_summary_root(js), "steps");
@@ -965,6 +971,67 @@ static int record_step(lab *L, int k, so_summary *js, so_error *err)
     return SO_OK;
 }
 
+/* Every file the lab writes into its directory: none may be an input. */
+static const char *const lab_files[] = {
+    "gait_swing.mot", "gait_swing.dat", "leg_model.sd", "inv_swing.mot", "for_swing.mot",
+    "for_swing_consistent.mot", "for_pres_swing.mot", "for_pass_swing.mot",
+    "for_pass_swing_free_ankle.mot", "for_pass_swing_ligament.mot", "track_swing.mot",
+    "collocate_swing.mot", "inv_torques.png", "pelvis_forces.png", "for_angles.png",
+    "for_errors.png", "pass_angles.png", "pass_stretch_angles.png", "stick_passive.png",
+    "stick_passive_free_ankle.png", "stick_passive_ligament.png", "track_torques.png",
+    "collocate.png", "lab.json", "report.md", "report.html"};
+
+/* Move every file of the staging directory into the out-dir (lab.json and
+ * the report last, so a directory that has them is complete), or, when
+ * commit is 0, remove them; then the staging directory itself. */
+static int finish_staging(lab *L, int commit, so_error *err)
+{
+    int rc = SO_OK;
+    DIR *d = opendir(L->dir);
+    if (d) {
+        struct dirent *e;
+        static const char *const last[] = {"lab.json", "report.md", "report.html"};
+        char from[8400], to[8400];
+        for (int pass = 0; pass < 2; pass++) {
+            rewinddir(d);
+            while ((e = readdir(d))) {
+                if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+                int is_last = 0;
+                for (int i = 0; i < 3; i++) is_last |= !strcmp(e->d_name, last[i]);
+                if (commit && is_last != pass) continue;
+                if (!commit && pass) continue;
+                snprintf(from, sizeof from, "%s/%s", L->dir, e->d_name);
+                snprintf(to, sizeof to, "%s/%s", L->final, e->d_name);
+                if (commit && !rc && rename(from, to) != 0) {
+                    int x = errno;
+                    rc = so_error_set(err, so_errno_status(x), "%s: cannot rename into place: %s", to, strerror(x));
+                }
+                if (!commit || rc) unlink(from);
+            }
+            if (!commit) break;
+        }
+        closedir(d);
+    }
+    rmdir(L->dir);
+    return rc;
+}
+
+static int plan_lab(lab *L, so_error *err)
+{
+    so_outplan *p = so_outplan_create();
+    if (!p) return oom(err);
+    const so_lab_opts *o = L->o;
+    int rc = so_outplan_input(p, o->data, "--data", err);
+    if (!rc) rc = so_outplan_input(p, o->kinematics, "--kinematics", err);
+    if (!rc) rc = so_outplan_input(p, o->grf, "--grf", err);
+    if (!rc) rc = so_outplan_input(p, o->model, "--model", err);
+    for (size_t i = 0; !rc && i < sizeof lab_files / sizeof lab_files[0]; i++)
+        rc = so_outplan_output(p, P(L, lab_files[i]), "the output", err);
+    if (!rc) rc = so_outplan_check(p, err);
+    so_outplan_free(p);
+    return rc;
+}
+
 int so_lab_run(const so_lab_opts *o, so_lab_result *res, so_error *err)
 {
     so_lab_opts def;
@@ -985,14 +1052,29 @@ int so_lab_run(const so_lab_opts *o, so_lab_result *res, so_error *err)
         return so_error_set(err, SO_EINPUT, "--grf goes with --kinematics (an IK trial to prepare)");
     if (o->data && o->kinematics)
         return so_error_set(err, SO_EINPUT, "give either --data or --kinematics/--grf, not both");
-    int rc = so_make_parent_dirs(P(&L, "lab.json"), err);
+    int rc = plan_lab(&L, err);
     if (rc) return rc;
+    rc = so_make_parent_dirs(P(&L, "lab.json"), err);
+    if (rc) return rc;
+    /* every file goes to a new staging directory inside the out-dir first
+     * and is moved into place when the report was written (all or
+     * nothing: a failed run leaves the out-dir as it was) */
+    snprintf(L.final, sizeof L.final, "%s", L.dir);
+    snprintf(L.dir, sizeof L.dir, "%.4000s/.so-lab-XXXXXX", L.final);
+    if (!mkdtemp(L.dir)) {
+        int x = errno;
+        return so_error_set(err, so_errno_status(x), "%s: cannot write: %s", L.final, strerror(x));
+    }
     L.m = o->model ? so_model_read(o->model, err) : so_model_default(err);
-    if (!L.m) return err && err->code ? err->code : SO_EINPUT;
+    if (!L.m) {
+        finish_staging(&L, 0, NULL);
+        return err && err->code ? err->code : SO_EINPUT;
+    }
     L.hka[0] = so_model_dof(L.m, "hip_angle");
     L.hka[1] = so_model_dof(L.m, "knee_angle");
     L.hka[2] = so_model_dof(L.m, "ankle_angle");
     if ((rc = check_threads(&L, err))) {
+        finish_staging(&L, 0, NULL);
         so_model_free(L.m);
         return rc;
     }
@@ -1024,10 +1106,11 @@ int so_lab_run(const so_lab_opts *o, so_lab_result *res, so_error *err)
         if (!rc) {
             double t0 = so_wall_seconds();
             rc = so_lab_report(L.dir, err);
+            if (!rc) rc = finish_staging(&L, 1, err);
             if (!rc) {
                 res->report_written = 1;
-                snprintf(res->report_md, sizeof res->report_md, "%s/report.md", L.dir);
-                snprintf(res->report_html, sizeof res->report_html, "%s/report.html", L.dir);
+                snprintf(res->report_md, sizeof res->report_md, "%s/report.md", L.final);
+                snprintf(res->report_html, sizeof res->report_html, "%s/report.html", L.final);
                 progress(&L, "report: wrote %s and report.html, %.2f s (elapsed %.2f s)", res->report_md,
                          so_wall_seconds() - t0, so_wall_seconds() - L.t_start);
             }
@@ -1036,9 +1119,10 @@ int so_lab_run(const so_lab_opts *o, so_lab_result *res, so_error *err)
             int nbad = 0;
             for (int k = 0; k < SO_LAB_NSTEPS; k++) nbad += res->step[k].state != SO_LAB_OK;
             rc = so_error_set(err, SO_ENUMERIC, "%d step%s did not finish cleanly (see %s/report.md)", nbad,
-                              nbad == 1 ? "" : "s", L.dir);
+                              nbad == 1 ? "" : "s", L.final);
         }
     }
+    if (!res->report_written) finish_staging(&L, 0, NULL);
     res->wall_seconds = so_wall_seconds() - L.t_start;
 
     for (int k = 0; k < SO_LAB_NSTEPS; k++) {

@@ -1021,7 +1021,7 @@ so_model *so_model_read_osim(const char *path, char side, so_error *err)
     if (!o || !m) {
         free(o);
         free(m);
-        so_error_set(err, SO_ENUMERIC, "out of memory");
+        so_error_set(err, SO_EENV, "out of memory");
         return NULL;
     }
     o->file = path;

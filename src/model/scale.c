@@ -94,6 +94,6 @@ char *so_model_scaled_text(double M, double H, so_error *err)
     sb_printf(&b, "inertia = %.6f 0 0\n          0 %.6f 0\n          0 0 %.6f\n", 0.0015 * ki, 0.0040 * ki, 0.0040 * ki);
     sb_printf(&b, "bodytojoint = %.5f %.5f 0\ninbtojoint = 0 %.5f 0\n", -0.034 * kh, 0.020 * kh, -tb);
     sb_printf(&b, "pin = 0 0 1\nprescribed = ?\n#@ names = ankle_angle\n");
-    if (!b.s) so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!b.s) so_error_set(err, SO_EENV, "out of memory");
     return b.s;
 }

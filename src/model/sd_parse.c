@@ -32,7 +32,7 @@ static int push(lexer *lx, const char *s, size_t len, int line, int annot,
     if (lx->n == lx->cap) {
         int cap = lx->cap ? 2 * lx->cap : 256;
         tok *t = realloc(lx->t, (size_t)cap * sizeof *t);
-        if (!t) return so_error_set(err, SO_ENUMERIC, "out of memory");
+        if (!t) return so_error_set(err, SO_EENV, "out of memory");
         lx->t = t;
         lx->cap = cap;
     }
@@ -492,7 +492,7 @@ so_model *so_model_parse(const char *text, const char *name, so_error *err)
     ps.err = err;
     so_model *m = calloc(1, sizeof *m);
     if (!m) {
-        so_error_set(err, SO_ENUMERIC, "out of memory");
+        so_error_set(err, SO_EENV, "out of memory");
         return NULL;
     }
     ps.m = m;

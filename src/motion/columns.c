@@ -301,7 +301,7 @@ int so_motion_torques(const so_model *m, const so_motion *mo, const char *name, 
     if (!tt || !ta) {
         free(tt);
         free(ta);
-        return so_error_set(err, SO_ENUMERIC, "out of memory");
+        return so_error_set(err, SO_EENV, "out of memory");
     }
     for (int k = 0; k < mo->nrow; k++) {
         tt[k] = so_motion_get(mo, k, 0);

@@ -212,7 +212,7 @@ int so_compare(const so_motion *A, const so_motion *B, const so_compare_opts *o,
     if (B->nrow < 4) return so_error_set(err, SO_EINPUT, "%s: %d rows, at least 4 needed to "
                                          "interpolate", B->path, B->nrow);
     int *pa = malloc((size_t)A->ncol * sizeof *pa), *pb = malloc((size_t)A->ncol * sizeof *pb);
-    if (!pa || !pb) { free(pa); free(pb); return so_error_set(err, SO_ENUMERIC, "out of memory"); }
+    if (!pa || !pb) { free(pa); free(pb); return so_error_set(err, SO_EENV, "out of memory"); }
     int np = 0, first = 0, n = 0;
     int rc = select_columns(A, B, o, side, pa, pb, &np, err);
     if (!rc) rc = time_window(A, B, o, &first, &n, err);
@@ -226,7 +226,7 @@ int so_compare(const so_motion *A, const so_motion *B, const so_compare_opts *o,
     double *tb = malloc((size_t)B->nrow * sizeof *tb), *yb = malloc((size_t)B->nrow * sizeof *yb);
     if (!r->col || !r->t || !r->a || !r->b || !tb || !yb) {
         free(tb); free(yb);
-        rc = so_error_set(err, SO_ENUMERIC, "out of memory");
+        rc = so_error_set(err, SO_EENV, "out of memory");
         goto fail;
     }
     for (int k = 0; k < n; k++) r->t[k] = so_motion_get(A, first + k, 0);
@@ -258,7 +258,7 @@ int so_compare_plot(const char *path, const so_compare_result *r, const char *la
     char (*ti)[600] = calloc((size_t)np, sizeof *ti);
     if (!p || !l || !yl || !ti) {
         free(p); free(l); free(yl); free(ti);
-        return so_error_set(err, SO_ENUMERIC, "out of memory");
+        return so_error_set(err, SO_EENV, "out of memory");
     }
     for (int c = 0; c < np; c++) {
         const so_compare_column *cc = &r->col[c];

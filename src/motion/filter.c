@@ -316,7 +316,7 @@ int so_opensim_coordinate(const double *t, const double *x, int n, double fc, so
     double *tp = malloc((size_t)m * sizeof *tp), *xp = malloc((size_t)m * sizeof *xp);
     double *tr = NULL, *xr = NULL;
     int rc = SO_OK;
-    if (!tp || !xp) { rc = so_error_set(err, SO_ENUMERIC, "out of memory"); goto done; }
+    if (!tp || !xp) { rc = so_error_set(err, SO_EENV, "out of memory"); goto done; }
     for (int i = 0; i < n; i++) { tp[pad + i] = t[i]; xp[pad + i] = x[i]; }
     for (int k = 1; k <= pad; k++) {
         tp[pad - k] = 2.0 * t[0] - t[k];
@@ -351,7 +351,7 @@ int so_opensim_coordinate(const double *t, const double *x, int n, double fc, so
         xr = malloc((size_t)cap * sizeof *xr);
         if (!tr || !xr) {
             so_spline5_free(&rs);
-            rc = so_error_set(err, SO_ENUMERIC, "out of memory");
+            rc = so_error_set(err, SO_EENV, "out of memory");
             goto done;
         }
         mr = 0;

@@ -282,7 +282,7 @@ static int split_lines(parse_state *P, char *buf, so_error *err)
         if (P->nlines == lcap) {
             lcap = lcap ? 2 * lcap : 256;
             text_line *t = realloc(P->ln, (size_t)lcap * sizeof *t);
-            if (!t) { rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", name); return rc; }
+            if (!t) { rc = so_error_set(err, SO_EENV, "%s: out of memory", name); return rc; }
             P->ln = t;
         }
         char *nl = strchr(p, '\n');
@@ -380,7 +380,7 @@ static int read_labels(parse_state *P, so_error *err)
         P->label_line = P->ln[P->label_idx].no;
         char *copy = P->ln[P->label_idx].s;
         P->ncol = split_fields(copy, &P->fields, &P->fcap);
-        if (P->ncol < 0) { rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", name); return rc; }
+        if (P->ncol < 0) { rc = so_error_set(err, SO_EENV, "%s: out of memory", name); return rc; }
         double x;
         if (parse_num(P->fields[0], &x) == 0) {
             rc = so_error_at(err, SO_EINPUT, name, P->label_line,
@@ -412,7 +412,7 @@ static int read_labels(parse_state *P, so_error *err)
             return rc;
         }
         P->label_tok = malloc((size_t)P->ncol * sizeof *P->label_tok);
-        if (!P->label_tok) { rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", name); return rc; }
+        if (!P->label_tok) { rc = so_error_set(err, SO_EENV, "%s: out of memory", name); return rc; }
         memcpy(P->label_tok, P->fields, (size_t)P->ncol * sizeof *P->label_tok);
         P->label_tok[0] = "time";
         P->labels = P->label_tok;
@@ -420,7 +420,7 @@ static int read_labels(parse_state *P, so_error *err)
         /* column count from the first row */
         char *tmp = strdup(P->ln[P->first_text].s);
         P->ncol = tmp ? split_fields(tmp, &P->fields, &P->fcap) : -1;
-        if (P->ncol < 0) { free(tmp); rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", name); return rc; }
+        if (P->ncol < 0) { free(tmp); rc = so_error_set(err, SO_EENV, "%s: out of memory", name); return rc; }
         for (int c = 0; c < P->ncol; c++) {
             double x;
             if (parse_num(P->fields[c], &x) == 1) {
@@ -476,7 +476,7 @@ static int read_rows(parse_state *P, so_error *err)
     free(P->label_tok);
     P->label_tok = NULL;
     if (!P->mo || !(P->mo->line = calloc((size_t)(P->nrow > 0 ? P->nrow : 1), sizeof *P->mo->line))) {
-        rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", name);
+        rc = so_error_set(err, SO_EENV, "%s: out of memory", name);
         return rc;
     }
     if (P->nrow == 0) {
@@ -488,7 +488,7 @@ static int read_rows(parse_state *P, so_error *err)
     for (int i = P->body_start; i < P->nlines; i++) {
         if (is_blank(P->ln[i].s)) continue;
         int nf = split_fields(P->ln[i].s, &P->fields, &P->fcap);
-        if (nf < 0) { rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", name); return rc; }
+        if (nf < 0) { rc = so_error_set(err, SO_EENV, "%s: out of memory", name); return rc; }
         if (nf != P->ncol) {
             rc = so_error_at(err, SO_EINPUT, name, P->ln[i].no,
                              "row has %d fields, expected %d (%s)%s", nf, P->ncol,
@@ -574,7 +574,7 @@ int so_motion_parse(const char *text, const char *name,
     P.name = name ? name : "<text>";
     *out = NULL;
     char *buf = strdup(text ? text : "");
-    if (!buf) return so_error_set(err, SO_ENUMERIC, "%s: out of memory", P.name);
+    if (!buf) return so_error_set(err, SO_EENV, "%s: out of memory", P.name);
     int rc = split_lines(&P, buf, err);
     if (!rc) rc = read_header(&P, err);
     if (!rc) rc = read_labels(&P, err);

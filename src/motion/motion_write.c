@@ -82,7 +82,7 @@ static int write_opensim(const char *path, const so_motion *mo, char side, so_er
 {
     int names3d = so_motion_uses_3d_names(mo);
     char (*lab)[SO_NAME_LEN + 80] = calloc((size_t)mo->ncol, sizeof *lab);
-    if (!lab) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!lab) return so_error_set(err, SO_EENV, "out of memory");
     for (int c = 0; c < mo->ncol; c++) {
         if (so_opensim_label(mo->label[c], side, names3d, lab[c], sizeof lab[c])) {
             free(lab);

@@ -102,7 +102,7 @@ int so_prepare(const so_model *m, const so_motion *kin, const so_motion *grf,
     double *t = malloc((size_t)n * sizeof *t), *x = malloc((size_t)n * sizeof *x);
     so_spline *sp = calloc((size_t)nd, sizeof *sp);
     so_spline5 *sp5 = calloc((size_t)nd, sizeof *sp5);
-    if (!t || !x || !sp || !sp5) { rc = so_error_set(err, SO_ENUMERIC, "out of memory"); goto done; }
+    if (!t || !x || !sp || !sp5) { rc = so_error_set(err, SO_EENV, "out of memory"); goto done; }
     for (int r = 0; r < n; r++) t[r] = so_motion_get(kin, r, 0);
     double h = (t[n - 1] - t[0]) / (n - 1);
     res->fs = 1.0 / h;
@@ -155,7 +155,7 @@ int so_prepare(const so_model *m, const so_motion *kin, const so_motion *grf,
         }
     }
     res->swing = so__traj_new(rows, nd, m);
-    if (!res->swing) { rc = so_error_set(err, SO_ENUMERIC, "out of memory"); goto done; }
+    if (!res->swing) { rc = so_error_set(err, SO_EENV, "out of memory"); goto done; }
     snprintf(res->swing->source, sizeof res->swing->source, "%s", kin->path);
     for (int r = 0; r < rows; r++) {
         double tr = o->rows == 0 ? t[first + r]
@@ -188,7 +188,7 @@ int so_prepare_write(const so_model *m, const so_traj *s, const char *name,
                      const char *mot_path, const char *dat_path, so_error *err)
 {
     so_motion *tab = so_traj_motion(m, s, name, SO_TRAJ_VEL | SO_TRAJ_ACC);
-    if (!tab) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!tab) return so_error_set(err, SO_EENV, "out of memory");
     int rc = so_motion_write_simm(mot_path, tab, err);
     if (!rc && dat_path) rc = so_motion_write_dat(dat_path, tab, err);
     so_motion_free(tab);

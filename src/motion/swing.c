@@ -38,7 +38,7 @@ int so_swing_from_motion(const so_model *m, const so_motion *mo, const so_map_op
     double *col = malloc((size_t)n * sizeof *col);
     if (!s || !col) {
         so_traj_delete(s); free(col);
-        return so_error_set(err, SO_ENUMERIC, "out of memory");
+        return so_error_set(err, SO_EENV, "out of memory");
     }
     for (int r = 0; r < n; r++) s->t[r] = so_motion_get(mo, r, 0);
     snprintf(s->source, sizeof s->source, "%s", mo->path);

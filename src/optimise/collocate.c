@@ -931,7 +931,7 @@ static int solve_nlp(const so_colloc_opts *o, colloc_ctx *c, so_colloc_result *r
          * tol (the torque gradients are multiplied by ~100). */
         double *xs = malloc(sizeof(double) * (size_t)c->nv);
         if (!xs) {
-            rc = so_error_set(err, SO_ENUMERIC, "out of memory");
+            rc = so_error_set(err, SO_EENV, "out of memory");
             goto out;
         }
         static const double floor_[4] = {0.1, 1.0, 1.0, 1.0};

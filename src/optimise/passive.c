@@ -977,14 +977,14 @@ static int grid_stage(const pctx *c, int nt, double wall0, double (**startsp)[NF
     if (!F || !starts) {
         free(F);
         free(starts);
-        return so_error_set(err, SO_ENUMERIC, "out of memory");
+        return so_error_set(err, SO_EENV, "out of memory");
     }
     grid_evaluate(c, dims, npts, F, nt, res);
     int nstart = grid_pick_starts(c, dims, npts, F, starts, res);
     free(F);
     if (nstart < 0) {
         free(starts);
-        return so_error_set(err, SO_ENUMERIC, "out of memory");
+        return so_error_set(err, SO_EENV, "out of memory");
     }
     if (nstart == 0 && cancelled(c)) {
         /* interrupted before any grid point: start from the data */
@@ -1050,7 +1050,7 @@ static int local_stage(const pctx *c, int nt, double (*starts)[NF_MAX + 1], int 
     const so_passive_opts *o = c->o;
     const int nf = c->nf;
     local_job *jobs = calloc((size_t)nstart, sizeof *jobs);
-    if (!jobs) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!jobs) return so_error_set(err, SO_EENV, "out of memory");
     for (int k = 0; k < nstart; k++) {
         worker_init(&jobs[k].w, c, o->rtol_coarse, 0);
         memcpy(jobs[k].start, &starts[k][1], (size_t)nf * sizeof(double));
@@ -1222,7 +1222,7 @@ int so_passive(const so_model *m, const so_traj *swing, const so_passive_opts *o
         if ((rc = grid_stage(&c, nt, wall0, &starts, &nstart, res, err))) return rc;
     } else {
         starts = malloc(sizeof *starts);
-        if (!starts) return so_error_set(err, SO_ENUMERIC, "out of memory");
+        if (!starts) return so_error_set(err, SO_EENV, "out of memory");
         starts[0][0] = 0;
         for (int j = 0; j < nf; j++)
             starts[0][1 + j] = o->start_set[c.fd[j]] ? o->start[c.fd[j]] : c.data_p[j];

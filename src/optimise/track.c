@@ -219,7 +219,7 @@ static int ctx_init(track_ctx *c, const so_model *m, const so_traj *swing,
         so_data_cs_free(c->dc);
         c->d = NULL;
         c->dc = NULL;
-        return so_error_set(err, SO_ENUMERIC, "out of memory");
+        return so_error_set(err, SO_EENV, "out of memory");
     }
     return SO_OK;
 }
@@ -291,7 +291,7 @@ int so_track(const so_model *m, const so_traj *swing, const so_track_opts *o,
             tt = malloc((size_t)swing->n * sizeof *tt);
             tau = malloc((size_t)swing->n * n * sizeof *tau);
             if (!tt || !tau) {
-                rc = so_error_set(err, SO_ENUMERIC, "out of memory");
+                rc = so_error_set(err, SO_EENV, "out of memory");
                 goto done;
             }
             memcpy(tt, swing->t, (size_t)swing->n * sizeof *tt);
@@ -325,7 +325,7 @@ int so_track(const so_model *m, const so_traj *swing, const so_track_opts *o,
     res->tau_fb = calloc((size_t)r->traj.n * n, sizeof *res->tau_fb);
     res->err = calloc((size_t)r->traj.n * n, sizeof *res->err);
     if (!res->tau_fb || !res->err) {
-        rc = so_error_set(err, SO_ENUMERIC, "out of memory");
+        rc = so_error_set(err, SO_EENV, "out of memory");
         goto done;
     }
     double s_fb[SO_MAX_DOF] = {0}, s_tau[SO_MAX_DOF] = {0}, s_e[SO_MAX_DOF] = {0};

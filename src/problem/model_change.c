@@ -56,7 +56,7 @@ so_model *so_model_change(const so_model *m, const so_body_change *ch, int n, so
     }
     so_model *c = malloc(sizeof *c);
     if (!c) {
-        so_error_set(err, SO_ENUMERIC, "out of memory");
+        so_error_set(err, SO_EENV, "out of memory");
         return NULL;
     }
     memcpy(c, m, sizeof *c);

@@ -207,7 +207,7 @@ static int problem_model(const so_ptext *t, const so_vars *v, so_resources *res,
     so_model_spec *spec = malloc(sizeof *spec);
     const char *mfile = NULL;
     int mline = 0;
-    if (!spec) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!spec) return so_error_set(err, SO_EENV, "out of memory");
     if ((rc = model_spec(t, v, spec, &mfile, &mline, err))) { free(spec); return rc; }
     { /* the leg of an .osim model (the side is checked with the data below) */
         const so_entry *sde = so_ptext_find(t, "problem", "side");
@@ -282,6 +282,16 @@ static int problem_task(const so_ptext *t, const so_vars *v, so_problem *p, char
         if ((rc = so_task_set(p->spec, e->key, val, e->file, e->line, err))) return rc;
     }
     if ((rc = so_task_check(p->spec, p->file, err))) return rc;
+    /* the files read, checked against the outputs by so_task_run */
+    for (int i = 0; i < t->nfiles && i < 4; i++)
+        if ((rc = so_task_add_input(p->spec, t->files[i], "the problem file", err))) return rc;
+    static const char *const keys[2] = {"model", "data"};
+    for (int i = 0; i < 2; i++) {
+        const so_entry *fe = so_ptext_find(t, "problem", keys[i]);
+        if (fe && !value_of(fe, v, val, NULL) && strcmp(val, "builtin") && strcmp(val, "default") &&
+            (rc = so_task_add_input(p->spec, val, keys[i], err)))
+            return rc;
+    }
     if (!p->s) {
         const char *key = so_task_data_key(task);
         const so_entry *ke = key ? so_ptext_find(t, so_task_name(task), key) : NULL;
@@ -302,7 +312,7 @@ int so_problem_build(const so_ptext *t, const so_vars *v, so_resources *res, int
     const so_entry *te;
     if ((rc = task_kind(t, task_override, pfile, &task, &te, err))) return rc;
     so_problem *p = calloc(1, sizeof *p);
-    if (!p) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!p) return so_error_set(err, SO_EENV, "out of memory");
     p->task = task;
     snprintf(p->file, sizeof p->file, "%s", te ? te->file : pfile);
 
@@ -336,7 +346,7 @@ int so_problem_read(const char *path, const char *const *overrides, int n, so_pr
     so_resources *res = NULL;
     if (!rc) {
         res = so_resources_create();
-        if (!res) rc = so_error_set(err, SO_ENUMERIC, "out of memory");
+        if (!res) rc = so_error_set(err, SO_EENV, "out of memory");
     }
     so_problem *p = NULL;
     if (!rc) rc = so_problem_build(&t, NULL, res, -1, &p, err);

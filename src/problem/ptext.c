@@ -105,7 +105,7 @@ static int handler(void *user, const char *section, const char *name, const char
         int nc = ps->cap ? 2 * ps->cap : 32;
         so_entry *ne = realloc(ps->fresh, (size_t)nc * sizeof *ne);
         if (!ne) {
-            so_error_set(ps->err, SO_ENUMERIC, "out of memory");
+            so_error_set(ps->err, SO_EENV, "out of memory");
             ps->failed = 1;
             return 0;
         }
@@ -132,7 +132,7 @@ static int add_entry(so_ptext *t, const so_entry *src, so_error *err)
     if (t->n == t->cap) {
         int nc = t->cap ? 2 * t->cap : 32;
         so_entry *ne = realloc(t->e, (size_t)nc * sizeof *ne);
-        if (!ne) return so_error_set(err, SO_ENUMERIC, "out of memory");
+        if (!ne) return so_error_set(err, SO_EENV, "out of memory");
         t->e = ne;
         t->cap = nc;
     }

@@ -109,7 +109,7 @@ static so_model *base_model(so_resources *r, const so_model_spec *s, const char 
     }
     if (insert(r, RES_MODEL, key, m)) {
         so_model_free(m);
-        so_error_set(err, SO_ENUMERIC, "out of memory");
+        so_error_set(err, SO_EENV, "out of memory");
         return NULL;
     }
     return m;
@@ -164,7 +164,7 @@ const so_model *so_res_model(so_resources *r, const so_model_spec *s, const char
     }
     if (insert(r, RES_MODEL, key, m)) {
         so_model_free(m);
-        so_error_set(err, SO_ENUMERIC, "out of memory");
+        so_error_set(err, SO_EENV, "out of memory");
         m = NULL;
     }
     pthread_mutex_unlock(&r->mu);
@@ -203,7 +203,7 @@ const so_traj *so_res_swing(so_resources *r, const so_model *m, const char *data
         } else if (insert(r, RES_SWING, key, s)) {
             so_traj_delete(s);
             s = NULL;
-            so_error_set(err, SO_ENUMERIC, "out of memory");
+            so_error_set(err, SO_EENV, "out of memory");
         }
     }
     pthread_mutex_unlock(&r->mu);

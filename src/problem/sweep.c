@@ -29,10 +29,10 @@ static void fmt_num(double x, double scale, char *out, size_t n)
 static int add_value(so_sweep_param *p, const char *v, so_error *err)
 {
     char **nv = realloc(p->values, (size_t)(p->n + 1) * sizeof *nv);
-    if (!nv) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!nv) return so_error_set(err, SO_EENV, "out of memory");
     p->values = nv;
     p->values[p->n] = strdup(v);
-    if (!p->values[p->n]) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!p->values[p->n]) return so_error_set(err, SO_EENV, "out of memory");
     p->n++;
     return SO_OK;
 }
@@ -374,7 +374,7 @@ int so_sweep_read(const char *path, so_sweep **out, so_error *err)
 {
     *out = NULL;
     so_sweep *s = calloc(1, sizeof *s);
-    if (!s) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!s) return so_error_set(err, SO_EENV, "out of memory");
     snprintf(s->path, sizeof s->path, "%s", path);
     const char *b = strrchr(path, '/');
     snprintf(s->name, sizeof s->name, "%s", b ? b + 1 : path);
@@ -386,7 +386,7 @@ int so_sweep_read(const char *path, so_sweep **out, so_error *err)
     if (!rc) rc = read_params(s, path, err);
     if (!rc) rc = check_refs(s, err);
     if (!rc) rc = count_points(s, err);
-    if (!rc && !(s->res = so_resources_create())) rc = so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!rc && !(s->res = so_resources_create())) rc = so_error_set(err, SO_EENV, "out of memory");
     if (!rc) rc = check_points(s, err);
     if (rc) {
         so_sweep_free(s);
@@ -680,7 +680,7 @@ static int run_pool(pool *P, double t0, int resumed, int nmine, so_error *err)
     if (P->ntodo == 0) return SO_OK;
     int nt = P->o->jobs < P->ntodo ? P->o->jobs : P->ntodo;
     pthread_t *th = calloc((size_t)nt, sizeof *th);
-    if (!th) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!th) return so_error_set(err, SO_EENV, "out of memory");
     /* signals go to this thread, which only watches */
     sigset_t old_mask;
     block_stop_signals(&old_mask);
@@ -764,7 +764,7 @@ int so_sweep_run(so_sweep *s, const so_sweep_opts *o, so_sweep_stats *st, so_err
     int *mine = malloc(sizeof *mine * (size_t)s->npoints);
     P.todo = malloc(sizeof *P.todo * (size_t)s->npoints);
     int nmine = 0;
-    if (!P.rows || !mine || !P.todo) { rc = so_error_set(err, SO_ENUMERIC, "out of memory"); goto done; }
+    if (!P.rows || !mine || !P.todo) { rc = so_error_set(err, SO_EENV, "out of memory"); goto done; }
     for (int i = pl.shard - 1; i < s->npoints; i += pl.nshard) mine[nmine++] = i;
     st->points = nmine;
     if ((rc = so_make_parent_dirs(pl.out, err))) goto done;

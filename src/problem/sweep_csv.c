@@ -128,7 +128,7 @@ int so_csv_rows_read(const char *path, int ncol, so_csv_rows *r, so_error *err)
         if (ok) {
             *nl = '\n';
             if (add_row(r, (int)idx, p, (size_t)(nl - p + 1))) {
-                rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", path);
+                rc = so_error_set(err, SO_EENV, "%s: out of memory", path);
                 break;
             }
         } else {
@@ -186,7 +186,7 @@ int so_sweep_merge(const char *const *inputs, int n, const char *out, int allow_
             npoints = np;
             row = calloc((size_t)npoints, sizeof *row);
             from = calloc((size_t)npoints, sizeof *from);
-            if (!row || !from) rc = so_error_set(err, SO_ENUMERIC, "out of memory");
+            if (!row || !from) rc = so_error_set(err, SO_EENV, "out of memory");
         } else if (strcmp(b, base) || strcmp(r.columns, columns)) {
             rc = so_error_set(err, SO_EINPUT,
                               "%s is from another sweep than %s:\n  '%s'\n  '%s'\n(the id is a "

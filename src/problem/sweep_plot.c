@@ -303,7 +303,7 @@ static int read_values(const so_sweep *s, const plot_spec *p, const char *csv, d
     if (!v0 || !buf || !f) {
         free(v0); free(buf); free(f);
         so_csv_rows_free(&rows);
-        return so_error_set(err, SO_ENUMERIC, "out of memory");
+        return so_error_set(err, SO_EENV, "out of memory");
     }
     for (int r = 0; r < N; r++) {
         char line[8192];
@@ -353,7 +353,7 @@ static int plot_heat(const so_sweep *s, const plot_spec *p, const double *vals, 
     int *ox = malloc(sizeof *ox * (size_t)nx), *oy = malloc(sizeof *oy * (size_t)ny);
     if (!gx || !gy || !z || !ox || !oy) {
         free(gx); free(gy); free(z); free(ox); free(oy);
-        return so_error_set(err, SO_ENUMERIC, "out of memory");
+        return so_error_set(err, SO_EENV, "out of memory");
     }
     sorted_values(&s->param[xp], ox, gx);
     sorted_values(&s->param[yp], oy, gy);
@@ -412,7 +412,7 @@ static int plot_lines(const so_sweep *s, const plot_spec *p, const double *vals,
     double *y = malloc(sizeof *y * (size_t)(N > 0 ? N : 1) * 8);
     if (!x || !y) {
         free(x); free(y);
-        return so_error_set(err, SO_ENUMERIC, "out of memory");
+        return so_error_set(err, SO_EENV, "out of memory");
     }
     for (int r = 0; r < N; r++) {
         x[r] = p->xlog ? (vals[r * 10] > 0 ? log10(vals[r * 10]) : NAN) : vals[r * 10];
@@ -436,6 +436,22 @@ static int plot_lines(const so_sweep *s, const plot_spec *p, const double *vals,
     free(x);
     free(y);
     return rc;
+}
+
+int so_sweep_plot_path(const so_sweep *s, const char *csv, const char *path, char *out, size_t n,
+                       so_error *err)
+{
+    plot_spec p;
+    int rc = spec_of(s, &p, err);
+    if (!rc) plot_path(&p, csv, path, out, n);
+    return rc;
+}
+
+int so_sweep_inputs(const so_sweep *s, const char **paths, int max)
+{
+    int k = 0;
+    for (int i = 0; i < s->text.nfiles && k < max; i++) paths[k++] = s->text.files[i];
+    return k;
 }
 
 /* Stages: the [plot] spec, the figure's path, the values from the CSV, the

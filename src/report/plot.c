@@ -265,7 +265,7 @@ int so_plot_panels(const char *path, const so_plot_panel *panels, int npanel,
     if (!(L.xhi > L.xlo)) pad_range(&L.xlo, &L.xhi, 0.0);
 
     legend_entry *leg = calloc(MAX_LEGEND, sizeof *leg);
-    if (!leg) return so_error_set(err, SO_ENUMERIC, "%s: out of memory", path);
+    if (!leg) return so_error_set(err, SO_EENV, "%s: out of memory", path);
     int nleg = collect_legend(panels, npanel, leg);
 
     so_plot_ctx c;
@@ -401,7 +401,7 @@ int so_plot_motions(const char *path, so_plot_kind kind, const so_motion *const 
     if (!tcol || !ycol) {
         free(tcol);
         free(ycol);
-        return so_error_set(err, SO_ENUMERIC, "%s: out of memory", path);
+        return so_error_set(err, SO_EENV, "%s: out of memory", path);
     }
     int rc = SO_OK;
     for (int i = 0; i < n && !rc; i++) {
@@ -423,7 +423,7 @@ int so_plot_motions(const char *path, so_plot_kind kind, const so_motion *const 
     so_plot_panel *panels = calloc((size_t)nc, sizeof *panels);
     char (*ylabels)[160] = calloc((size_t)nc, sizeof *ylabels);
     if (!store || !series || !panels || !ylabels) {
-        rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", path);
+        rc = so_error_set(err, SO_EENV, "%s: out of memory", path);
         goto done;
     }
 

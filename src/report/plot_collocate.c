@@ -18,7 +18,7 @@ int so_plot_collocation(const char *path, const so_model *m, const so_colloc_res
     char (*titles)[2][160] = calloc((size_t)nfree, sizeof *titles);
     int rc = SO_OK;
     if (!buf || !panels || !ser || !titles) {
-        rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", path);
+        rc = so_error_set(err, SO_EENV, "%s: out of memory", path);
         goto out;
     }
     int k = 0;

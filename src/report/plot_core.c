@@ -19,7 +19,6 @@
 
 /* PLplot's state (current stream, driver tables, colour maps) is global. */
 static pthread_mutex_t plot_mutex = PTHREAD_MUTEX_INITIALIZER;
-static unsigned long plot_seq = 0;   /* under plot_mutex */
 
 /* Okabe and Ito's colour-blind-safe palette (M. Okabe, K. Ito, "Color
  * Universal Design", 2008), black first; yellow left out (too pale on
@@ -266,16 +265,15 @@ int so_plot_begin(so_plot_ctx *c, const char *path, int width, int height,
     int rc = so_make_parent_dirs(path, err);
     if (rc) { pthread_mutex_unlock(&plot_mutex); return rc; }
     snprintf(c->path, sizeof c->path, "%s", path);
-    snprintf(c->tmp, sizeof c->tmp, "%s.tmp.%ld.%lu", path, (long)getpid(), ++plot_seq);
-    /* PLplot exits the process when it cannot open its file: check first. */
-    FILE *probe = fopen(c->tmp, "wb");
-    if (!probe) {
-        int e = errno;
+    /* PLplot exits the process when it cannot open its file: create it
+     * first (a new file of an unpredictable name, never a planted link) */
+    int fd = so_temp_beside(path, c->tmp, sizeof c->tmp, err);
+    if (fd < 0) {
         c->tmp[0] = '\0';
         pthread_mutex_unlock(&plot_mutex);
-        return so_error_set(err, SO_EINPUT, "%s: cannot write: %s", path, strerror(e));
+        return err && err->code ? err->code : SO_EINPUT;
     }
-    fclose(probe);
+    close(fd);
 
     /* PNG: PLplot draws with cairo into our own page (extcairo) and
      * so_png_write_xrgb32 writes the file with settings for plots.
@@ -299,6 +297,20 @@ int so_plot_begin(so_plot_ctx *c, const char *path, int width, int height,
     return SO_OK;
 }
 
+/* The bytes of file src into the existing device or FIFO dst. */
+static int copy_into(const char *src, const char *dst, so_error *err)
+{
+    FILE *in = fopen(src, "rb"), *out = in ? fopen(dst, "wb") : NULL;
+    int e = in && out ? 0 : errno;
+    char buf[65536];
+    size_t n;
+    while (!e && (n = fread(buf, 1, sizeof buf, in)) > 0)
+        if (fwrite(buf, 1, n, out) != n) e = errno ? errno : EIO;
+    if (out && fclose(out) != 0 && !e) e = errno;
+    if (in) fclose(in);
+    return e ? so_error_set(err, so_errno_status(e), "%s: cannot write: %s", dst, strerror(e)) : SO_OK;
+}
+
 int so_plot_end(so_plot_ctx *c, int ok, so_error *err)
 {
     stream_close(c);
@@ -315,13 +327,15 @@ int so_plot_end(so_plot_ctx *c, int ok, so_error *err)
         if (stat(c->tmp, &st) != 0 || st.st_size == 0) {
             rc = so_error_set(err, SO_EINPUT, "%s: PLplot wrote no output%s%s", c->path,
                               captured[0] ? ": " : "", captured);
+        } else if (so_path_is_special(c->path)) {
+            rc = copy_into(c->tmp, c->path, err); /* a device or FIFO: in place */
         } else if (rename(c->tmp, c->path) != 0) {
             int e = errno;
-            rc = so_error_set(err, SO_EINPUT, "%s: cannot rename into place: %s", c->path,
+            rc = so_error_set(err, so_errno_status(e), "%s: cannot rename into place: %s", c->path,
                               strerror(e));
         }
     }
-    if (c->tmp[0] && (!ok || rc)) remove(c->tmp);
+    if (c->tmp[0] && (!ok || rc || so_path_is_special(c->path))) remove(c->tmp);
     c->tmp[0] = '\0';
     pthread_mutex_unlock(&plot_mutex);
     return rc;

@@ -334,7 +334,7 @@ int so_plot_heatmap(const char *path, const so_heatmap *h, const so_plot_opts *o
     if (!ex || !ey) {
         free(ex);
         free(ey);
-        return so_error_set(err, SO_ENUMERIC, "out of memory");
+        return so_error_set(err, SO_EENV, "out of memory");
     }
     edges(h->x, nx, ex);
     edges(h->y, ny, ey);

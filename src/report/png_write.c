@@ -68,7 +68,7 @@ int so_png_write_xrgb32(const char *file, const char *name, const unsigned char 
         return so_error_set(err, SO_EINPUT, "%s: no image to write (%dx%d pixels, %d bytes per row)",
                             name, w, h, stride);
     FILE *f = fopen(file, "wb");
-    if (!f) return so_error_set(err, SO_EINPUT, "%s: cannot write: %s", name, strerror(errno));
+    if (!f) return so_error_set(err, so_errno_status(errno), "%s: cannot write: %s", name, strerror(errno));
     png_err e = {{0}};
     png_structp p = png_create_write_struct(PNG_LIBPNG_VER_STRING, &e, on_error, on_warning);
     png_infop info = p ? png_create_info_struct(p) : NULL;
@@ -83,8 +83,9 @@ int so_png_write_xrgb32(const char *file, const char *name, const unsigned char 
         fclose(f);
         return so_error_set(err, SO_EINPUT, "%s: writing PNG failed: %s", name, e.msg);
     }
-    bad = ferror(f);
-    if (fclose(f) != 0 || bad)
-        return so_error_set(err, SO_EINPUT, "%s: cannot write: %s", name, strerror(errno));
+    int x = ferror(f) ? (errno ? errno : EIO) : 0;
+    if (fflush(f) != 0 && !x) x = errno;
+    if (fclose(f) != 0 && !x) x = errno;
+    if (x) return so_error_set(err, so_errno_status(x), "%s: cannot write: %s", name, strerror(x));
     return SO_OK;
 }

@@ -375,7 +375,7 @@ int so_plot_stick(const char *path, const so_model *m, const so_traj *const *sw,
     if (!tf || !d) {
         free(tf);
         so_data_free(d);
-        return so_error_set(err, SO_ENUMERIC, "%s: out of memory", path);
+        return so_error_set(err, SO_EENV, "%s: out of memory", path);
     }
     for (int f = 0; f < nf; f++) tf[f] = t0 + (t1 - t0) * f / (nf - 1);
     double belt = belt_speed(m, d, &g, sw[0], o->belt_speed);
@@ -383,7 +383,7 @@ int so_plot_stick(const char *path, const so_model *m, const so_traj *const *sw,
         rc = so_error_set(err, SO_EINPUT, "%s: belt speed %g m/s out of range", path, belt);
     for (int i = 0; i < n && !rc; i++)
         if (track_build(m, d, &g, sw[i], tf, nf, t0, belt, &tr[i], &lowest[i]))
-            rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", path);
+            rc = so_error_set(err, SO_EENV, "%s: out of memory", path);
     so_data_free(d);
     if (!rc) rc = draw_figure(path, tr, n, labels, o, width, t0, t1, belt, lowest, info, err);
     for (int i = 0; i < n; i++) track_free(&tr[i]);

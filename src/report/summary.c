@@ -229,7 +229,7 @@ char *so_summary_print(const so_summary *s)
 int so_summary_write(const so_summary *s, const char *path, so_error *err)
 {
     char *text = so_summary_print(s);
-    if (!text) return so_error_set(err, SO_ENUMERIC, "%s: out of memory", path);
+    if (!text) return so_error_set(err, SO_EENV, "%s: out of memory", path);
     so_outfile of;
     int rc = so_file_open(&of, path, err);
     if (rc) { free(text); return rc; }
@@ -272,7 +272,7 @@ int so_summary_parse(const char *text, const char *name, so_summary **out, so_er
     so_summary *s = calloc(1, sizeof *s);
     if (!s) {
         cJSON_Delete(root);
-        return so_error_set(err, SO_ENUMERIC, "%s: out of memory", name);
+        return so_error_set(err, SO_EENV, "%s: out of memory", name);
     }
     s->root = root;
     *out = s;

@@ -333,7 +333,7 @@ int so_simulate(const so_model *m, const so_traj *swing, const so_sim_opts *o,
     int rc = SO_OK;
     if (traj_rc || !c.d || !c.dc ||
         (o->nsens && (!res->dq_dp || !res->du_dp))) {
-        rc = so_error_set(err, SO_ENUMERIC, "out of memory");
+        rc = so_error_set(err, SO_EENV, "out of memory");
         goto done;
     }
     if (SUNContext_Create(NULL, &sunctx)) {
@@ -458,7 +458,7 @@ void so_sim_error(const so_model *m, const so_traj *swing, const so_sim_result *
 int so_swing_inverse(const so_model *m, const so_traj *s, double *tau, so_error *err)
 {
     so_data *d = so_data_create(m);
-    if (!d) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!d) return so_error_set(err, SO_EENV, "out of memory");
     int n = m->ndof;
     for (int k = 0; k < s->n; k++)
         so_inverse(m, d, s->q + (size_t)k * n, s->u + (size_t)k * n, s->udot + (size_t)k * n,

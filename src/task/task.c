@@ -129,7 +129,7 @@ int so_task_plot_angles(const so_task_result *r, so_motion *mo, const char *labe
     so_motion *dmo = so_traj_motion(r->spec->m, r->spec->s, NULL, 0);
     int rc;
     if (!mo || !dmo) {
-        rc = so_error_set(err, SO_ENUMERIC, "out of memory");
+        rc = so_error_set(err, SO_EENV, "out of memory");
     } else {
         const so_motion *list[2] = {dmo, mo};
         const char *labels[2] = {"data", label};
@@ -161,7 +161,7 @@ so_task_spec *so_task_create(so_task task, const so_model *m, const so_traj *s, 
     }
     so_task_spec *t = calloc(1, sizeof *t);
     if (!t) {
-        so_error_set(err, SO_ENUMERIC, "out of memory");
+        so_error_set(err, SO_EENV, "out of memory");
         return NULL;
     }
     t->task = task;
@@ -292,6 +292,50 @@ int so_task_companion(const so_task_spec *t, char *buf, size_t n)
     return 0;
 }
 
+int so_task_add_input(so_task_spec *t, const char *path, const char *what, so_error *err)
+{
+    if (!path || !path[0]) return SO_OK;
+    if (t->ninputs == 8 || strlen(path) >= SO_TASK_PATH_MAX)
+        return so_error_set(err, SO_EINPUT, "%s: too many inputs or path too long", path);
+    snprintf(t->inputs[t->ninputs], SO_TASK_PATH_MAX, "%s", path);
+    snprintf(t->input_what[t->ninputs], sizeof t->input_what[0], "%s", what ? what : "input");
+    t->ninputs++;
+    return SO_OK;
+}
+
+int so_task_plan(const so_task_spec *t, so_outplan *plan, so_error *err)
+{
+    int rc = SO_OK;
+    for (int i = 0; !rc && i < t->ninputs; i++) rc = so_outplan_input(plan, t->inputs[i], t->input_what[i], err);
+    if (!rc && t->fwd_drive == 2) rc = so_outplan_input(plan, t->fwd_tau_file, "--torques", err);
+    if (!rc && t->task == SO_TASK_PREPARE) rc = so_outplan_input(plan, t->prep_kin, "--kinematics", err);
+    if (!rc && t->task == SO_TASK_PREPARE) rc = so_outplan_input(plan, t->prep_grf, "--grf", err);
+    if (!rc) rc = so_outplan_output(plan, t->out, "--out", err);
+    char comp[SO_TASK_PATH_MAX], what[64];
+    if (!rc && so_task_companion(t, comp, sizeof comp) == 0) {
+        snprintf(what, sizeof what, "the %s beside --out", t->def->out_companion_ext);
+        rc = so_outplan_output(plan, comp, what, err);
+    }
+    if (!rc && t->def->plot) rc = so_outplan_output(plan, t->plot, "--plot", err);
+    if (!rc && t->def->plot2) {
+        snprintf(what, sizeof what, "--%s", t->def->plot2_key);
+        rc = so_outplan_output(plan, t->plot2, what, err);
+    }
+    if (!rc) rc = so_outplan_output(plan, t->summary, "--summary", err);
+    return rc;
+}
+
+int so_task_check_outputs(const so_task_spec *t, so_error *err)
+{
+    if (!t->out[0] && !t->summary[0] && !t->plot[0] && !t->plot2[0]) return SO_OK; /* a sweep's point */
+    so_outplan *plan = so_outplan_create();
+    if (!plan) return so_error_set(err, SO_EENV, "out of memory");
+    int rc = so_task_plan(t, plan, err);
+    if (!rc) rc = so_outplan_check(plan, err);
+    so_outplan_free(plan);
+    return rc;
+}
+
 void so_task_set_default_threads(so_task_spec *t, int threads)
 {
     if (!t->threads_set && threads > 0) t->pas.threads = threads;
@@ -303,9 +347,14 @@ int so_task_run(const so_task_spec *t, so_task_result **out, so_error *err)
 {
     *out = NULL;
     so_task_result *r = calloc(1, sizeof *r);
-    if (!r) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!r) return so_error_set(err, SO_EENV, "out of memory");
     r->spec = t;
     r->verify_max_dev = NAN;
+    int prc = so_task_check_outputs(t, err);
+    if (prc) {
+        free(r);
+        return prc;
+    }
     double t0 = so_wall_seconds();
     int rc = t->def->run(t, r, err);
     r->wall_seconds = so_wall_seconds() - t0;
@@ -339,7 +388,7 @@ so_motion *so_task_motion(const so_task_result *r, so_error *err)
         return NULL;
     }
     so_motion *mo = r->spec->def->motion(r);
-    if (!mo) so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!mo) so_error_set(err, SO_EENV, "out of memory");
     return mo;
 }
 
@@ -396,31 +445,10 @@ int so_task_plot(const so_task_result *r, const char *path, so_error *err)
     return r->spec->def->plot(r, path, err);
 }
 
-/* The outputs of one so_task_write: final paths and the temporary names
- * they are written under (beside them, same extension: the writers choose
- * the format by it). */
-enum { MAX_STAGED = 6 };
-typedef struct staged {
-    int n;
-    char final[MAX_STAGED][SO_TASK_PATH_MAX];
-    char tmp[MAX_STAGED][SO_TASK_PATH_MAX + 64];
-} staged;
-
-static const char *stage(staged *st, const char *path)
-{
-    int k = st->n++;
-    snprintf(st->final[k], sizeof st->final[k], "%s", path);
-    const char *slash = strrchr(path, '/');
-    int dir = slash ? (int)(slash - path + 1) : 0;
-    snprintf(st->tmp[k], sizeof st->tmp[k], "%.*s.part-%ld-%d-%s", dir, path, (long)getpid(), k,
-             path + dir);
-    return st->tmp[k];
-}
-
 static int write_summary(const so_task_result *r, const char *path, so_error *err)
 {
     so_summary *js = so_summary_create();
-    if (!js) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!js) return so_error_set(err, SO_EENV, "out of memory");
     int rc = so_task_summary(r, js, err);
     if (!rc) rc = so_summary_write(js, path, err);
     so_summary_free(js);
@@ -432,7 +460,7 @@ static int write_out(const so_task_result *r, const char *path, const char *comp
     const so_task_spec *t = r->spec;
     if (t->def->write_out) return t->def->write_out(r, path, companion, err);
     so_motion *mo = t->def->out_motion ? t->def->out_motion(r) : so_task_motion(r, err);
-    if (!mo && t->def->out_motion) so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!mo && t->def->out_motion) so_error_set(err, SO_EENV, "out of memory");
     int rc = mo ? so_motion_write(path, mo, &t->wfmt, err) : SO_ENUMERIC;
     so_motion_free(mo);
     return rc;
@@ -442,23 +470,33 @@ int so_task_write(const so_task_result *r, so_error *err)
 {
     const so_task_spec *t = r->spec;
     const int ok = r->state != SO_RUN_FAILED;
-    staged st;
-    st.n = 0;
-    int rc = SO_OK;
-    if (ok && t->out[0]) {
+    so_error local = {0};
+    if (!err) err = &local;
+    so_outplan *plan = so_outplan_create();
+    if (!plan) return so_error_set(err, SO_EENV, "out of memory");
+    /* an interrupt that comes while writing stops before any rename (one
+     * that stopped the run is already set: its best point is written) */
+    if (t->cancel) so_outplan_set_cancel(plan, t->cancel, t->cancel_user);
+    int rc = so_task_plan(t, plan, err);
+    if (!rc) rc = so_outplan_check(plan, err);
+    const char *tmp;
+    if (!rc && ok && t->out[0]) {
         char comp[SO_TASK_PATH_MAX];
         int has_comp = so_task_companion(t, comp, sizeof comp) == 0;
-        const char *tmp = stage(&st, t->out);
-        rc = write_out(r, tmp, has_comp ? stage(&st, comp) : NULL, err);
+        const char *ctmp = NULL;
+        if (!(tmp = so_outplan_stage(plan, t->out, err)) || (has_comp && !(ctmp = so_outplan_stage(plan, comp, err))))
+            rc = err && err->code ? err->code : SO_EINPUT;
+        else
+            rc = write_out(r, tmp, ctmp, err);
     }
-    if (!rc && ok && t->plot[0] && t->def->plot) rc = t->def->plot(r, stage(&st, t->plot), err);
-    if (!rc && ok && t->plot2[0] && t->def->plot2) rc = t->def->plot2(r, stage(&st, t->plot2), err);
-    if (!rc && t->summary[0]) rc = write_summary(r, stage(&st, t->summary), err);
-    for (int k = 0; !rc && k < st.n; k++)
-        if (rename(st.tmp[k], st.final[k]))
-            rc = so_error_set(err, SO_EINPUT, "%s: cannot write: %s", st.final[k], strerror(errno));
-    if (rc)
-        for (int k = 0; k < st.n; k++) unlink(st.tmp[k]);
+    if (!rc && ok && t->plot[0] && t->def->plot)
+        rc = (tmp = so_outplan_stage(plan, t->plot, err)) ? t->def->plot(r, tmp, err) : err->code;
+    if (!rc && ok && t->plot2[0] && t->def->plot2)
+        rc = (tmp = so_outplan_stage(plan, t->plot2, err)) ? t->def->plot2(r, tmp, err) : err->code;
+    if (!rc && t->summary[0])
+        rc = (tmp = so_outplan_stage(plan, t->summary, err)) ? write_summary(r, tmp, err) : err->code;
+    if (!rc) rc = so_outplan_commit(plan, err);
+    so_outplan_free(plan);
     return rc;
 }
 

@@ -108,7 +108,7 @@ static int run(const so_task_spec *t, so_task_result *r, so_error *err)
     } else {
         o.drive = SO_DRIVE_SAMPLED;
         tau = malloc((size_t)s->n * (size_t)m->ndof * sizeof *tau);
-        if (!tau) return so_error_set(err, SO_ENUMERIC, "out of memory");
+        if (!tau) return so_error_set(err, SO_EENV, "out of memory");
         if ((rc = so_swing_inverse(m, s, tau, err))) { free(tau); return rc; }
         o.ntau = s->n;
         o.tau_t = s->t;

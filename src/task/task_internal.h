@@ -55,6 +55,11 @@ struct so_task_spec {
     char out[SO_TASK_PATH_MAX], summary[SO_TASK_PATH_MAX], plot[SO_TASK_PATH_MAX];
     char plot2[SO_TASK_PATH_MAX]; /* the def's second figure (plot2_key) */
     int plot_none;             /* plot = none given */
+    /* the files read by the driver for this spec (model, data, problem):
+     * checked against the outputs (so_task_add_input) */
+    int ninputs;
+    char inputs[8][SO_TASK_PATH_MAX];
+    char input_what[8][32];
     so_write_opts wfmt;        /* format of out (side: the data's) */
     /* run control */
     so_cancel_fn cancel;

@@ -43,7 +43,7 @@ static int run(const so_task_spec *t, so_task_result *r, so_error *err)
 {
     const so_traj *s = t->s;
     r->tau = calloc((size_t)s->n * (size_t)t->m->ndof, sizeof *r->tau);
-    if (!r->tau) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!r->tau) return so_error_set(err, SO_EENV, "out of memory");
     int rc = so_swing_inverse(t->m, s, r->tau, err);
     r->state = rc ? SO_RUN_FAILED : SO_RUN_OK;
     r->inv_view = *s; /* a view: the swing's arrays and these torques */
@@ -137,7 +137,7 @@ static so_motion *motion(const so_task_result *r)
 static int plot(const so_task_result *r, const char *path, so_error *err)
 {
     so_motion *mo = motion(r);
-    if (!mo) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!mo) return so_error_set(err, SO_EENV, "out of memory");
     int rc = so_plot_torques(path, mo, NULL, err);
     so_motion_free(mo);
     return rc;

@@ -169,7 +169,7 @@ static int plot(const so_task_result *r, const char *path, so_error *err)
 {
     const so_model *m = r->spec->m;
     so_motion *mo = motion(r), *md = so_traj_motion(m, r->spec->s, NULL, 0);
-    int rc = (mo && md) ? SO_OK : so_error_set(err, SO_ENUMERIC, "out of memory");
+    int rc = (mo && md) ? SO_OK : so_error_set(err, SO_EENV, "out of memory");
     if (!rc) {
         const so_motion *tabs[2] = {md, mo};
         const char *labels[2] = {"measured", r->state == SO_RUN_OK            ? "passive"

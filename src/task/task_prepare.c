@@ -202,12 +202,12 @@ static const char *smoother_name(so_smoother s)
 static int add_found(so_summary *js, const so_swing_events *ev, so_error *err)
 {
     cJSON *found = cJSON_CreateArray();
-    if (!found) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!found) return so_error_set(err, SO_EENV, "out of memory");
     for (int k = 0; k < ev->n; k++) {
         cJSON *pair = cJSON_CreateArray();
         if (!pair) {
             cJSON_Delete(found);
-            return so_error_set(err, SO_ENUMERIC, "out of memory");
+            return so_error_set(err, SO_EENV, "out of memory");
         }
         cJSON_AddItemToArray(pair, cJSON_CreateNumber(ev->t_off[k]));
         cJSON_AddItemToArray(pair, cJSON_CreateNumber(ev->t_strike[k]));

@@ -217,7 +217,7 @@ static int plot_torques(const so_task_result *r, const char *path, so_error *err
     int n = m->ndof, np = 0, hka[3];
     so_task_hka(m, hka);
     double *buf = malloc((size_t)6 * res->n * sizeof *buf);
-    if (!buf) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!buf) return so_error_set(err, SO_EENV, "out of memory");
     so_plot_line lines[3][2];
     so_plot_panel panels[3];
     for (int j = 0; j < 3; j++) {

@@ -19,12 +19,12 @@ int so_read_file(const char *path, size_t max_bytes, char **text, size_t *len, s
     }
     size_t cap = (size_t)1 << 16, n = 0;
     char *buf = malloc(cap);
-    int rc = buf ? SO_OK : so_error_set(err, SO_ENUMERIC, "%s: out of memory", path);
+    int rc = buf ? SO_OK : so_error_set(err, SO_EENV, "%s: out of memory", path);
     while (!rc) {
         if (cap - n < 4097) {
             char *nb = realloc(buf, cap * 2);
             if (!nb) {
-                rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", path);
+                rc = so_error_set(err, SO_EENV, "%s: out of memory", path);
                 break;
             }
             buf = nb;

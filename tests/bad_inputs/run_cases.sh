@@ -88,7 +88,7 @@ defaults=(results/inv_swing.mot results/for_swing.mot results/for_pass_swing.mot
 snapshot() {  # every file with its checksum, and every directory
     (cd "$1" && {
         find . -mindepth 1 \( -path ./in -o -path ./gen \) -prune -o -type f -exec md5sum {} +
-        find . -mindepth 1 \( -path ./in -o -path ./gen \) -prune -o -print
+        find . -mindepth 1 \( -path ./in -o -path ./gen \) -prune -o -printf '%p %M %l\n'
     } | sort)
 }
 
@@ -107,6 +107,11 @@ while IFS= read -r line || [ -n "$line" ]; do
     case "$cmdline" in *'$'*|*'`'*)
         ok 1 "$id: command line must not hold \$ or backquotes"; continue ;;
     esac
+    # "SETUP ;; ARGS": shell commands run in the case directory after the
+    # outputs are pre-created and before the snapshot (copies of inputs,
+    # links, directories; issue 13.1-4)
+    setup=""
+    case "$cmdline" in *' ;; '*) setup=${cmdline%% ;; *}; cmdline=${cmdline#* ;; } ;; esac
     eval "args=($cmdline)"
     for i in "${!args[@]}"; do
         case "${args[$i]}" in @gen/*) args[$i]=$(cat "$gen/${args[$i]#@gen/}") ;; esac
@@ -127,8 +132,11 @@ while IFS= read -r line || [ -n "$line" ]; do
         case "$f" in */*) [ -d "$dir/${f%/*}" ] || mkdir -p "$dir/${f%/*}" ;; esac
         printf 'known content of %s before case %s\n' "$f" "$id" > "$dir/$f"
     done
+    if [ -n "$setup" ] && ! (cd "$dir" && eval "$setup"); then
+        ok 1 "$id: setup failed: $setup"; continue
+    fi
     before=$(snapshot "$dir")
-    (cd "$dir" && exec timeout 120 "${wrap[@]}" "$exe" "${args[@]}") \
+    (cd "$dir" && umask 022 && exec timeout 120 "${wrap[@]}" "$exe" "${args[@]}") \
         > "$tmp/$id.out" 2> "$tmp/$id.err" < /dev/null
     got=$?
     after=$(snapshot "$dir")

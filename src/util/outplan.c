@@ -1,0 +1,221 @@
+/* Output plans: every input and output of a command, checked for
+ * collisions before anything runs, and written all or nothing. */
+#define _GNU_SOURCE
+#include "swingopt/common.h"
+
+#include <errno.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+typedef struct entry {
+    char *path;          /* as given */
+    char *what;          /* "--out", ... */
+    char *canon;         /* realpath of the directory + "/" + name (NULL: unknown) */
+    int exists;          /* stat succeeded (following symlinks) */
+    int special;         /* exists, not a regular file nor a directory */
+    int isdir;
+    dev_t dev;
+    ino_t ino;
+    int output;
+    char *tmp;           /* staged temporary name (outputs; NULL: none) */
+    int in_place;        /* staged as the path itself */
+} entry;
+
+struct so_outplan {
+    entry *e;
+    int n, cap;
+    int (*cancel)(void *);
+    void *cancel_user;
+    int cancelled_at_start;
+};
+
+so_outplan *so_outplan_create(void) { return calloc(1, sizeof(so_outplan)); }
+
+void so_outplan_free(so_outplan *p)
+{
+    if (!p) return;
+    so_outplan_abort(p);
+    for (int i = 0; i < p->n; i++) {
+        free(p->e[i].path);
+        free(p->e[i].what);
+        free(p->e[i].canon);
+    }
+    free(p->e);
+    free(p);
+}
+
+void so_outplan_set_cancel(so_outplan *p, int (*cancel)(void *), void *user)
+{
+    p->cancel = cancel;
+    p->cancel_user = user;
+    p->cancelled_at_start = cancel ? cancel(user) != 0 : 0;
+}
+
+/* realpath of path's directory (the current one when none) + "/" + its
+ * last component; an existing path: its own realpath. */
+static char *canonical(const char *path)
+{
+    char *full = realpath(path, NULL);
+    if (full) return full;
+    const char *slash = strrchr(path, '/');
+    char dirbuf[PATH_MAX];
+    const char *name = slash ? slash + 1 : path;
+    if (slash) {
+        size_t d = slash == path ? 1 : (size_t)(slash - path);
+        if (d >= sizeof dirbuf) return NULL;
+        memcpy(dirbuf, path, d);
+        dirbuf[d] = '\0';
+    } else {
+        strcpy(dirbuf, ".");
+    }
+    char *dir = realpath(dirbuf, NULL);
+    if (!dir) return NULL; /* the directory does not exist yet: made later */
+    size_t n = strlen(dir) + strlen(name) + 2;
+    char *out = malloc(n);
+    if (out) snprintf(out, n, "%s/%s", strcmp(dir, "/") ? dir : "", name);
+    free(dir);
+    return out;
+}
+
+static int add(so_outplan *p, const char *path, const char *what, int output, so_error *err)
+{
+    if (!path || !path[0]) return SO_OK;
+    if (p->n == p->cap) {
+        int cap = p->cap ? 2 * p->cap : 16;
+        entry *ne = realloc(p->e, (size_t)cap * sizeof *ne);
+        if (!ne) return so_error_set(err, SO_EENV, "out of memory");
+        p->e = ne;
+        p->cap = cap;
+    }
+    entry *e = &p->e[p->n];
+    memset(e, 0, sizeof *e);
+    e->path = strdup(path);
+    e->what = strdup(what ? what : "");
+    if (!e->path || !e->what) {
+        free(e->path);
+        free(e->what);
+        return so_error_set(err, SO_EENV, "out of memory");
+    }
+    e->output = output;
+    struct stat st;
+    if (stat(path, &st) == 0) {
+        e->exists = 1;
+        e->dev = st.st_dev;
+        e->ino = st.st_ino;
+        e->isdir = S_ISDIR(st.st_mode);
+        e->special = !S_ISREG(st.st_mode) && !e->isdir;
+    }
+    e->canon = canonical(path);
+    p->n++;
+    return SO_OK;
+}
+
+int so_outplan_input(so_outplan *p, const char *path, const char *what, so_error *err)
+{
+    return add(p, path, what, 0, err);
+}
+
+int so_outplan_output(so_outplan *p, const char *path, const char *what, so_error *err)
+{
+    return add(p, path, what, 1, err);
+}
+
+static int same_file(const entry *a, const entry *b)
+{
+    if (a->exists && b->exists) return a->dev == b->dev && a->ino == b->ino;
+    return a->canon && b->canon && !strcmp(a->canon, b->canon);
+}
+
+int so_outplan_check(const so_outplan *p, so_error *err)
+{
+    for (int i = 0; i < p->n; i++) {
+        const entry *o = &p->e[i];
+        if (!o->output) continue;
+        if (o->isdir) return so_error_set(err, SO_EINPUT, "%s %s: is a directory, not a file", o->what, o->path);
+        for (int j = 0; j < p->n; j++) {
+            const entry *x = &p->e[j];
+            if (j == i || !same_file(o, x)) continue;
+            if (!x->output)
+                return so_error_set(err, SO_EINPUT,
+                                    "%s %s is the same file as %s %s: refusing to overwrite "
+                                    "an input", o->what, o->path, x->what, x->path);
+            /* two outputs on one device (/dev/null twice) do no harm */
+            if (j < i && !o->special)
+                return so_error_set(err, SO_EINPUT, "%s %s and %s %s are the same file", x->what, x->path,
+                                    o->what, o->path);
+        }
+    }
+    return SO_OK;
+}
+
+const char *so_outplan_stage(so_outplan *p, const char *path, so_error *err)
+{
+    entry *e = NULL;
+    for (int i = 0; i < p->n && !e; i++)
+        if (p->e[i].output && !strcmp(p->e[i].path, path) && !p->e[i].tmp) e = &p->e[i];
+    if (!e) {
+        /* not planned: plan it now (the check was the caller's) */
+        if (so_outplan_output(p, path, "output", err)) return NULL;
+        e = &p->e[p->n - 1];
+    }
+    if (so_path_is_special(path)) {
+        e->in_place = 1;
+        e->tmp = strdup(path);
+        if (!e->tmp) so_error_set(err, SO_EENV, "out of memory");
+        return e->tmp;
+    }
+    if (so_make_parent_dirs(path, err)) return NULL;
+    size_t n = strlen(path) + 32;
+    char *tmp = malloc(n);
+    if (!tmp) {
+        so_error_set(err, SO_EENV, "out of memory");
+        return NULL;
+    }
+    int fd = so_temp_beside(path, tmp, n, err);
+    if (fd < 0) {
+        free(tmp);
+        return NULL;
+    }
+    close(fd);
+    e->tmp = tmp;
+    return tmp;
+}
+
+int so_outplan_commit(so_outplan *p, so_error *err)
+{
+    if (p->cancel && !p->cancelled_at_start && p->cancel(p->cancel_user)) {
+        so_outplan_abort(p);
+        return so_error_set(err, SO_EINTERRUPT, "interrupted while writing the outputs: none was written");
+    }
+    int rc = SO_OK;
+    for (int i = 0; i < p->n; i++) {
+        entry *e = &p->e[i];
+        if (!e->tmp || e->in_place) continue;
+        if (!rc && rename(e->tmp, e->path) != 0) {
+            int x = errno;
+            rc = so_error_set(err, so_errno_status(x), "%s: cannot rename into place: %s", e->path, strerror(x));
+        }
+        if (rc) unlink(e->tmp);
+        free(e->tmp);
+        e->tmp = NULL;
+    }
+    for (int i = 0; i < p->n; i++) {
+        free(p->e[i].tmp);
+        p->e[i].tmp = NULL;
+    }
+    return rc;
+}
+
+void so_outplan_abort(so_outplan *p)
+{
+    for (int i = 0; i < p->n; i++) {
+        entry *e = &p->e[i];
+        if (e->tmp && !e->in_place) unlink(e->tmp);
+        free(e->tmp);
+        e->tmp = NULL;
+    }
+}
