@@ -665,11 +665,11 @@ static int resume_journal(pool *P, const run_plan *pl, so_error *err)
         return SO_OK;
     }
     P->fd = open(part, O_WRONLY | O_APPEND | O_CREAT | O_EXCL, 0644);
-    if (P->fd < 0) return so_error_set(err, SO_EINPUT, "%s: cannot create: %s", part, strerror(errno));
+    if (P->fd < 0) return so_error_set(err, so_errno_status(errno), "%s: cannot create: %s", part, strerror(errno));
     char head[sizeof pl->header + sizeof s->columns + 4];
     int hl = snprintf(head, sizeof head, "%s\n%s\n", pl->header, s->columns);
     if (write(P->fd, head, (size_t)hl) != hl)
-        return so_error_set(err, SO_EINPUT, "%s: write failed: %s", part, strerror(errno));
+        return so_error_set(err, so_errno_status(errno), "%s: write failed: %s", part, strerror(errno));
     return SO_OK;
 }
 
@@ -785,7 +785,7 @@ int so_sweep_run(so_sweep *s, const so_sweep_opts *o, so_sweep_stats *st, so_err
     st->not_converged += P.not_conv;
     progress(&P, t0, st->resumed, nmine, 1);
     if (P.write_failed) {
-        rc = so_error_set(err, SO_ENUMERIC, "%s: %s (completed rows are kept; rerun to resume)",
+        rc = so_error_set(err, SO_EENV, "%s: %s (completed rows are kept; rerun to resume)",
                           pl.part, P.write_msg);
         goto done;
     }

@@ -5,6 +5,7 @@
 #include "swingopt/summary.h"
 
 #include <ctype.h>
+#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -984,8 +985,9 @@ int so_lab_report(const char *dir, so_error *err)
         rc = so_file_open(&of, path, err);
         if (rc) break;
         if (fwrite(bufs[i]->s, 1, bufs[i]->n, of.fp) != bufs[i]->n) {
+            int e = errno;
             so_file_abort(&of);
-            rc = so_error_set(err, SO_EINPUT, "%s: write failed", path);
+            rc = so_error_set(err, so_errno_status(e), "%s: write failed: %s", path, strerror(e));
             break;
         }
         rc = so_file_commit(&of, err);

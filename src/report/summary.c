@@ -238,7 +238,7 @@ int so_summary_write(const so_summary *s, const char *path, so_error *err)
         int e = errno;
         free(text);
         so_file_abort(&of);
-        return so_error_set(err, SO_EINPUT, "%s: write failed: %s", path, strerror(e));
+        return so_error_set(err, so_errno_status(e), "%s: write failed: %s", path, strerror(e));
     }
     free(text);
     return so_file_commit(&of, err);

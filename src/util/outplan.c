@@ -18,6 +18,7 @@ typedef struct entry {
     int exists;          /* stat succeeded (following symlinks) */
     int special;         /* exists, not a regular file nor a directory */
     int isdir;
+    int bad_parent;      /* an ancestor exists and is not a directory */
     dev_t dev;
     ino_t ino;
     int output;
@@ -55,29 +56,66 @@ void so_outplan_set_cancel(so_outplan *p, int (*cancel)(void *), void *user)
     p->cancelled_at_start = cancel ? cancel(user) != 0 : 0;
 }
 
-/* realpath of path's directory (the current one when none) + "/" + its
- * last component; an existing path: its own realpath. */
-static char *canonical(const char *path)
+/* The canonical name of path: its realpath when it exists; else the
+ * realpath of its deepest existing ancestor followed by the rest of the
+ * path with "." and ".." resolved by name (those directories do not exist
+ * yet, so no link can be among them).  *ancestor_not_dir is set when that
+ * ancestor is not a directory (the path can never be created). */
+static char *canonical(const char *path, int *ancestor_not_dir)
 {
+    *ancestor_not_dir = 0;
     char *full = realpath(path, NULL);
     if (full) return full;
-    const char *slash = strrchr(path, '/');
-    char dirbuf[PATH_MAX];
-    const char *name = slash ? slash + 1 : path;
-    if (slash) {
-        size_t d = slash == path ? 1 : (size_t)(slash - path);
-        if (d >= sizeof dirbuf) return NULL;
-        memcpy(dirbuf, path, d);
-        dirbuf[d] = '\0';
-    } else {
-        strcpy(dirbuf, ".");
+    size_t n = strlen(path);
+    char *buf = malloc(n + 3);
+    if (!buf) return NULL;
+    memcpy(buf, path, n + 1);
+    /* the deepest existing ancestor: cut the last component until realpath
+     * takes the rest ("." when the path is relative and no part exists) */
+    char *base = NULL;
+    size_t cut = n;
+    while (!base) {
+        while (cut > 0 && buf[cut - 1] == '/') cut--;
+        while (cut > 0 && buf[cut - 1] != '/') cut--;
+        if (cut == 0) {
+            base = realpath(path[0] == '/' ? "/" : ".", NULL);
+            break;
+        }
+        size_t end = cut > 1 ? cut - 1 : cut; /* "f/" of a file fails: ask for "f" */
+        char keep = buf[end];
+        buf[end] = '\0';
+        base = realpath(buf, NULL);
+        buf[end] = keep;
+        if (!base && cut == 1) break;
     }
-    char *dir = realpath(dirbuf, NULL);
-    if (!dir) return NULL; /* the directory does not exist yet: made later */
-    size_t n = strlen(dir) + strlen(name) + 2;
-    char *out = malloc(n);
-    if (out) snprintf(out, n, "%s/%s", strcmp(dir, "/") ? dir : "", name);
-    free(dir);
+    if (!base) {
+        free(buf);
+        return NULL;
+    }
+    struct stat st;
+    if (stat(base, &st) == 0 && !S_ISDIR(st.st_mode)) *ancestor_not_dir = 1;
+    size_t cap = strlen(base) + n + 2;
+    char *out = malloc(cap);
+    if (!out) {
+        free(base);
+        free(buf);
+        return NULL;
+    }
+    snprintf(out, cap, "%s", strcmp(base, "/") ? base : "");
+    free(base);
+    size_t len = strlen(out);
+    for (char *tok = strtok(buf + cut, "/"); tok; tok = strtok(NULL, "/")) {
+        if (!strcmp(tok, ".")) continue;
+        if (!strcmp(tok, "..")) {
+            char *sl = strrchr(out, '/');
+            if (sl) *sl = '\0';
+            len = strlen(out);
+            continue;
+        }
+        len += (size_t)snprintf(out + len, cap - len, "/%s", tok);
+    }
+    if (!out[0]) strcpy(out, "/");
+    free(buf);
     return out;
 }
 
@@ -109,7 +147,7 @@ static int add(so_outplan *p, const char *path, const char *what, int output, so
         e->isdir = S_ISDIR(st.st_mode);
         e->special = !S_ISREG(st.st_mode) && !e->isdir;
     }
-    e->canon = canonical(path);
+    e->canon = canonical(path, &e->bad_parent);
     p->n++;
     return SO_OK;
 }
@@ -136,6 +174,9 @@ int so_outplan_check(const so_outplan *p, so_error *err)
         const entry *o = &p->e[i];
         if (!o->output) continue;
         if (o->isdir) return so_error_set(err, SO_EINPUT, "%s %s: is a directory, not a file", o->what, o->path);
+        if (o->bad_parent)
+            return so_error_set(err, SO_EINPUT, "%s %s: cannot be created: a file is in the way of its directory",
+                                o->what, o->path);
         for (int j = 0; j < p->n; j++) {
             const entry *x = &p->e[j];
             if (j == i || !same_file(o, x)) continue;

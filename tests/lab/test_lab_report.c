@@ -339,32 +339,25 @@ int main(void)
     }
     rm_tree(dir);
 
-    /* a failing step: for_swing.mot cannot be written (a directory is in
-     * the way); the rest still runs, exit 1, the report says so */
+    /* an output in the way (a directory where for_swing.mot goes): the lab
+     * plans its outputs before it runs (issue 13.1), so it refuses at once
+     * with exit 2, names the path, and writes nothing (no staging
+     * directory, no report) */
     if (scratch(dir, sizeof dir, "fail")) {
         run("mkdir -p '%s/out/for_swing.mot'", dir);
-        rc = run("'%s' lab --out-dir '%s/out' --quiet 2>/dev/null", exe, dir);
+        char errf[600];
+        snprintf(errf, sizeof errf, "%s/err.txt", dir);
+        rc = run("'%s' lab --out-dir '%s/out' --quiet 2>'%s'", exe, dir, errf);
         snprintf(out, sizeof out, "%s/out", dir);
-        so_summary *fs = load(out, "forward_sampled"), *fc = load(out, "forward_consistent"),
-                   *pa = load(out, "passive"), *co = load(out, "collocate");
-        const char *s1 = fs ? so_summary_get_string(fs, "lab_state") : NULL;
-        tap_ok(rc == 1, "failing step: exit status %d (want 1)", rc);
-        tap_ok(s1 && !strcmp(s1, "failed"), "failing step: forward_sampled.json says %s", s1 ? s1 : "(none)");
-        tap_ok(fc && pa && co && !strcmp(so_summary_get_string(fc, "lab_state"), "ok") &&
-                   !strcmp(so_summary_get_string(co, "lab_state"), "ok") && exists(out, "for_swing_consistent.mot") &&
-                   exists(out, "collocate_swing.mot"),
-               "failing step: the later steps still ran");
-        char p[600];
-        snprintf(p, sizeof p, "%s/report.md", out);
-        char *md = slurp(p, NULL);
-        tap_ok(md && strstr(md, "**FAILED**: step `forward_sampled` gave no result: ") &&
-                   strstr(md, "| forward dynamics, sampled torques | **failed** |"),
-               "failing step: report.md says which step failed and why");
-        free(md);
-        so_summary_free(fs);
-        so_summary_free(fc);
-        so_summary_free(pa);
-        so_summary_free(co);
+        char *msg = slurp(errf, NULL);
+        tap_ok(rc == 2, "output in the way: exit status %d (want 2)", rc);
+        tap_ok(msg && strstr(msg, "out/for_swing.mot: is a directory, not a file"),
+               "output in the way: the message names it (%s)", msg ? msg : "(none)");
+        char ls[700];
+        snprintf(ls, sizeof ls, "test \"$(ls -A '%s/out')\" = for_swing.mot", dir);
+        tap_ok(!exists(out, "report.md") && !exists(out, "lab.json") && run("%s", ls) == 0,
+               "output in the way: nothing written, no staging directory left");
+        free(msg);
         rm_tree(dir);
     }
 
