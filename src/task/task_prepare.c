@@ -152,11 +152,7 @@ static int check(so_task_spec *t, const char *file, so_error *err)
         return so_task_flag_message(file, so_error_at(err, SO_EINPUT, file, 0,
                                                       "out '%s': must name a .mot file (NAME.mot)", t->out),
                                     err);
-    char dat[SO_TASK_PATH_MAX];
-    if (t->summary[0] && (!strcmp(t->summary, t->out) ||
-                          (so_task_companion(t, dat, sizeof dat) == 0 && !strcmp(t->summary, dat))))
-        return so_task_flag_message(file, so_error_at(err, SO_EINPUT, file, 0,
-                                                      "summary: same file as an output"), err);
+    /* the summary on out or the .dat: refused by so_task_run's output plan */
     return SO_OK;
 }
 
