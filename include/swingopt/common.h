@@ -121,6 +121,9 @@ const char *so_outplan_stage(so_outplan *p, const char *path, so_error *err);
  * when cancel(user) became non-zero since the plan was created). */
 int so_outplan_commit(so_outplan *p, so_error *err);
 void so_outplan_abort(so_outplan *p);
+/* Put the final names back into a writer's message that names a staged
+ * temporary file (err may be NULL). */
+void so_outplan_explain(const so_outplan *p, so_error *err);
 /* Stop the commit when cancel(user) turns non-zero after this call. */
 void so_outplan_set_cancel(so_outplan *p, int (*cancel)(void *), void *user);
 

@@ -133,6 +133,7 @@ int cmd_compare(int argc, char **argv)
         rc = (tmp = cli_plan_stage(plan, plot, &err)) ? so_compare_plot(tmp, &r, ba ? ba + 1 : fa, bb ? bb + 1 : fb, &err)
                                                       : err.code;
     if (!rc && summary) rc = (tmp = cli_plan_stage(plan, summary, &err)) ? write_summary(tmp, fa, fb, &r, &err) : err.code;
+    if (rc) so_outplan_explain(plan, &err);
     if (!rc) rc = so_outplan_commit(plan, &err);
     so_outplan_free(plan);
     if (!rc && !cli_quiet) {

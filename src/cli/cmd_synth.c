@@ -110,6 +110,7 @@ int cmd_synth(int argc, char **argv)
     if (!rc && (!(tout = cli_plan_stage(plan, out, &err)) || (dat && !(tdat = cli_plan_stage(plan, dat, &err)))))
         rc = err.code;
     if (!rc) rc = so_synth_write(spec, m, s, tout, tdat, &err);
+    if (rc) so_outplan_explain(plan, &err);
     if (!rc) rc = so_outplan_commit(plan, &err);
     so_outplan_free(plan);
     if (rc) {

@@ -77,10 +77,14 @@ int so_png_write_xrgb32(const char *file, const char *name, const unsigned char 
         fclose(f);
         return so_error_set(err, SO_EINPUT, "%s: out of memory for the PNG writer", name);
     }
+    errno = 0;
     int bad = encode(p, info, f, page, w, h, stride);
+    int werr = errno;
     png_destroy_write_struct(&p, &info);
     if (bad) {
         fclose(f);
+        if (so_errno_status(werr) == SO_EENV) /* libpng says "Write Error": the reason is errno's */
+            return so_error_set(err, SO_EENV, "%s: cannot write: %s", name, strerror(werr));
         return so_error_set(err, SO_EINPUT, "%s: writing PNG failed: %s", name, e.msg);
     }
     int x = ferror(f) ? (errno ? errno : EIO) : 0;

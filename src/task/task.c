@@ -495,6 +495,7 @@ int so_task_write(const so_task_result *r, so_error *err)
         rc = (tmp = so_outplan_stage(plan, t->plot2, err)) ? t->def->plot2(r, tmp, err) : err->code;
     if (!rc && t->summary[0])
         rc = (tmp = so_outplan_stage(plan, t->summary, err)) ? write_summary(r, tmp, err) : err->code;
+    if (rc) so_outplan_explain(plan, err);
     if (!rc) rc = so_outplan_commit(plan, err);
     so_outplan_free(plan);
     return rc;

@@ -251,6 +251,20 @@ int so_outplan_commit(so_outplan *p, so_error *err)
     return rc;
 }
 
+void so_outplan_explain(const so_outplan *p, so_error *err)
+{
+    if (!err) return;
+    for (int i = 0; i < p->n; i++) {
+        const entry *e = &p->e[i];
+        if (!e->tmp || e->in_place) continue;
+        char *at = strstr(err->msg, e->tmp);
+        if (!at) continue;
+        char buf[sizeof err->msg];
+        snprintf(buf, sizeof buf, "%.*s%s%s", (int)(at - err->msg), err->msg, e->path, at + strlen(e->tmp));
+        memcpy(err->msg, buf, sizeof buf);
+    }
+}
+
 void so_outplan_abort(so_outplan *p)
 {
     for (int i = 0; i < p->n; i++) {

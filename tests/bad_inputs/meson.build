@@ -10,3 +10,7 @@ test('interrupt', executable('test_interrupt', 'test_interrupt.c',
                              include_directories : include_directories('..'),
                              dependencies : swingopt_dep),
      env : test_env, protocol : 'tap', suite : 'bad_inputs', timeout : 120)
+# issue 13.1-4: planted symlinks, modes, FIFOs, /dev/full, a full and a
+# read-only tmpfs (skipped when no mount namespace is allowed)
+test('outputs', find_program('bash'), args : [files('test_outputs.sh')], env : test_env,
+     protocol : 'tap', suite : 'bad_inputs', timeout : 300, depends : swingopt_exe)
