@@ -116,7 +116,7 @@ int cli_task_main(so_task task, int argc, char **argv);
  * (unless --quiet), the interrupt handler and cli_cancelled as the cancel
  * test, so_task_run, so_task_write, the report and the "wrote" lines on
  * stdout (unless --quiet).  Returns the exit status: 0, 1 not converged or
- * numerical failure, 2 bad input, 3 interrupted.  Used by swingopt TASK and
+ * numerical failure, 2 bad input, 3 interrupted, 4 environment.  Used by swingopt TASK and
  * swingopt run. */
 int cli_task_execute(const char *cmd, so_task_spec *t);
 

@@ -48,7 +48,9 @@ static void help(void)
         "                     swingopt passive --threads)\n"
         "  --quiet            no progress on stderr (one line per step otherwise)\n\n"
         "exit status: 0 every step ok; 1 a step failed or an optimiser did not converge\n"
-        "(the report says which; the other steps still run); 2 bad input or usage\n");
+        "(the report says which; the other steps still run); 2 bad input or usage;\n"
+        "4 the environment (disk full, read-only file system, permission denied, out of\n"
+                "memory; nothing is written)\n");
 }
 
 static void progress_line(const char *line, void *user)

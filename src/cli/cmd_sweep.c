@@ -70,7 +70,9 @@ static void help(void)
         "signal stops at once); the same command then resumes.  FILE.csv appears, sorted\n"
         "and complete, only at the end.\n"
         "exit status: 0 complete (failed points are rows with status failed); 2 bad input;\n"
-        "3 interrupted (rerun to resume)\n");
+        "3 interrupted (rerun to resume);\n"
+        "4 the environment (disk full, read-only file system, permission denied, out of\n"
+                "memory; nothing is written)\n");
 }
 
 typedef struct prog {

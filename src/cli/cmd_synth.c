@@ -34,7 +34,9 @@ static const char *synth_help =
     "  --quiet         no summary on stderr\n"
     "  --help          this text\n"
     "\n"
-    "exit status: 0 success, 1 numerical failure, 2 bad input or usage\n";
+    "exit status: 0 success, 1 numerical failure, 2 bad input or usage,\n"
+    "4 the environment (disk full, read-only file system, permission denied, out of\n"
+                "memory; nothing is written)\n";
 
 int cmd_synth(int argc, char **argv)
 {

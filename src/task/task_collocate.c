@@ -289,7 +289,9 @@ const so_task_def so_task_collocate_def = {
     .epilogue = "exit status: 0 converged; 1 Ipopt failed or stopped early (outputs then hold the\n"
                 "best iterate, labelled NOT_CONVERGED); 2 bad input or usage; 3 interrupted by\n"
                 "SIGINT/SIGTERM: Ipopt stops at its next iteration and the best iterate is\n"
-                "written, labelled INTERRUPTED (a second signal stops at once)\n",
+                "written, labelled INTERRUPTED (a second signal stops at once)\n"
+                "4 the environment (disk full, read-only file system, permission denied, out of\n"
+                "memory; nothing is written)\n",
     .default_out = "results/collocate_swing.mot",
     .default_plot = "results/collocate_swing.png",
     .defaults = defaults,

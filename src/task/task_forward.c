@@ -195,7 +195,9 @@ const so_task_def so_task_forward_def = {
     .description = "Forward dynamics with SUNDIALS CVODES from the data's initial state, and the joint\n"
                    "angle error against the data.",
     .epilogue = "exit status 1 if the integrator fails (the message says when and what was tried),\n"
-                "2 on bad input\n",
+                "2 on bad input,\n"
+                "4 the environment (disk full, read-only file system, permission denied, out of\n"
+                "memory; nothing is written)\n",
     .default_out = "results/for_swing.mot",
     .silent_summary = 1,
     .defaults = defaults,

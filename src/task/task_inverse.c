@@ -157,7 +157,9 @@ const so_task_def so_task_inverse_def = {
         "hip_angle_torque, knee_angle_torque, ankle_angle_torque (N m) that reproduce the\n"
         "data's q, u and udot.  The pelvis forces are the net external force and moment\n"
         "that the rest of the body (and the ground) must apply to the leg.",
-    .epilogue = "exit status: 0 ok; 1 numerical failure; 2 bad input\n",
+    .epilogue = "exit status: 0 ok; 1 numerical failure; 2 bad input;\n"
+                "4 the environment (disk full, read-only file system, permission denied, out of\n"
+                "memory; nothing is written)\n",
     .default_out = "results/inv_swing.mot",
     .default_plot = NULL,
     .silent_summary = 1,

@@ -258,7 +258,9 @@ const so_task_def so_task_track_def = {
         "i.e. feedforward ID(q, u, udot_data) plus feedback torque M(q)(-Kp e - Kd e').\n"
         "With consistent feedforward every tracked coordinate then obeys exactly\n"
         "e'' + Kd e' + Kp e = 0 (decoupled, whatever the inertias).",
-    .epilogue = "exit status 1 if the integrator fails, 2 on bad input\n",
+    .epilogue = "exit status 1 if the integrator fails, 2 on bad input,\n"
+                "4 the environment (disk full, read-only file system, permission denied, out of\n"
+                "memory; nothing is written)\n",
     .default_out = "results/track_swing.mot",
     .silent_summary = 1,
     .defaults = defaults,
