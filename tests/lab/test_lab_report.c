@@ -350,6 +350,7 @@ int main(void)
         rc = run("'%s' lab --out-dir '%s/out' --quiet 2>'%s'", exe, dir, errf);
         snprintf(out, sizeof out, "%s/out", dir);
         char *msg = slurp(errf, NULL);
+        if (msg && strchr(msg, '\n')) *strchr(msg, '\n') = '\0';
         tap_ok(rc == 2, "output in the way: exit status %d (want 2)", rc);
         tap_ok(msg && strstr(msg, "out/for_swing.mot: is a directory, not a file"),
                "output in the way: the message names it (%s)", msg ? msg : "(none)");
