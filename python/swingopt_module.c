@@ -47,7 +47,12 @@ static unsigned long main_thread_id;
 
 static PyObject *raise_error(const so_error *err)
 {
-    PyErr_SetString(err->code == SO_EINPUT ? InputError : NumericalError, err->msg);
+    /* exit status 4 of the command line (disk full, permission, out of
+     * memory): Python's own OSError */
+    PyErr_SetString(err->code == SO_EINPUT  ? InputError
+                    : err->code == SO_EENV ? PyExc_OSError
+                                           : NumericalError,
+                    err->msg);
     return NULL;
 }
 
@@ -463,7 +468,7 @@ static PyObject *py_write_traj(PyObject *mod, PyObject *args, PyObject *kw)
     if (!tr || format_of(format, side_s, &w)) return NULL;
     if (tr->ndof != m->ndof) return PyErr_Format(InputError, "the motion has %d coordinates, the model %d", tr->ndof, m->ndof);
     so_error err = {0};
-    so_error_set(&err, SO_ENUMERIC, "out of memory");
+    so_error_set(&err, SO_EENV, "out of memory");
     return write_motion(so_traj_motion(m, tr, name, SO_TRAJ_ALL), path, &w, &err);
 }
 

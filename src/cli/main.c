@@ -44,10 +44,10 @@ static void usage(FILE *fp)
             "swing (data/gait_swing.mot).\n\ncommands:\n");
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         fprintf(fp, "  %-10s %s\n", commands[i].name, commands[i].what);
-    /* issue 15 item 6: every exit status a command can return */
+    /* every exit status a command can return (issues 13 and 15) */
     fprintf(fp, "\nexit status: 0 success, 1 numerical failure, 2 bad input or usage,\n"
                 "  3 interrupted (SIGINT/SIGTERM; the best result so far is written),\n"
-                "  4 environment (disk full, permission)\n"
+                "  4 environment (disk full, read-only file system, permission denied, out of memory)\n"
                 "Commands that write a result file draw its figure beside it by default\n"
                 "(--plot none: no figure).\n");
 }

@@ -815,7 +815,7 @@ static int setup_problem(const so_model *m, const so_traj *sw, const so_colloc_o
     res->tau_id = calloc(PN, sizeof(double));
     if (!c->t || !c->w || !c->qd || !c->ud || !c->ad || !c->x_iter || !c->x_best || !c->gtmp || !v->x || !v->xl ||
         !v->xu || !v->gl || !v->gu || !v->g || !c->d || !c->dc || traj_rc || !res->q_data || !res->tau_id) {
-        return so_error_set(err, SO_ENUMERIC, "out of memory (%d collocation points)", c->P);
+        return so_error_set(err, SO_EENV, "out of memory (%d collocation points)", c->P);
     }
 
     return SO_OK;
@@ -931,7 +931,7 @@ static int solve_nlp(const so_colloc_opts *o, colloc_ctx *c, so_colloc_result *r
          * tol (the torque gradients are multiplied by ~100). */
         double *xs = malloc(sizeof(double) * (size_t)c->nv);
         if (!xs) {
-            rc = so_error_set(err, SO_ENUMERIC, "out of memory");
+            rc = so_error_set(err, SO_EENV, "out of memory");
             goto out;
         }
         static const double floor_[4] = {0.1, 1.0, 1.0, 1.0};

@@ -163,7 +163,7 @@ so_sweep_procs *so__sweep_procs_start(const so_sweep *s, int n, so_sweep_row_fn 
     if (pp) pp->slot = calloc((size_t)n, sizeof *pp->slot);
     if (!pp || !pp->slot) {
         free(pp);
-        so_error_set(err, SO_ENUMERIC, "out of memory");
+        so_error_set(err, SO_EENV, "out of memory");
         return NULL;
     }
     pp->s = s;

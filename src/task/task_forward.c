@@ -114,7 +114,7 @@ static int run(const so_task_spec *t, so_task_result *r, so_error *err)
     } else {
         o.drive = SO_DRIVE_SAMPLED;
         tau = malloc((size_t)s->n * (size_t)m->ndof * sizeof *tau);
-        if (!tau) return so_error_set(err, SO_ENUMERIC, "out of memory");
+        if (!tau) return so_error_set(err, SO_EENV, "out of memory");
         if ((rc = so_swing_inverse(m, s, tau, err))) { free(tau); return rc; }
         o.ntau = s->n;
         o.tau_t = s->t;
@@ -205,7 +205,9 @@ const so_task_def so_task_forward_def = {
     .description = "Forward dynamics with SUNDIALS CVODES from the data's initial state, and the joint\n"
                    "angle error against the data.",
     .epilogue = "exit status 1 if the integrator fails (the message says when and what was tried),\n"
-                "2 on bad input\n",
+                "2 on bad input,\n"
+                "4 the environment (disk full, read-only file system, permission denied, out of\n"
+                "memory; nothing is written)\n",
     .default_out = "results/for_swing.mot",
     .default_plot = "",
     .defaults = defaults,

@@ -59,6 +59,11 @@ struct so_task_spec {
     /* stem of the data file (so_task_set_data_file; "" for the built-in
      * swing): the default outputs go to results/<stem>/ */
     char data_stem[256];
+    /* the files read by the driver for this spec (model, data, problem):
+     * checked against the outputs (so_task_add_input) */
+    int ninputs;
+    char inputs[8][SO_TASK_PATH_MAX];
+    char input_what[8][32];
     so_write_opts wfmt;        /* format of out (side: the data's) */
     /* run control */
     so_cancel_fn cancel;

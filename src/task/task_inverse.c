@@ -44,7 +44,7 @@ static int run(const so_task_spec *t, so_task_result *r, so_error *err)
 {
     const so_traj *s = t->s;
     r->tau = calloc((size_t)s->n * (size_t)t->m->ndof, sizeof *r->tau);
-    if (!r->tau) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!r->tau) return so_error_set(err, SO_EENV, "out of memory");
     int rc = so_swing_inverse(t->m, s, r->tau, err);
     r->state = rc ? SO_RUN_FAILED : SO_RUN_OK;
     r->inv_view = *s; /* a view: the swing's arrays and these torques */
@@ -138,7 +138,7 @@ static so_motion *motion(const so_task_result *r)
 static int plot(const so_task_result *r, const char *path, so_error *err)
 {
     so_motion *mo = motion(r);
-    if (!mo) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!mo) return so_error_set(err, SO_EENV, "out of memory");
     so_plot_opts po = {0};
     po.title = "Joint torques, inverse dynamics";
     int rc = so_plot_torques(path, mo, &po, err);
@@ -160,7 +160,9 @@ const so_task_def so_task_inverse_def = {
         "hip_angle_torque, knee_angle_torque, ankle_angle_torque (N m) that reproduce the\n"
         "data's q, u and udot.  The pelvis forces are the net external force and moment\n"
         "that the rest of the body (and the ground) must apply to the leg.",
-    .epilogue = "exit status: 0 ok; 1 numerical failure; 2 bad input\n",
+    .epilogue = "exit status: 0 ok; 1 numerical failure; 2 bad input;\n"
+                "4 the environment (disk full, read-only file system, permission denied, out of\n"
+                "memory; nothing is written)\n",
     .default_out = "results/inv_swing.mot",
     .default_plot = "",
     .defaults = defaults,

@@ -170,7 +170,7 @@ static int plot(const so_task_result *r, const char *path, so_error *err)
 {
     const so_model *m = r->spec->m;
     so_motion *mo = motion(r), *md = so_traj_motion(m, r->spec->s, NULL, 0);
-    int rc = (mo && md) ? SO_OK : so_error_set(err, SO_ENUMERIC, "out of memory");
+    int rc = (mo && md) ? SO_OK : so_error_set(err, SO_EENV, "out of memory");
     if (!rc) {
         const so_motion *tabs[2] = {md, mo};
         const char *labels[2] = {"measured", r->state == SO_RUN_OK            ? "passive"
@@ -392,7 +392,9 @@ const so_task_def so_task_passive_def = {
                 "(the best point is still written, labelled not converged); 2 bad input;\n"
                 "3 interrupted by SIGINT/SIGTERM: the search stops at its next simulation and\n"
                 "the best point so far is written, labelled interrupted (a second signal stops\n"
-                "at once, writing nothing)\n",
+                "at once, writing nothing)\n"
+                "4 the environment (disk full, read-only file system, permission denied, out of\n"
+                "memory; nothing is written)\n",
     .default_out = "results/for_pass_swing.mot",
     .default_plot = "",
     .defaults = defaults,

@@ -152,11 +152,7 @@ static int check(so_task_spec *t, const char *file, so_error *err)
         return so_task_flag_message(file, so_error_at(err, SO_EINPUT, file, 0,
                                                       "out '%s': must name a .mot file (NAME.mot)", t->out),
                                     err);
-    char dat[SO_TASK_PATH_MAX];
-    if (t->summary[0] && (!strcmp(t->summary, t->out) ||
-                          (so_task_companion(t, dat, sizeof dat) == 0 && !strcmp(t->summary, dat))))
-        return so_task_flag_message(file, so_error_at(err, SO_EINPUT, file, 0,
-                                                      "summary: same file as an output"), err);
+    /* the summary on out or the .dat: refused by so_task_run's output plan */
     return SO_OK;
 }
 
@@ -202,12 +198,12 @@ static const char *smoother_name(so_smoother s)
 static int add_found(so_summary *js, const so_swing_events *ev, so_error *err)
 {
     cJSON *found = cJSON_CreateArray();
-    if (!found) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!found) return so_error_set(err, SO_EENV, "out of memory");
     for (int k = 0; k < ev->n; k++) {
         cJSON *pair = cJSON_CreateArray();
         if (!pair) {
             cJSON_Delete(found);
-            return so_error_set(err, SO_ENUMERIC, "out of memory");
+            return so_error_set(err, SO_EENV, "out of memory");
         }
         cJSON_AddItemToArray(pair, cJSON_CreateNumber(ev->t_off[k]));
         cJSON_AddItemToArray(pair, cJSON_CreateNumber(ev->t_strike[k]));
@@ -326,7 +322,9 @@ const so_task_def so_task_prepare_def = {
         "names for the chosen side (pelvis_tilt, hip_flexion_r, knee_angle_r,\n"
         "ankle_angle_r).  When the file uses OpenSim names, its pelvis_rotation (about\n"
         "the vertical axis) is never taken for the planar pelvis rotation.",
-    .epilogue = "exit status: 0 success, 1 numerical failure, 2 bad input or usage\n",
+    .epilogue = "exit status: 0 success, 1 numerical failure, 2 bad input or usage,\n"
+                "4 the environment (disk full, read-only file system, permission denied, out of\n"
+                "memory; nothing is written)\n",
     .default_out = NULL,
     .default_plot = NULL,
     .no_swing = 1,

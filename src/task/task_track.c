@@ -224,7 +224,7 @@ static int plot_torques(const so_task_result *r, const char *path, so_error *err
     int n = m->ndof, np = 0, hka[3];
     so_task_hka(m, hka);
     double *buf = malloc((size_t)6 * res->n * sizeof *buf);
-    if (!buf) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!buf) return so_error_set(err, SO_EENV, "out of memory");
     so_plot_line lines[3][2];
     so_plot_panel panels[3];
     for (int j = 0; j < 3; j++) {
@@ -265,7 +265,9 @@ const so_task_def so_task_track_def = {
         "i.e. feedforward ID(q, u, udot_data) plus feedback torque M(q)(-Kp e - Kd e').\n"
         "With consistent feedforward every tracked coordinate then obeys exactly\n"
         "e'' + Kd e' + Kp e = 0 (decoupled, whatever the inertias).",
-    .epilogue = "exit status 1 if the integrator fails, 2 on bad input\n",
+    .epilogue = "exit status 1 if the integrator fails, 2 on bad input,\n"
+                "4 the environment (disk full, read-only file system, permission denied, out of\n"
+                "memory; nothing is written)\n",
     .default_out = "results/track_swing.mot",
     .default_plot = "",
     .defaults = defaults,

@@ -82,7 +82,7 @@ for c in $(sed -n '/^commands:/,/^$/p' top.txt | awk 'NF>1 {print $1}' | grep -v
 done
 grep -q 'PNG/SVG' top.txt && ! grep -q 'PNG/SVG/PDF' top.txt && bad="$bad top"
 [ -z "$bad" ]; ok $? "every help text naming PNG names PDF too (missing:${bad:- none})"
-grep -q '3 interrupted' top.txt && grep -q '4 environment (disk full, permission)' top.txt
+grep -q '3 interrupted' top.txt && grep -q '4 environment (disk full, read-only file system, permission denied' top.txt
 ok $? "top-level help lists exit codes 3 and 4"
 grep -q 'swingopt track.s (consistent)' h_forward.txt && grep -q 'swingopt forward.s (sampled)' h_track.txt
 ok $? "forward and track --help say why their default torque sources differ"
