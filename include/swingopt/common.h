@@ -66,6 +66,22 @@ void so_file_abort(so_outfile *of);
  * SO_ENUMERIC when out of memory.  NUL bytes inside are the caller's
  * business (len tells). */
 int so_read_file(const char *path, size_t max_bytes, char **text, size_t *len, so_error *err);
+/* The size limits of the readers (bytes): .sd models 64 MiB, motion, GRF
+ * and sweep CSV files 512 MiB, problem files 4 MiB.  The environment
+ * variable SWINGOPT_MAX_INPUT_MIB (a whole number of MiB, 1..1048576)
+ * replaces all of them. */
+typedef enum so_input_kind {
+    SO_INPUT_MODEL = 0, SO_INPUT_MOTION, SO_INPUT_CSV, SO_INPUT_PROBLEM
+} so_input_kind;
+size_t so_input_limit(so_input_kind kind);
+/* The content hash used for sweep identities: FNV-1a 64 of len bytes,
+ * continuing from h (start with SO_FNV_START). */
+#define SO_FNV_START 1469598103934665603ULL
+unsigned long long so_fnv64(unsigned long long h, const void *data, size_t len);
+/* A hook told of every file so_read_file reads successfully (this thread
+ * only; NULL removes it): used by sweeps to hash what they read. */
+typedef void (*so_read_hook_fn)(const char *path, const char *text, size_t len, void *user);
+void so_read_hook_set(so_read_hook_fn fn, void *user);
 /* "dir/inv_swing.mot" -> "inv_swing" (a leading dot stays: ".mot"). */
 void so_path_stem(const char *path, char *out, size_t n);
 /* Create the parent directory of path if missing (like mkdir -p). */

@@ -17,7 +17,7 @@ so_model *so_model_read(const char *path, so_error *err)
     if (len > 5 && !strcasecmp(path + len - 5, ".osim")) return so_model_read_osim(path, 'r', err);
     char *text = NULL;
     size_t n = 0;
-    if (so_read_file(path, (size_t)64 << 20, &text, &n, err)) return NULL;
+    if (so_read_file(path, so_input_limit(SO_INPUT_MODEL), &text, &n, err)) return NULL;
     if (strlen(text) != n) {
         free(text);
         so_error_set(err, SO_EINPUT, "%s: contains NUL bytes: not a text .sd file", path);

@@ -1031,15 +1031,18 @@ so_model *so_model_read_osim(const char *path, char side, so_error *err)
     o->notecap = sizeof m->note;
     snprintf(m->source, sizeof m->source, "%s", path);
     so_path_stem(path, m->name, sizeof m->name);
-    FILE *fp = fopen(path, "rb");
-    if (!fp) {
-        so_error_set(err, SO_EINPUT, "%s: cannot open", path);
+    char *xml = NULL;
+    size_t xlen = 0;
+    if (so_read_file(path, so_input_limit(SO_INPUT_MODEL), &xml, &xlen, err) || xlen > 0x7fffffff) {
+        if (xml) so_error_set(err, SO_EINPUT, "%s: file too large", path);
+        free(xml);
         free(o);
         free(m);
         return NULL;
     }
-    fclose(fp);
-    xmlDoc *doc = xmlReadFile(path, NULL, XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING);
+    xmlDoc *doc = xmlReadMemory(xml, (int)xlen, path, NULL,
+                                XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING);
+    free(xml);
     int rc = SO_OK;
     if (!doc) {
         const xmlError *e = xmlGetLastError();

@@ -595,7 +595,7 @@ int so_motion_read(const char *path, const so_motion_read_opts *opts,
     *out = NULL;
     char *text = NULL;
     size_t n = 0;
-    int rc = so_read_file(path, 0, &text, &n, err);
+    int rc = so_read_file(path, so_input_limit(SO_INPUT_MOTION), &text, &n, err);
     if (rc) return rc;
     if (memchr(text, '\0', n)) {
         free(text);

@@ -11,9 +11,8 @@
 #include <string.h>
 
 typedef struct reader_state {
-    /* either a file or a string */
-    FILE *fp;
     const char *text;
+    size_t len;            /* bytes of text (a NUL inside is a bad byte) */
     size_t pos;
     int line;              /* lines handed to inih so far */
     int too_long;          /* line number of an over-long line, or 0 */
@@ -31,49 +30,39 @@ typedef struct parse_state {
     int failed;
 } parse_state;
 
-/* fgets-like; a line that does not fit (no newline, not at the end) is an
- * error, since inih would read its rest as a new line. */
+/* fgets-like over the text; a line ends at LF, CR LF or a lone CR (old Mac
+ * files), handed over with a '\n'.  A line that does not fit (no line end,
+ * not at the end) is an error, since inih would read its rest as a new
+ * line. */
 static char *reader(char *str, int num, void *stream)
 {
     reader_state *r = stream;
-    if (r->too_long || r->bad_byte) return NULL;
-    char *got;
-    if (r->fp) {
-        /* getc, not fgets: a NUL byte would silently cut the line short */
-        int i = 0, ch = EOF;
-        while (i < num - 1 && (ch = getc(r->fp)) != EOF) {
-            if (ch == 0 || (ch < 32 && ch != '\n' && ch != '\r' && ch != '\t')) {
-                r->bad_byte = r->line + 1;
-                return NULL;
-            }
-            str[i++] = (char)ch;
-            if (ch == '\n') break;
+    if (r->too_long || r->bad_byte || r->pos >= r->len) return NULL;
+    int i = 0, ended = 0;
+    while (i < num - 1 && r->pos < r->len) {
+        unsigned char ch = (unsigned char)r->text[r->pos++];
+        if (ch == '\r') {
+            if (r->pos < r->len && r->text[r->pos] == '\n') r->pos++;
+            ch = '\n';
         }
-        if (i == 0) return NULL;
-        str[i] = '\0';
-        got = str;
-    } else {
-        if (!r->text[r->pos]) return NULL;
-        int i = 0;
-        while (i < num - 1 && r->text[r->pos]) {
-            char ch = r->text[r->pos++];
-            str[i++] = ch;
-            if (ch == '\n') break;
-        }
-        str[i] = '\0';
-        got = str;
-    }
-    r->line++;
-    r->maxlen = num - 2;
-    size_t len = strlen(str);
-    if (len == (size_t)num - 1 && str[len - 1] != '\n') {
-        int at_end = r->fp ? (ungetc(fgetc(r->fp), r->fp) == EOF) : !r->text[r->pos];
-        if (!at_end) {
-            r->too_long = r->line;
+        if (ch == 0 || (ch < 32 && ch != '\n' && ch != '\t')) {
+            r->bad_byte = r->line + 1;
             return NULL;
         }
+        str[i++] = (char)ch;
+        if (ch == '\n') {
+            ended = 1;
+            break;
+        }
     }
-    return got;
+    str[i] = '\0';
+    r->line++;
+    r->maxlen = num - 2;
+    if (!ended && r->pos < r->len) {
+        r->too_long = r->line;
+        return NULL;
+    }
+    return str;
 }
 
 static int handler(void *user, const char *section, const char *name, const char *value)
@@ -183,12 +172,15 @@ static int parse_common(so_ptext *t, reader_state rd, const char *name, so_error
 
 int so_ptext_read(so_ptext *t, const char *path, so_error *err)
 {
-    FILE *fp = fopen(path, "r");
-    if (!fp) return so_error_set(err, SO_EINPUT, "%s: cannot open: %s", path, strerror(errno));
+    char *text = NULL;
+    size_t len = 0;
+    int rc = so_read_file(path, so_input_limit(SO_INPUT_PROBLEM), &text, &len, err);
+    if (rc) return rc;
     reader_state rd = {0};
-    rd.fp = fp;
-    int rc = parse_common(t, rd, path, err);
-    fclose(fp);
+    rd.text = text;
+    rd.len = len;
+    rc = parse_common(t, rd, path, err);
+    free(text);
     return rc;
 }
 
@@ -196,6 +188,7 @@ int so_ptext_parse(so_ptext *t, const char *text, const char *name, so_error *er
 {
     reader_state rd = {0};
     rd.text = text;
+    rd.len = strlen(text);
     return parse_common(t, rd, name, err);
 }
 

@@ -94,7 +94,7 @@ int so_csv_rows_read(const char *path, int ncol, so_csv_rows *r, so_error *err)
     char *text = NULL;
     size_t len = 0;
     errno = 0;
-    int rc = so_read_file(path, 0, &text, &len, err);
+    int rc = so_read_file(path, so_input_limit(SO_INPUT_CSV), &text, &len, err);
     if (rc == SO_EINPUT && errno == ENOENT) { /* no file yet: a fresh run */
         so_error_clear(err);
         return -1;

@@ -284,7 +284,7 @@ int so_summary_read(const char *path, so_summary **out, so_error *err)
     *out = NULL;
     char *buf = NULL;
     size_t n = 0;
-    int rc = so_read_file(path, 0, &buf, &n, err);
+    int rc = so_read_file(path, so_input_limit(SO_INPUT_CSV), &buf, &n, err);
     if (rc) return rc;
     if (strlen(buf) != n) {
         free(buf);

@@ -5,6 +5,36 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+
+static _Thread_local so_read_hook_fn read_hook;
+static _Thread_local void *read_hook_user;
+
+void so_read_hook_set(so_read_hook_fn fn, void *user)
+{
+    read_hook = fn;
+    read_hook_user = user;
+}
+
+unsigned long long so_fnv64(unsigned long long h, const void *data, size_t len)
+{
+    const unsigned char *p = data;
+    for (size_t i = 0; i < len; i++) h = (h ^ p[i]) * 1099511628211ULL;
+    return h;
+}
+
+size_t so_input_limit(so_input_kind kind)
+{
+    const char *env = getenv("SWINGOPT_MAX_INPUT_MIB");
+    if (env && *env) {
+        char *end;
+        errno = 0;
+        unsigned long long v = strtoull(env, &end, 10);
+        if (!*end && errno == 0 && v >= 1 && v <= (1ULL << 20)) return (size_t)v << 20;
+    }
+    static const size_t mib[] = {64, 512, 512, 4};
+    return mib[kind] << 20;
+}
 
 int so_read_file(const char *path, size_t max_bytes, char **text, size_t *len, so_error *err)
 {
@@ -16,6 +46,22 @@ int so_read_file(const char *path, size_t max_bytes, char **text, size_t *len, s
         so_error_set(err, SO_EINPUT, "%s: cannot open: %s", path, strerror(e));
         errno = e;
         return SO_EINPUT;
+    }
+    struct stat st;
+    if (fstat(fileno(fp), &st) == 0) {
+        int bad = 0;
+        if (S_ISDIR(st.st_mode))
+            bad = so_error_set(err, SO_EINPUT, "%s: is a directory, not a file", path);
+        else if (max_bytes && S_ISREG(st.st_mode) && (unsigned long long)st.st_size > max_bytes)
+            bad = so_error_set(err, SO_EINPUT,
+                               "%s: file too large (%.1f MiB, over the limit of %zu MiB; the "
+                               "environment variable SWINGOPT_MAX_INPUT_MIB raises it)",
+                               path, (double)st.st_size / 1048576.0, max_bytes >> 20);
+        if (bad) {
+            fclose(fp);
+            errno = 0;
+            return bad;
+        }
     }
     size_t cap = (size_t)1 << 16, n = 0;
     char *buf = malloc(cap);
@@ -33,8 +79,9 @@ int so_read_file(const char *path, size_t max_bytes, char **text, size_t *len, s
         size_t got = fread(buf + n, 1, cap - n - 1, fp);
         n += got;
         if (max_bytes && n > max_bytes)
-            rc = so_error_set(err, SO_EINPUT, "%s: file too large (over %zu MiB)", path,
-                              max_bytes >> 20);
+            rc = so_error_set(err, SO_EINPUT,
+                              "%s: file too large (over the limit of %zu MiB; the environment "
+                              "variable SWINGOPT_MAX_INPUT_MIB raises it)", path, max_bytes >> 20);
         if (got == 0) break;
     }
     if (!rc && ferror(fp)) rc = so_error_set(err, SO_EINPUT, "%s: read error", path);
@@ -44,6 +91,7 @@ int so_read_file(const char *path, size_t max_bytes, char **text, size_t *len, s
         return rc;
     }
     buf[n] = '\0';
+    if (read_hook) read_hook(path, buf, n, read_hook_user);
     *text = buf;
     if (len) *len = n;
     return SO_OK;
