@@ -161,6 +161,8 @@ void so_sweep_free(so_sweep *s)
         for (int i = 0; i < s->param[k].n; i++) free(s->param[k].values[i]);
         free(s->param[k].values);
     }
+    for (int i = 0; i < s->ninput; i++) free(s->input[i]);
+    free(s->input);
     so_ptext_free(&s->text);
     so_resources_free(s->res);
     free(s);
@@ -344,8 +346,96 @@ static void make_columns(so_sweep *s)
     s->ncolumns = 1 + s->nparam + 1 + nm + 1;
 }
 
+/* ---- the files a sweep reads ------------------------------------------------------ */
+
+/* The read hook while the sweep is read: every file read (problem, base,
+ * models, data, torques) is listed once with the hash of its content. */
+static void add_input(so_sweep *s, const char *path, unsigned long long hash)
+{
+    for (int i = 0; i < s->ninput; i++)
+        if (!strcmp(s->input[i] + 17, path)) return;
+    char **ni = realloc(s->input, (size_t)(s->ninput + 1) * sizeof *ni);
+    if (!ni) return;
+    s->input = ni;
+    size_t n = strlen(path) + 18;
+    char *e = malloc(n);
+    if (!e) return;
+    snprintf(e, n, "%016llx %s", hash, path);
+    s->input[s->ninput++] = e;
+}
+
+static void note_input(const char *path, const char *text, size_t len, void *user)
+{
+    add_input(user, path, so_fnv64(SO_FNV_START, text, len));
+}
+
+/* whether entry e leaves the rows alone (output names, the figure) */
+static int output_entry(const so_entry *e)
+{
+    return !strcmp(e->section, "plot") || !strcmp(e->key, "out") || !strcmp(e->key, "summary") ||
+           !strcmp(e->key, "plot");
+}
+
+/* The problem and base files: what they say (their entries but the output
+ * names and the figure), so that moving or renaming an output keeps the
+ * sweep; listed first (s->nproblem of them). */
+static void note_problem_files(so_sweep *s)
+{
+    for (int f = 0; f < s->text.nfiles; f++) {
+        unsigned long long h = SO_FNV_START;
+        for (int i = 0; i < s->text.n; i++) {
+            const so_entry *e = &s->text.e[i];
+            if (e->file != s->text.files[f] || output_entry(e)) continue;
+            h = fnv(h, e->section);
+            h = fnv(h, e->key);
+            h = fnv(h, e->value);
+        }
+        add_input(s, s->text.files[f], h);
+    }
+    s->nproblem = s->ninput;
+}
+
+/* Files a task reads only when it runs (prepare's kinematics and GRF):
+ * the values that name an existing regular file are hashed too. */
+static void note_named_files(so_sweep *s)
+{
+    for (int i = 0; i < s->text.n; i++) {
+        const so_entry *e = &s->text.e[i];
+        if (output_entry(e) || so_has_ref(e->value)) continue;
+        struct stat st;
+        if (stat(e->value, &st) || !S_ISREG(st.st_mode)) continue;
+        char *text = NULL;
+        so_read_file(e->value, so_input_limit(SO_INPUT_MOTION), &text, NULL, NULL);
+        free(text);
+    }
+}
+
+/* "HASH PATH" lines: the path of the first entry of a that b lacks or
+ * holds with another hash (into what, n bytes), or 0 if none. */
+static int changed_input(const char *a, char *const *b, int nb, char *what, size_t n)
+{
+    for (const char *l = a; l && *l;) {
+        const char *nl = strchr(l, '\n');
+        size_t len = nl ? (size_t)(nl - l) : strlen(l);
+        int same = 0, seen = 0;
+        for (int k = 0; k < nb && !seen; k++) {
+            size_t bl = strlen(b[k]);
+            if (bl == len && !strncmp(b[k], l, len)) same = seen = 1;
+            else if (len > 17 && bl > 17 && bl - 17 == len - 17 && !strncmp(b[k] + 17, l + 17, len - 17))
+                seen = 1;
+        }
+        if (!same && len > 17) {
+            if (!seen) return 0; /* other files: another sweep */
+            snprintf(what, n, "%.*s has changed", (int)(len - 17), l + 17);
+            return 1;
+        }
+        l = nl ? nl + 1 : NULL;
+    }
+    return 0;
+}
+
 /* the id: a hash of everything that changes the rows (not the output
- * names nor the [plot] section) */
+ * names nor the [plot] section), the content of every file read included */
 static uint64_t sweep_id(const so_sweep *s)
 {
     uint64_t h = 1469598103934665603ULL;
@@ -364,6 +454,8 @@ static uint64_t sweep_id(const so_sweep *s)
         h = fnv(h, e->key);
         h = fnv(h, e->value);
     }
+    /* the problem files' entries are in already: not their names */
+    for (int i = s->nproblem; i < s->ninput; i++) h = fnv(h, s->input[i]);
     return h;
 }
 
@@ -383,11 +475,15 @@ int so_sweep_read(const char *path, so_sweep **out, so_error *err)
     snprintf(s->out, sizeof s->out, "results/%s.csv", s->name);
 
     int rc = read_text(s, path, err);
+    if (!rc) note_problem_files(s);
+    so_read_hook_set(note_input, s);
     if (!rc) rc = read_params(s, path, err);
     if (!rc) rc = check_refs(s, err);
     if (!rc) rc = count_points(s, err);
     if (!rc && !(s->res = so_resources_create())) rc = so_error_set(err, SO_ENUMERIC, "out of memory");
     if (!rc) rc = check_points(s, err);
+    if (!rc) note_named_files(s);
+    so_read_hook_set(NULL, NULL);
     if (rc) {
         so_sweep_free(s);
         return rc;
@@ -637,7 +733,8 @@ static int resume_journal(pool *P, const run_plan *pl, so_error *err)
     const so_sweep *s = P->s;
     so_csv_rows old;
     int got = so_csv_rows_read(pl->out, s->ncolumns, &old, err);
-    if (got > 0) return got;
+    if (got == -2) so_error_clear(err); /* an empty or cut result: nothing to take */
+    else if (got > 0) return got;
     if (got == 0) {
         if (!P->o->restart && !strcmp(old.header, pl->header) && !strcmp(old.columns, s->columns))
             adopt_rows(P, &old, pl);
@@ -645,8 +742,31 @@ static int resume_journal(pool *P, const run_plan *pl, so_error *err)
     }
     const char *part = pl->part;
     got = so_csv_rows_read(part, s->ncolumns, &old, err);
+    if (got == -2) {
+        /* empty, or its header cut short by an interrupted start: it holds
+         * no rows, so it is no journal */
+        so_error_clear(err);
+        if (unlink(part) != 0)
+            return so_error_set(err, SO_EINPUT, "%s: an empty journal that cannot be removed: %s",
+                                part, strerror(errno));
+        got = -1;
+    }
+    if (got > 0 && err) {
+        size_t u = strlen(err->msg);
+        snprintf(err->msg + u, sizeof err->msg - u, " (the sweep's journal: remove it, or pass --restart)");
+    }
     if (got > 0) return got;
     if (got == 0) {
+        char what[SO_PATH_MAX + 32];
+        if (strcmp(old.header, pl->header) && old.inputs &&
+            changed_input(old.inputs, s->input, s->ninput, what, sizeof what)) {
+            int rc = so_error_set(err, SO_EINPUT,
+                                  "%s: cannot resume: %s since the journal was written (its rows are "
+                                  "of the old content); pass --restart to run the sweep again",
+                                  part, what);
+            so_csv_rows_free(&old);
+            return rc;
+        }
         if (strcmp(old.header, pl->header) || strcmp(old.columns, s->columns)) {
             int rc = so_error_set(err, SO_EINPUT,
                                   "%s is the journal of another sweep (or shard, or version):\n  %s\n"
@@ -666,9 +786,17 @@ static int resume_journal(pool *P, const run_plan *pl, so_error *err)
     }
     P->fd = open(part, O_WRONLY | O_APPEND | O_CREAT | O_EXCL, 0644);
     if (P->fd < 0) return so_error_set(err, SO_EINPUT, "%s: cannot create: %s", part, strerror(errno));
-    char head[sizeof pl->header + sizeof s->columns + 4];
-    int hl = snprintf(head, sizeof head, "%s\n%s\n", pl->header, s->columns);
-    if (write(P->fd, head, (size_t)hl) != hl)
+    /* the header, the files read and the columns in one write */
+    size_t cap = sizeof pl->header + sizeof s->columns + 4;
+    for (int i = 0; i < s->ninput; i++) cap += strlen(s->input[i]) + 10;
+    char *head = malloc(cap);
+    if (!head) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    size_t hl = (size_t)snprintf(head, cap, "%s\n", pl->header);
+    for (int i = 0; i < s->ninput; i++) hl += (size_t)snprintf(head + hl, cap - hl, "# input %s\n", s->input[i]);
+    hl += (size_t)snprintf(head + hl, cap - hl, "%s\n", s->columns);
+    ssize_t w = write(P->fd, head, hl);
+    free(head);
+    if (w != (ssize_t)hl)
         return so_error_set(err, SO_EINPUT, "%s: write failed: %s", part, strerror(errno));
     return SO_OK;
 }

@@ -103,14 +103,32 @@ int so_csv_rows_read(const char *path, int ncol, so_csv_rows *r, so_error *err)
     char *p = text;
     /* header and columns */
     char *nl1 = strchr(p, '\n');
-    char *nl2 = nl1 ? strchr(nl1 + 1, '\n') : NULL;
+    /* a journal lists the files the sweep read between header and columns */
+    char *cols = nl1 ? nl1 + 1 : NULL;
+    while (cols && !strncmp(cols, "# input ", 8)) {
+        char *e = strchr(cols, '\n');
+        cols = e ? e + 1 : NULL;
+    }
+    char *nl2 = cols ? strchr(cols, '\n') : NULL;
     if (!nl1 || !nl2 || strncmp(p, "# swingopt sweep ", 17)) {
+        int empty_or_cut = !nl2 && !strncmp(p, "# swingopt sweep ", strlen(p) < 17 ? strlen(p) : 17);
         free(text);
-        return so_error_set(err, SO_EINPUT, "%s:1: not a swingopt sweep result (no '# swingopt "
-                            "sweep' header line and column line)", path);
+        so_error_set(err, SO_EINPUT, "%s:1: not a swingopt sweep result (no '# swingopt "
+                     "sweep' header line and column line)", path);
+        return empty_or_cut ? -2 : SO_EINPUT;
     }
     snprintf(r->header, sizeof r->header, "%.*s", (int)(nl1 - p), p);
-    snprintf(r->columns, sizeof r->columns, "%.*s", (int)(nl2 - nl1 - 1), nl1 + 1);
+    snprintf(r->columns, sizeof r->columns, "%.*s", (int)(nl2 - cols), cols);
+    if (cols > nl1 + 1 && (r->inputs = malloc((size_t)(cols - nl1)))) {
+        size_t j = 0;
+        for (char *q = nl1 + 1; q < cols; q = strchr(q, '\n') + 1) {
+            size_t l = (size_t)(strchr(q, '\n') - q) - 8;
+            memcpy(r->inputs + j, q + 8, l);
+            j += l;
+            r->inputs[j++] = '\n';
+        }
+        r->inputs[j] = '\0';
+    }
     if (ncol <= 0) ncol = count_fields(r->columns);
     p = nl2 + 1;
     r->good_bytes = (long)(p - text);
@@ -147,6 +165,7 @@ void so_csv_rows_free(so_csv_rows *r)
     for (int i = 0; i < r->n; i++) free(r->line[i]);
     free(r->line);
     free(r->index);
+    free(r->inputs);
     memset(r, 0, sizeof *r);
 }
 
@@ -174,7 +193,7 @@ int so_sweep_merge(const char *const *inputs, int n, const char *out, int allow_
         so_csv_rows r;
         int got = so_csv_rows_read(inputs[k], 0, &r, err);
         if (got == -1) { rc = so_error_set(err, SO_EINPUT, "%s: no such file", inputs[k]); break; }
-        if (got) { rc = got; break; }
+        if (got) { rc = SO_EINPUT; break; }
         char b[512];
         int np = 0;
         if (base_header(r.header, b, sizeof b, &np)) {

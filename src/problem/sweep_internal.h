@@ -32,6 +32,9 @@ struct so_sweep {
     so_task task;
     so_resources *res;
     uint64_t id;
+    int nproblem;             /* input[0..nproblem): the problem and base files */
+    int ninput;               /* the files read (problem, base, model, data, torques) */
+    char **input;             /* "HASH PATH", HASH: FNV-1a 64 of the content, 16 hex */
     char header[512];         /* "# swingopt sweep ...", no newline, no shard */
     char columns[4096];       /* "index,...,note", no newline */
     int ncolumns;
@@ -47,7 +50,8 @@ int so_csv_split(const char *line, char *buf, size_t bufsz, char **fields, int m
 /* A result file (final CSV, shard CSV or .part journal). */
 typedef struct so_csv_rows {
     char header[512];         /* first line, no newline */
-    char columns[4096];       /* second line */
+    char columns[4096];       /* second line (after any "# input" lines) */
+    char *inputs;             /* a journal's "# input HASH PATH" lines, "HASH PATH\n" each (malloc'd) */
     int n, cap;
     int *index;
     char **line;              /* complete lines with the newline */
@@ -55,8 +59,9 @@ typedef struct so_csv_rows {
     int bad_lines;            /* lines skipped (wrong field count, no index) */
 } so_csv_rows;
 
-/* Read path; returns SO_OK, -1 if the file does not exist, SO_EINPUT if it
- * has no header.  Lines without a final newline (an interrupted write) and
+/* Read path; returns SO_OK, -1 if the file does not exist, -2 if it is
+ * empty or its header lines are cut short (an interrupted start), SO_EINPUT
+ * if it has no header.  Lines without a final newline (an interrupted write) and
  * lines with the wrong number of fields are skipped (counted in bad_lines);
  * ncol <= 0 takes the count from the columns line. */
 int so_csv_rows_read(const char *path, int ncol, so_csv_rows *r, so_error *err);

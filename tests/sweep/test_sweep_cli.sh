@@ -10,8 +10,9 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cd "$tmp" || exit 1
 
-# rows of a CSV (no header lines), distinct point indices
-rows() { tail -n +3 "$1" | wc -l; }
+# rows of a CSV or journal (not its header, "# input" and column lines),
+# distinct point indices
+rows() { grep -c '^[0-9]' "$1"; }
 distinct() { tail -n +3 "$1" | cut -d, -f1 | sort -u | wc -l; }
 sorted() { tail -n +3 "$1" | cut -d, -f1 | sort -c -n 2>/dev/null; }
 
@@ -100,6 +101,40 @@ grep -q "0 run now, 24 from an earlier run" out.txt && cmp -s res.csv j1.csv; ok
 "$exe" sweep small.ini --out res.csv --no-plot --restart --quiet > /dev/null && cmp -s res.csv j1.csv
 ok $? "--restart discards it"
 
+# the identity is the content of the files read (issue 13 item 6): an
+# edited model reruns a finished sweep and stops a resume
+"$exe" model --out leg.sd > /dev/null
+sed -e 's/^\[forward\]$/[forward]/' -e '/^\[problem\]$/a model = leg.sd' -e '/^\[plot\]/,$d' small.ini > ed.ini
+"$exe" sweep ed.ini --jobs 2 --out ed.csv --quiet > /dev/null; r=$?
+id1=$(head -1 ed.csv | sed 's/.*id //'); cp ed.csv ed_before.csv
+"$exe" sweep ed.ini --out ed.csv > out.txt 2>&1
+[ $r -eq 0 ] && grep -q "0 run now, 24 from an earlier run" out.txt; ok $? "a finished sweep on leg.sd: the rerun runs nothing"
+# the femur 10 % heavier (its first 'mass =' line)
+awk '!d && /^mass = / { printf "mass = %.5f\n", $3 * 1.1; d = 1; next } { print }' leg.sd > leg2.sd && mv leg2.sd leg.sd
+"$exe" sweep ed.ini --jobs 2 --out ed.csv > out.txt 2>&1; r=$?
+id2=$(head -1 ed.csv | sed 's/.*id //')
+[ $r -eq 0 ] && grep -q "24 run now, 0 from an earlier run" out.txt && [ "$id1" != "$id2" ] && ! cmp -s ed.csv ed_before.csv
+ok $? "leg.sd edited: the finished sweep reruns all 24 points (id $id1 -> $id2, other rows)"
+"$exe" sweep ed.ini --jobs 2 --out ed2.csv --max-points 3 --quiet > /dev/null 2>&1
+cp ed2.csv.part journal_before
+awk '!d && /^mass = / { printf "mass = %.5f\n", $3 * 1.1; d = 1; next } { print }' leg.sd > leg2.sd && mv leg2.sd leg.sd
+"$exe" sweep ed.ini --out ed2.csv --quiet > /dev/null 2> err.txt; r=$?
+[ $r -eq 2 ] && grep -q "ed2.csv.part: cannot resume: leg.sd has changed since the journal was written.*--restart" err.txt \
+    && [ "$(wc -l < err.txt)" -eq 1 ] && cmp -s ed2.csv.part journal_before && [ ! -f ed2.csv ]
+ok $? "resume after editing leg.sd: exit 2 naming leg.sd and --restart; the journal untouched"
+"$exe" sweep ed.ini --jobs 2 --out ed2.csv --restart --quiet > /dev/null && [ "$(rows ed2.csv)" -eq 24 ] && [ ! -f ed2.csv.part ]
+ok $? "--restart after the edit runs the 24 points"
+# an empty or cut journal header is no journal
+: > res.csv.part
+"$exe" sweep small.ini --jobs 2 --out res.csv --no-plot --quiet > /dev/null 2> err.txt && cmp -s res.csv j1.csv && [ ! -f res.csv.part ]
+ok $? "an empty journal is no journal: the sweep runs, = the reference"
+printf '# swingopt sweep small: 24 po' > res.csv.part
+"$exe" sweep small.ini --jobs 2 --out res.csv --no-plot --quiet > /dev/null 2>&1 && cmp -s res.csv j1.csv && [ ! -f res.csv.part ]
+ok $? "a journal cut inside its header line is no journal"
+head -1 j1.csv > res.csv.part
+"$exe" sweep small.ini --jobs 2 --out res.csv --no-plot --quiet > /dev/null 2>&1 && cmp -s res.csv j1.csv
+ok $? "a journal cut before its column line is no journal"
+
 # killed: SIGKILL in the middle of a longer sweep, rerun
 cp "$here/long_sweep.ini" long.ini
 "$exe" sweep long.ini --jobs 2 --out ref.csv --quiet > /dev/null; ok $? "reference run of a 184-point sweep"
@@ -107,12 +142,12 @@ cp "$here/long_sweep.ini" long.ini
 pid=$!
 n=0
 for _ in $(seq 1 2000); do
-    [ -f kill.csv.part ] && n=$(($(wc -l < kill.csv.part) - 2))
+    [ -f kill.csv.part ] && n=$(rows kill.csv.part)
     [ "$n" -ge 30 ] && break
     sleep 0.01
 done
 kill -KILL $pid 2>/dev/null; wait $pid 2>/dev/null
-n=$(($(wc -l < kill.csv.part) - 2))
+n=$(rows kill.csv.part)
 [ ! -f kill.csv ] && [ "$n" -ge 30 ] && [ "$n" -lt 184 ]; ok $? "SIGKILL after $n of 184 rows: no CSV, the journal kept"
 "$exe" sweep long.ini --jobs 2 --out kill.csv --quiet > out.txt 2>&1; ok $? "rerun after the kill"
 [ "$(rows kill.csv)" -eq 184 ] && [ "$(distinct kill.csv)" -eq 184 ] && sorted kill.csv; ok $? "184 rows, 184 distinct indices, sorted"
@@ -121,11 +156,11 @@ cmp -s kill.csv ref.csv; ok $? "killed and resumed = uninterrupted, byte for byt
 "$exe" sweep long.ini --jobs 2 --out term.csv --quiet > /dev/null 2> err.txt &
 pid=$!
 for _ in $(seq 1 2000); do
-    [ -f term.csv.part ] && [ $(($(wc -l < term.csv.part) - 2)) -ge 20 ] && break
+    [ -f term.csv.part ] && [ $(rows term.csv.part) -ge 20 ] && break
     sleep 0.01
 done
 kill -TERM $pid; wait $pid; r=$?
-n=$(($(wc -l < term.csv.part) - 2))
+n=$(rows term.csv.part)
 [ $r -eq 3 ] && [ ! -f term.csv ] && [ -z "$(find . -maxdepth 1 -name '*.tmp.*')" ]; ok $? "SIGTERM: exit 3 after $n rows, no CSV, no temporary files"
 [ "$(tail -c 1 term.csv.part | od -An -c | tr -d ' ')" = '\n' ]; ok $? "the journal ends with a whole line"
 "$exe" sweep long.ini --jobs 1 --out term.csv --quiet > /dev/null && cmp -s term.csv ref.csv; ok $? "resumed with --jobs 1 = reference"
