@@ -13,8 +13,14 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The longest token (a name or a number). */
+#define SD_TOKEN_MAX (SO_NAME_LEN * 2)
+
+/* A token: its text in the lexer's pool (NUL-terminated).  The pool holds
+ * at most the text and one NUL a token, so the lexer's memory is
+ * proportional to the file: 2 bytes a byte of text and 16 a token. */
 typedef struct tok {
-    char text[SO_NAME_LEN * 2];
+    const char *text;
     int line;
     int annot;  /* from a "#@" annotation line */
 } tok;
@@ -22,12 +28,14 @@ typedef struct tok {
 typedef struct lexer {
     tok *t;
     int n, cap;
+    char *pool;
+    size_t used;
 } lexer;
 
 static int push(lexer *lx, const char *s, size_t len, int line, int annot,
                 const char *file, so_error *err)
 {
-    if (len >= sizeof lx->t[0].text)
+    if (len >= SD_TOKEN_MAX)
         return so_error_at(err, SO_EINPUT, file, line, "token too long ('%.20s...')", s);
     if (lx->n == lx->cap) {
         int cap = lx->cap ? 2 * lx->cap : 256;
@@ -36,8 +44,11 @@ static int push(lexer *lx, const char *s, size_t len, int line, int annot,
         lx->t = t;
         lx->cap = cap;
     }
-    memcpy(lx->t[lx->n].text, s, len);
-    lx->t[lx->n].text[len] = '\0';
+    char *c = lx->pool + lx->used;
+    memcpy(c, s, len);
+    c[len] = '\0';
+    lx->used += len + 1;
+    lx->t[lx->n].text = c;
     lx->t[lx->n].line = line;
     lx->t[lx->n].annot = annot;
     lx->n++;
@@ -46,10 +57,15 @@ static int push(lexer *lx, const char *s, size_t len, int line, int annot,
 
 static int lex(const char *text, const char *file, lexer *lx, so_error *err)
 {
+    /* a token takes its length and a NUL; tokens do not overlap, so the
+     * pool needs at most 2 len + 1 bytes */
+    lx->pool = malloc(2 * strlen(text) + 1);
+    if (!lx->pool) return so_error_set(err, SO_ENUMERIC, "out of memory");
     int line = 1;
     const char *p = text;
     while (*p) {
-        const char *eol = strchr(p, '\n');
+        /* a line ends at LF, CR LF or a lone CR */
+        const char *eol = strpbrk(p, "\r\n");
         size_t len = eol ? (size_t)(eol - p) : strlen(p);
         int annot = 0;
         size_t start = 0;
@@ -88,7 +104,7 @@ static int lex(const char *text, const char *file, lexer *lx, so_error *err)
             if (rc) return rc;
         }
         if (!eol) break;
-        p = eol + 1;
+        p = eol + (eol[0] == '\r' && eol[1] == '\n' ? 2 : 1);
         line++;
     }
     return SO_OK;
@@ -171,7 +187,7 @@ static int expect_n(parser *ps, const char *key, int line, double *out, int want
 
 static int parse_joint_type(parser *ps, const tok *t, so_body *b)
 {
-    char low[sizeof t->text];
+    char low[SD_TOKEN_MAX];
     size_t n = strlen(t->text);
     for (size_t i = 0; i <= n; i++) low[i] = (char)tolower((unsigned char)t->text[i]);
     b->joint = so_joint_from_name(low);
@@ -548,6 +564,7 @@ so_model *so_model_parse(const char *text, const char *name, so_error *err)
         rc = so_model_build(m, &nm, err);
     }
     free(ps.lx.t);
+    free(ps.lx.pool);
     if (rc) {
         free(m);
         return NULL;

@@ -285,15 +285,15 @@ static int split_lines(parse_state *P, char *buf, so_error *err)
             if (!t) { rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", name); return rc; }
             P->ln = t;
         }
-        char *nl = strchr(p, '\n');
+        /* a line ends at LF, CR LF or a lone CR */
+        char *nl = strpbrk(p, "\r\n");
+        int crlf = nl && nl[0] == '\r' && nl[1] == '\n';
         if (nl) *nl = '\0';
-        size_t len = strlen(p);
-        if (len && p[len - 1] == '\r') p[len - 1] = '\0';
         P->ln[P->nlines].s = p;
         P->ln[P->nlines].no = P->nlines + 1;
         P->nlines++;
         if (!nl) break;
-        p = nl + 1;
+        p = nl + 1 + crlf;
         if (!*p) break;
     }
     /* control characters other than whitespace mean a binary file (the
