@@ -181,14 +181,29 @@ static int base_header(const char *h, char *base, size_t n, int *npoints)
     return 0;
 }
 
+/* a row of a merge: its point, its line and the file it came from */
+typedef struct merge_row {
+    int index;
+    char *line;
+    const char *from;
+} merge_row;
+
+static int by_index(const void *a, const void *b)
+{
+    const merge_row *x = a, *y = b;
+    return (x->index > y->index) - (x->index < y->index);
+}
+
+/* Memory grows with the rows read, not with the point count a header
+ * claims: the rows are collected, sorted, then checked. */
 int so_sweep_merge(const char *const *inputs, int n, const char *out, int allow_partial,
                    so_error *err)
 {
     if (n < 1) return so_error_set(err, SO_EINPUT, "merge: no input files");
     char base[512] = "", columns[4096] = "";
     int npoints = 0, rc = SO_OK;
-    char **row = NULL;
-    const char **from = NULL;
+    merge_row *row = NULL;
+    size_t nrow = 0, cap = 0;
     for (int k = 0; k < n && !rc; k++) {
         so_csv_rows r;
         int got = so_csv_rows_read(inputs[k], 0, &r, err);
@@ -203,9 +218,6 @@ int so_sweep_merge(const char *const *inputs, int n, const char *out, int allow_
             snprintf(base, sizeof base, "%s", b);
             snprintf(columns, sizeof columns, "%s", r.columns);
             npoints = np;
-            row = calloc((size_t)npoints, sizeof *row);
-            from = calloc((size_t)npoints, sizeof *from);
-            if (!row || !from) rc = so_error_set(err, SO_ENUMERIC, "out of memory");
         } else if (strcmp(b, base) || strcmp(r.columns, columns)) {
             rc = so_error_set(err, SO_EINPUT,
                               "%s is from another sweep than %s:\n  '%s'\n  '%s'\n(the id is a "
@@ -215,29 +227,42 @@ int so_sweep_merge(const char *const *inputs, int n, const char *out, int allow_
             fprintf(stderr, "swingopt merge: %s: %d incomplete or malformed line%s skipped\n",
                     inputs[k], r.bad_lines, r.bad_lines == 1 ? "" : "s");
         for (int i = 0; !rc && i < r.n; i++) {
-            int ix = r.index[i];
-            if (ix >= npoints) {
+            if (r.index[i] >= npoints) {
                 rc = so_error_set(err, SO_EINPUT, "%s: row of point %d, but the sweep has %d points",
-                                  inputs[k], ix, npoints);
-            } else if (row[ix]) {
-                if (strcmp(row[ix], r.line[i]))
-                    rc = so_error_set(err, SO_EINPUT,
-                                      "point %d differs between %s and %s (results of different "
-                                      "builds or options?)", ix, from[ix], inputs[k]);
-            } else {
-                row[ix] = r.line[i];
-                r.line[i] = NULL;
-                from[ix] = inputs[k];
+                                  inputs[k], r.index[i], npoints);
+                break;
             }
+            if (nrow == cap) {
+                size_t nc = cap ? 2 * cap : 256;
+                merge_row *nr = realloc(row, nc * sizeof *nr);
+                if (!nr) { rc = so_error_set(err, SO_ENUMERIC, "out of memory"); break; }
+                row = nr;
+                cap = nc;
+            }
+            row[nrow++] = (merge_row){r.index[i], r.line[i], inputs[k]};
+            r.line[i] = NULL;
         }
         so_csv_rows_free(&r);
     }
-    int missing = 0, first_missing = -1;
-    for (int i = 0; !rc && i < npoints; i++)
-        if (!row[i]) {
-            if (first_missing < 0) first_missing = i;
-            missing++;
+    /* sorted by point; a point in two files must have equal rows (one kept) */
+    if (!rc && nrow) qsort(row, nrow, sizeof *row, by_index);
+    size_t distinct = 0;
+    int first_missing = -1;
+    for (size_t i = 0; !rc && i < nrow; i++) {
+        if (i && row[i].index == row[i - 1].index) {
+            if (strcmp(row[i].line, row[i - 1].line))
+                rc = so_error_set(err, SO_EINPUT,
+                                  "point %d differs between %s and %s (results of different "
+                                  "builds or options?)", row[i].index, row[i - 1].from, row[i].from);
+            free(row[i].line);
+            row[i].line = NULL;
+            continue;
         }
+        if (first_missing < 0 && row[i].index != (int)distinct) first_missing = (int)distinct;
+        distinct++;
+    }
+    int missing = npoints - (int)distinct;
+    if (!rc && missing && first_missing < 0) first_missing = (int)distinct;
     if (!rc && missing && !allow_partial)
         rc = so_error_set(err, SO_EINPUT,
                           "merge: %d of %d points missing (first: %d); are all shards complete? "
@@ -248,13 +273,12 @@ int so_sweep_merge(const char *const *inputs, int n, const char *out, int allow_
         if (!rc) {
             FILE *fp = of.fp;
             fprintf(fp, "%s\n%s\n", base, columns);
-            for (int i = 0; i < npoints; i++)
-                if (row[i]) fputs(row[i], fp);
+            for (size_t i = 0; i < nrow; i++)
+                if (row[i].line) fputs(row[i].line, fp);
             rc = so_file_commit(&of, err);
         }
     }
-    for (int i = 0; row && i < npoints; i++) free(row[i]);
+    for (size_t i = 0; i < nrow; i++) free(row[i].line);
     free(row);
-    free(from);
     return rc;
 }
