@@ -21,6 +21,11 @@ extern "C" {
 #endif
 
 #define SO_MAX_BODIES 32
+/* Physical bounds of a model (issue 13 item 8): a body heavier than
+ * 1000 kg is no segment of a leg; gravity beyond 100 m/s^2 (Jupiter has
+ * 24.8) is a typo. */
+#define SO_MAX_BODY_MASS 1000.0
+#define SO_MAX_GRAVITY 100.0
 #define SO_MAX_DOF 48
 #define SO_NAME_LEN 64
 

@@ -55,6 +55,11 @@ static int parse(so_task task, int argc, char **argv, cli_inputs *in, given *g, 
     int c, rc;
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
         if (c >= O_TABLE) {
+            const char *key = to[c - O_TABLE].key;
+            if (to[c - O_TABLE].arg && !optarg[0] &&
+                (!strcmp(key, "out") || !strcmp(key, "summary") || !strncmp(key, "plot", 4)))
+                return cli_usage(cmd, "--%s '': an empty file name (give a path%s)", key,
+                                 strcmp(key, "out") ? ", or none" : "");
             g->value[c - O_TABLE] = to[c - O_TABLE].arg ? optarg : "yes";
             continue;
         }

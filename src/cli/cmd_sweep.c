@@ -2,6 +2,7 @@
  * threads, resumably (swingopt/sweep.h). */
 #include "cli.h"
 #include "swingopt/sweep.h"
+#include "swingopt/plot.h"
 
 #include <getopt.h>
 #include <stdio.h>
@@ -179,7 +180,10 @@ int cmd_sweep(int argc, char **argv)
                 return cli_usage(CMD, "--shard: expected K/N with 1 <= K <= N, not '%s'", optarg);
             break;
         }
-        case 'o': so.out = optarg; break;
+        case 'o':
+            if (!optarg[0]) return cli_usage(CMD, "--out '': an empty file name (give a path)");
+            so.out = optarg;
+            break;
         case 'r': so.restart = 1; break;
         case 'p': plot = optarg; break;
         case 'n': no_plot = 1; break;
@@ -197,6 +201,10 @@ int cmd_sweep(int argc, char **argv)
     if (optind >= argc) return cli_usage(CMD, "no sweep file given");
     if (optind + 1 < argc) return cli_usage(CMD, "unexpected argument '%s'", argv[optind + 1]);
     if (plot && no_plot) return cli_usage(CMD, "--plot and --no-plot contradict each other");
+    /* before the sweep runs, not after hours of it */
+    if (plot && !so_plot_device_for(plot))
+        return cli_usage(CMD, "--plot '%s': cannot tell the plot format from the extension (use "
+                         ".png, .svg or .pdf)", plot);
     so_error err = {0};
     so_sweep *s = NULL;
     if ((rc = so_sweep_read(argv[optind], &s, &err))) return cli_fail(CMD, &err);

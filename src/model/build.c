@@ -26,6 +26,17 @@ int so_inertia_check(const double I[9], const char *body, const char *file, int 
         return so_error_at(err, SO_EINPUT, file, line,
                            "inertia of body '%s' is not positive definite (leading minors %g, %g, %g)",
                            body, d1, d2, d3);
+    /* the diagonal of an inertia tensor in any frame obeys the triangle
+     * inequality: Ixx + Iyy = integral of (x^2 + y^2 + 2 z^2) dm >= Izz */
+    static const char *const ax[3] = {"Ixx", "Iyy", "Izz"};
+    for (int k = 0; k < 3; k++) {
+        double a = I[4 * ((k + 1) % 3)], b = I[4 * ((k + 2) % 3)], c = I[4 * k];
+        if (a + b < c * (1.0 - 1e-9))
+            return so_error_at(err, SO_EINPUT, file, line,
+                               "inertia of body '%s' violates the triangle inequality: %s + %s = %g < "
+                               "%s = %g (no rigid body has these moments)",
+                               body, ax[(k + 1) % 3], ax[(k + 2) % 3], a + b, ax[k], c);
+    }
     return SO_OK;
 }
 

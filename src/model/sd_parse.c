@@ -221,7 +221,14 @@ static int kw_gravity(parser *ps, int line, int bi)
         return so_error_at(ps->err, SO_EINPUT, ps->file, line,
                            "gravity given twice (first at line %d)", ps->gravity_line);
     ps->gravity_line = line;
-    return expect_n(ps, "gravity", line, ps->m->gravity, 3);
+    int rc = expect_n(ps, "gravity", line, ps->m->gravity, 3);
+    const double *g = ps->m->gravity;
+    double gn = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+    if (!rc && gn > SO_MAX_GRAVITY)
+        rc = so_error_at(ps->err, SO_EINPUT, ps->file, line,
+                         "gravity of %g m/s^2 is beyond the physical bound of %g m/s^2", gn,
+                         SO_MAX_GRAVITY);
+    return rc;
 }
 
 static int kw_language(parser *ps, int line, int bi)
@@ -312,6 +319,10 @@ static int kw_mass(parser *ps, int line, int bi)
     if (!(b->mass > 0.0))
         return so_error_at(ps->err, SO_EINPUT, ps->file, line,
                            "mass of body '%s' must be positive (got %g)", b->name, b->mass);
+    if (b->mass > SO_MAX_BODY_MASS)
+        return so_error_at(ps->err, SO_EINPUT, ps->file, line,
+                           "mass of body '%s' is %g kg, beyond the physical bound of %g kg for a "
+                           "segment of a leg", b->name, b->mass, SO_MAX_BODY_MASS);
     ps->have_mass[bi] = 1;
     return SO_OK;
 }

@@ -299,6 +299,30 @@ void so_task_set_default_threads(so_task_spec *t, int threads)
 
 /* ---- running ---------------------------------------------------------------------- */
 
+/* A result holding NaN or an overflow is a numerical failure, never a
+ * summary of nulls: the first non-finite value of the trajectory is named. */
+static int result_finite(so_task_result *r, so_error *err)
+{
+    const so_traj *tr = so_task_traj(r);
+    if (!tr || !tr->t) return SO_OK;
+    const size_t nd = (size_t)tr->ndof, n = (size_t)tr->n;
+    const double *arr[4] = {tr->q, tr->u, tr->udot, tr->tau};
+    static const char *const what[4] = {"angle", "speed", "acceleration", "torque"};
+    for (int a = 0; a < 4; a++) {
+        if (!arr[a]) continue;
+        for (size_t k = 0; k < n * nd; k++)
+            if (!isfinite(arr[a][k])) {
+                size_t row = k / nd;
+                const char *lab = tr->label[k % nd][0] ? tr->label[k % nd] : "?";
+                return so_error_set(err, SO_ENUMERIC,
+                                    "the result is not finite (%s of %s = %g at t = %g "
+                                    "s): a numerical failure (overflow or NaN); try a tighter rtol, "
+                                    "smaller gains or weights", what[a], lab, arr[a][k], tr->t[row]);
+            }
+    }
+    return SO_OK;
+}
+
 int so_task_run(const so_task_spec *t, so_task_result **out, so_error *err)
 {
     *out = NULL;
@@ -313,6 +337,7 @@ int so_task_run(const so_task_spec *t, so_task_result **out, so_error *err)
         so_task_result_free(r);
         return rc;
     }
+    if (!rc) rc = result_finite(r, err);
     if (rc && r->state == SO_RUN_OK) r->state = SO_RUN_FAILED;
     if (rc) r->run_err = err ? *err : (so_error){0};
     if (rc && !r->note[0] && err) snprintf(r->note, sizeof r->note, "%.500s", err->msg);
