@@ -23,9 +23,81 @@ static int column_varies(const so_motion *mo, int c)
     return 0;
 }
 
+/* Defaults: calibrated on the shipped data (see README, "Checks of the
+ * input data"). */
+#define SO_SWING_TOL_Q_DEG 1.0
+#define SO_SWING_TOL_U_DEG_S 10.0
+#define SO_SWING_JUMP_DEG 60.0
+
+/* The tolerance of the speed and acceleration check (deg, deg/s), or its
+ * override SWINGOPT_CONSISTENCY_TOL (a number of degrees; 0 turns the
+ * check off). */
+static double consistency_tol(int acc)
+{
+    const char *e = getenv("SWINGOPT_CONSISTENCY_TOL");
+    if (e && *e) {
+        char *end;
+        double v = strtod(e, &end);
+        if (!*end && v >= 0 && isfinite(v)) return acc ? 10.0 * v : v;
+    }
+    return acc ? SO_SWING_TOL_U_DEG_S : SO_SWING_TOL_Q_DEG;
+}
+
+/* Inputs that disagree with themselves (issue 13 item 8): a given speed
+ * column integrated over the swing (trapezoid rule from the first row)
+ * must give the positions, a given acceleration column the speeds; the
+ * worst mismatch of a rotation is reported in degrees (deg/s): refused
+ * above the tolerance, a warning above a quarter of it.  A jump between
+ * two rows larger than SO_SWING_JUMP_DEG is refused (an angle that wraps,
+ * a unit mix-up). */
+static int check_consistent(const so_model *m, const so_motion *mo, const so_traj *s,
+                            const int *given_u, const int *given_a, so_error *err)
+{
+    const int n = s->n, nd = s->ndof;
+    for (int i = 0; i < nd; i++) {
+        if (m->dof_kind[i] != SO_AXIS_ROT) continue;
+        const double deg = 180.0 / M_PI;
+        for (int r = 1; r < n; r++) {
+            double d = (s->q[(size_t)r * nd + i] - s->q[(size_t)(r - 1) * nd + i]) * deg;
+            if (fabs(d) > SO_SWING_JUMP_DEG)
+                return so_error_set(err, SO_EINPUT,
+                                    "%s: coordinate '%s' jumps by %.1f deg between t = %g and %g s "
+                                    "(more than %g deg between two rows: a wrapped angle or a unit "
+                                    "mix-up?)", mo->path, m->dof_name[i], d, s->t[r - 1], s->t[r],
+                                    SO_SWING_JUMP_DEG);
+        }
+        for (int pass = 0; pass < 2; pass++) {
+            if (!(pass ? given_a[i] : given_u[i])) continue;
+            const double *x = pass ? s->u : s->q, *dx = pass ? s->udot : s->u;
+            double integral = x[i], worst = 0, at = s->t[0];
+            for (int r = 1; r < n; r++) {
+                integral += 0.5 * (s->t[r] - s->t[r - 1]) * (dx[(size_t)(r - 1) * nd + i] + dx[(size_t)r * nd + i]);
+                double e = fabs(integral - x[(size_t)r * nd + i]) * deg;
+                if (e > worst) { worst = e; at = s->t[r]; }
+            }
+            double tol = consistency_tol(pass);
+            const char *unit = pass ? "deg/s" : "deg";
+            const char *what = pass ? "acceleration" : "speed";
+            const char *of = pass ? "speeds" : "positions";
+            if (tol > 0 && worst > tol)
+                return so_error_set(err, SO_EINPUT,
+                                    "%s: the %s column of '%s' disagrees with its %s: integrated "
+                                    "over the swing it is off by %.3g %s at t = %g s (tolerance %g "
+                                    "%s; SWINGOPT_CONSISTENCY_TOL=DEG changes it)", mo->path, what,
+                                    m->dof_name[i], of, worst, unit, at, tol, unit);
+            if (tol > 0 && worst > 0.25 * tol)
+                fprintf(stderr, "swingopt: warning: %s: the %s column of '%s' is off its %s by %.3g "
+                        "%s (tolerance %g %s)\n", mo->path, what, m->dof_name[i], of, worst, unit, tol,
+                        unit);
+        }
+    }
+    return SO_OK;
+}
+
 int so_swing_from_motion(const so_model *m, const so_motion *mo, const so_map_opts *opts,
                          so_traj **out, so_error *err)
 {
+    int given_u[SO_MAX_DOF] = {0}, given_a[SO_MAX_DOF] = {0};
     static const so_map_opts defaults = {0};
     if (!opts) opts = &defaults;
     *out = NULL;
@@ -68,6 +140,8 @@ int so_swing_from_motion(const so_model *m, const so_motion *mo, const so_map_op
                                 cu < 0 ? why_u : why_a, c,
                                 cu < 0 ? "vel, _u, _speed" : "acc, _accel, _udot");
         }
+        given_u[i] = cu >= 0;
+        given_a[i] = ca >= 0;
         for (int r = 0; r < n; r++) {
             s->q[(size_t)r * nd + i] = so_motion_get(mo, r, cq) * scale;
             if (cu >= 0) s->u[(size_t)r * nd + i] = so_motion_get(mo, r, cu) * scale;
@@ -95,6 +169,10 @@ int so_swing_from_motion(const so_model *m, const so_motion *mo, const so_map_op
         }
     }
     free(col);
+    if ((rc = check_consistent(m, mo, s, given_u, given_a, err))) {
+        so_traj_delete(s);
+        return rc;
+    }
     *out = s;
     return SO_OK;
 }
