@@ -21,6 +21,9 @@ extern "C" {
 #endif
 
 /* A finite number / an integer in +-1e9 (surrounding blanks allowed). */
+/* 1 if v is a number below the smallest normal double (2.2e-308) that is
+ * not zero: a subnormal (or an underflow to 0), named as such in messages. */
+int so_is_subnormal_text(const char *v);
 int so_opt_double(const char *v, const char *key, const char *file, int line, double *x,
                   so_error *err);
 int so_opt_int(const char *v, const char *key, const char *file, int line, int *x, so_error *err);

@@ -5,6 +5,7 @@
  * and a value list may span lines ("inertia = ..." over three lines). */
 #include "model/joint.h"
 #include "model/model_internal.h"
+#include "swingopt/options.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -161,7 +162,10 @@ static int numbers(parser *ps, const char *key, int line, double *out, int max, 
             break;
         if (!is_number(t->text, &x))
             return so_error_at(ps->err, SO_EINPUT, ps->file, t->line,
-                               "%s: '%s' is not a finite number", key, t->text);
+                               so_is_subnormal_text(t->text)
+                                   ? "%s: '%s' is a subnormal number (below 2.2e-308, the smallest "
+                                     "normal double): not a usable value"
+                                   : "%s: '%s' is not a finite number", key, t->text);
         if (n == max)
             return so_error_at(ps->err, SO_EINPUT, ps->file, line,
                                "%s: more than %d numbers", key, max);

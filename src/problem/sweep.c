@@ -70,7 +70,8 @@ static int parse_param(so_sweep_param *p, const char *value, so_error *err)
         if ((rc = three_numbers(s + 9, x, err, f, l, lg ? "logspace A B N" : "linspace A B N"))) return rc;
         int n = (int)x[2];
         if (x[2] != n || n < 1 || n > SO_SWEEP_MAX_POINTS)
-            return so_error_at(err, SO_EINPUT, f, l, "%s: N must be a whole number >= 1", p->name);
+            return so_error_at(err, SO_EINPUT, f, l, "%s: N must be a whole number 1..%d (the most "
+                               "points a sweep may have)", p->name, SO_SWEEP_MAX_POINTS);
         if (lg && !(x[0] > 0 && x[1] > 0))
             return so_error_at(err, SO_EINPUT, f, l, "%s: logspace needs A > 0 and B > 0", p->name);
         double scale = fmax(fabs(x[0]), fabs(x[1]));
@@ -286,7 +287,8 @@ static int count_points(so_sweep *s, so_error *err)
             np *= p->n;
             if (np > SO_SWEEP_MAX_POINTS)
                 return so_error_at(err, SO_EINPUT, p->file, p->line,
-                                   "the grid has more than %d points", SO_SWEEP_MAX_POINTS);
+                                   "the grid has more than %d points (the most a sweep may have; "
+                                   "split it into several sweeps)", SO_SWEEP_MAX_POINTS);
         }
     }
     s->npoints = (int)np;

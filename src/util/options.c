@@ -3,6 +3,7 @@
 #include "swingopt/options.h"
 
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,9 +18,23 @@ int so_opt_double(const char *v, const char *key, const char *file, int line, do
     double d = strtod(v, &end);
     while (end && (*end == ' ' || *end == '\t')) end++;
     if (end == v || !end || *end || errno == ERANGE || !isfinite(d))
-        return so_error_at(err, SO_EINPUT, file, line, "%s: '%s' is not a finite number", key, v);
+        return so_error_at(err, SO_EINPUT, file, line,
+                           so_is_subnormal_text(v) ? "%s: '%s' is a subnormal number (below "
+                                                     "2.2e-308, the smallest normal double): not a "
+                                                     "usable value"
+                                                   : "%s: '%s' is not a finite number", key, v);
     *x = d;
     return SO_OK;
+}
+
+int so_is_subnormal_text(const char *v)
+{
+    char *end = NULL;
+    errno = 0;
+    double d = strtod(v, &end);
+    while (end && (*end == ' ' || *end == '\t')) end++;
+    return end != v && end && !*end && isfinite(d) && fabs(d) < DBL_MIN &&
+           (errno == ERANGE || d != 0.0);
 }
 
 int so_opt_int(const char *v, const char *key, const char *file, int line, int *x, so_error *err)
