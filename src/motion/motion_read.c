@@ -137,6 +137,7 @@ typedef struct {
     int simm_keywords;
     long datacolumns, datarows; int datacolumns_line, datarows_line;
     long nrows_kv, ncols_kv; int nrows_line, ncols_line;
+    double range0, range1; int range_line;   /* SIMM's "range T0 T1" (line 0: none) */
     int in_degrees;          /* -1 unknown */
     char comment[512];
 } header_info;
@@ -205,6 +206,9 @@ static int parse_header(const char *file, text_line *ln, int nlines, header_info
             if (nf != 2 || parse_num(f[0], &a) || parse_num(f[1], &b))
                 return so_error_at(err, SO_EINPUT, file, ln[i].no,
                                    "range '%s': expected two numbers", rest);
+            h->range0 = a;
+            h->range1 = b;
+            h->range_line = ln[i].no;
             h->simm_keywords = 1;
         } else if (was_first && !h->have_name) {
             /* OpenSim's free-text first line is the table's name */
@@ -563,6 +567,21 @@ static int check_motion(parse_state *P, so_error *err)
     return rc;
 }
 
+/* A header "range T0 T1" must be the time span of the rows (within half
+ * a mean sample step): one that contradicts them is refused. */
+static int check_range(parse_state *P, so_error *err)
+{
+    if (!P->h.range_line || P->nrow < 2) return SO_OK;
+    const so_motion *mo = P->mo;
+    double t0 = so_motion_get(mo, 0, 0), t1 = so_motion_get(mo, P->nrow - 1, 0);
+    double slack = 0.5 * (t1 - t0) / (P->nrow - 1) + 1e-9;
+    if (fabs(P->h.range0 - t0) > slack || fabs(P->h.range1 - t1) > slack)
+        return so_error_at(err, SO_EINPUT, P->name, P->h.range_line,
+                           "range %g %g contradicts the rows, which span %g .. %g s", P->h.range0,
+                           P->h.range1, t0, t1);
+    return SO_OK;
+}
+
 int so_motion_parse(const char *text, const char *name,
                     const so_motion_read_opts *opts, so_motion **out,
                     so_error *err)
@@ -580,6 +599,7 @@ int so_motion_parse(const char *text, const char *name,
     if (!rc) rc = read_labels(&P, err);
     if (!rc) rc = read_rows(&P, err);
     if (!rc) rc = check_motion(&P, err);
+    if (!rc) rc = check_range(&P, err);
     free(P.label_tok);
     free(P.fields);
     free(P.ln);

@@ -76,6 +76,8 @@ for i in range(40):
 w("many_bodies.sd", "\n".join(chain) + "\n")
 # problem file: a line longer than inih takes
 w("long_line.ini", "[problem]\ntask = inverse\n; " + "x" * 10000 + "\n")
+# issue 13.7: a problem file over the 4 MiB limit of problem files
+w("p13_big.ini", "[problem]\ntask = inverse\n" + ("; " + "x" * 1000 + "\n") * 5000)
 # a very long command-line value
 w("long_map", "hip_angle=" + "h" * 100000)
 PY
