@@ -45,6 +45,12 @@ static void usage(FILE *fp)
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         fprintf(fp, "  %-10s %s\n", commands[i].name, commands[i].what);
     fprintf(fp, "\nexit status: 0 success, 1 numerical failure, 2 bad input or usage\n");
+    fprintf(fp, "\ninput checks (see README, \"Bad input\"):\n"
+                "  file size limits: .sd/.osim models 64 MiB, motion, GRF and CSV files 512 MiB,\n"
+                "    problem files 4 MiB; SWINGOPT_MAX_INPUT_MIB=N sets all of them to N MiB\n"
+                "  motion files with speed or acceleration columns: integrated over the swing\n"
+                "    they must match the positions within 1 deg (speeds within 10 deg/s);\n"
+                "    SWINGOPT_CONSISTENCY_TOL=DEG changes it (0: off)\n");
 }
 
 int main(int argc, char **argv)

@@ -76,12 +76,28 @@ static int set(so_task_spec *t, const char *key, const char *v, const char *file
     return SO_OK;
 }
 
+/* A torques file must cover the swing's time span (within a microsecond
+ * per second of swing): torques are not extrapolated. */
+static int torques_cover(const so_task_spec *t, so_error *err)
+{
+    if (t->fwd_drive != 2 || !t->s || t->s->n < 1 || t->fwd_tau.n < 1) return SO_OK;
+    double s0 = t->s->t[0], s1 = t->s->t[t->s->n - 1];
+    double a = t->fwd_tau.t[0], b = t->fwd_tau.t[t->fwd_tau.n - 1];
+    double eps = 1e-9 + 1e-6 * (s1 - s0);
+    if (a > s0 + eps || b < s1 - eps)
+        return so_error_set(err, SO_EINPUT,
+                            "torques: %s covers %g .. %g s, but the swing runs %g .. %g s (torques "
+                            "are not extrapolated)", t->fwd_tau_file, a, b, s0, s1);
+    return SO_OK;
+}
+
 static int check(so_task_spec *t, const char *file, so_error *err)
 {
     so_sim_opts *o = &t->sim;
     if (so_task_flag_message(file, so_sim_check_options(o, t->m, file, err), err)) return SO_EINPUT;
     int rc = so_task_lig_finish(t, file, err);
     if (rc) return rc;
+    if ((rc = torques_cover(t, err))) return rc;
     if (t->lig.n) {
         o->extra = so_ligament_extra;
         o->extra_user = &t->lig;

@@ -15,7 +15,7 @@ static const double l1 = 0.5, lc1 = 0.2, lc2 = 0.3, g = 9.81;
 static const char two_link_sd[] =
     "gravity = 0 -9.81 0\n"
     "body = upper inb = ground joint = pin\n"
-    "mass = 3.0\ninertia = 0.07 0.01 0.05\n"
+    "mass = 3.0\ninertia = 0.06 0.01 0.05\n"
     "bodytojoint = 0 0.2 0\ninbtojoint = 0 0 0\npin = 0 0 1\n"
     "body = lower inb = upper joint = pin\n"
     "mass = 2.0\n"
