@@ -45,14 +45,14 @@ model_src=("$root/src/model/sd_parse.c" "$root/src/model/joint.c" "$root/src/mod
            "$root/src/model/model.c" "$root/src/model/role.c" "$root/src/model/scale.c"
            "$out/default_model.c" "$root/src/util/error.c" "$root/src/util/outfile.c"
            "$root/src/util/files.c" "$root/src/model/function.c" "$root/src/model/moving.c"
-           "$root/src/model/osim.c")
+           "$root/src/model/osim.c" "$root/src/util/options.c")
 xml_libs=($(pkg-config --libs libxml-2.0))
 for t in "${targets[@]}"; do
     case $t in
     sd) src=("${model_src[@]}"); libs=("${xml_libs[@]}" -lm) ;;
     motion) src=("${model_src[@]}" "$root/src/motion/motion_read.c" "$root/src/motion/motion.c"
                  "$root/src/motion/columns.c"); libs=("${xml_libs[@]}" -lm) ;;
-    problem) src=("$root/src/problem/ptext.c" "$root/src/util/error.c"); libs=($(pkg-config --libs inih) -lm) ;;
+    problem) src=("$root/src/problem/ptext.c" "$root/src/util/error.c" "$root/src/util/files.c"); libs=($(pkg-config --libs inih) -lm) ;;
     esac
     "$cc" "${flags[@]}" -o "$out/fuzz_$t" "$root/tests/fuzz/fuzz_$t.c" "${src[@]}" "${libs[@]}" ||
         { echo "fuzz: building fuzz_$t failed" >&2; exit 2; }

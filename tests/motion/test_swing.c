@@ -366,6 +366,11 @@ static void test_default(const so_model *m)
 
 int main(void)
 {
+    /* the tables here carry synthetic speed columns that are not the
+     * derivatives of their positions (mapping and round-trip tests): the
+     * speed-against-position check of the readers is off for them (it has
+     * its cases in tests/bad_inputs) */
+    setenv("SWINGOPT_CONSISTENCY_TOL", "0", 1);
     so_error err = {0};
     so_model *m = so_model_default(&err);
     if (!m) {
