@@ -22,7 +22,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     memcpy(text, data, size);
     text[size] = '\0';
     int lines = 1;
-    for (size_t i = 0; i < size; i++) lines += data[i] == '\n';
+    /* a line ends at LF, CR LF or a lone CR */
+    for (size_t i = 0; i < size; i++)
+        lines += data[i] == '\n' || (data[i] == '\r' && (i + 1 == size || data[i + 1] != '\n'));
     so_ptext t;
     memset(&t, 0, sizeof t);
     so_error err = {0};
