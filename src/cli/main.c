@@ -50,6 +50,12 @@ static void usage(FILE *fp)
                 "  4 environment (disk full, read-only file system, permission denied, out of memory)\n"
                 "Commands that write a result file draw its figure beside it by default\n"
                 "(--plot none: no figure).\n");
+    fprintf(fp, "\ninput checks (see README, \"Bad input\"):\n"
+                "  file size limits: .sd/.osim models 64 MiB, motion, GRF and CSV files 512 MiB,\n"
+                "    problem files 4 MiB; SWINGOPT_MAX_INPUT_MIB=N sets all of them to N MiB\n"
+                "  motion files with speed or acceleration columns: integrated over the swing\n"
+                "    they must match the positions within 1 deg (speeds within 10 deg/s);\n"
+                "    SWINGOPT_CONSISTENCY_TOL=DEG changes it (0: off)\n");
 }
 
 int main(int argc, char **argv)

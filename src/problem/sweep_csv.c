@@ -94,7 +94,7 @@ int so_csv_rows_read(const char *path, int ncol, so_csv_rows *r, so_error *err)
     char *text = NULL;
     size_t len = 0;
     errno = 0;
-    int rc = so_read_file(path, 0, &text, &len, err);
+    int rc = so_read_file(path, so_input_limit(SO_INPUT_CSV), &text, &len, err);
     if (rc == SO_EINPUT && errno == ENOENT) { /* no file yet: a fresh run */
         so_error_clear(err);
         return -1;
@@ -103,14 +103,32 @@ int so_csv_rows_read(const char *path, int ncol, so_csv_rows *r, so_error *err)
     char *p = text;
     /* header and columns */
     char *nl1 = strchr(p, '\n');
-    char *nl2 = nl1 ? strchr(nl1 + 1, '\n') : NULL;
+    /* a journal lists the files the sweep read between header and columns */
+    char *cols = nl1 ? nl1 + 1 : NULL;
+    while (cols && !strncmp(cols, "# input ", 8)) {
+        char *e = strchr(cols, '\n');
+        cols = e ? e + 1 : NULL;
+    }
+    char *nl2 = cols ? strchr(cols, '\n') : NULL;
     if (!nl1 || !nl2 || strncmp(p, "# swingopt sweep ", 17)) {
+        int empty_or_cut = !nl2 && !strncmp(p, "# swingopt sweep ", strlen(p) < 17 ? strlen(p) : 17);
         free(text);
-        return so_error_set(err, SO_EINPUT, "%s:1: not a swingopt sweep result (no '# swingopt "
-                            "sweep' header line and column line)", path);
+        so_error_set(err, SO_EINPUT, "%s:1: not a swingopt sweep result (no '# swingopt "
+                     "sweep' header line and column line)", path);
+        return empty_or_cut ? -2 : SO_EINPUT;
     }
     snprintf(r->header, sizeof r->header, "%.*s", (int)(nl1 - p), p);
-    snprintf(r->columns, sizeof r->columns, "%.*s", (int)(nl2 - nl1 - 1), nl1 + 1);
+    snprintf(r->columns, sizeof r->columns, "%.*s", (int)(nl2 - cols), cols);
+    if (cols > nl1 + 1 && (r->inputs = malloc((size_t)(cols - nl1)))) {
+        size_t j = 0;
+        for (char *q = nl1 + 1; q < cols; q = strchr(q, '\n') + 1) {
+            size_t l = (size_t)(strchr(q, '\n') - q) - 8;
+            memcpy(r->inputs + j, q + 8, l);
+            j += l;
+            r->inputs[j++] = '\n';
+        }
+        r->inputs[j] = '\0';
+    }
     if (ncol <= 0) ncol = count_fields(r->columns);
     p = nl2 + 1;
     r->good_bytes = (long)(p - text);
@@ -147,6 +165,7 @@ void so_csv_rows_free(so_csv_rows *r)
     for (int i = 0; i < r->n; i++) free(r->line[i]);
     free(r->line);
     free(r->index);
+    free(r->inputs);
     memset(r, 0, sizeof *r);
 }
 
@@ -162,19 +181,34 @@ static int base_header(const char *h, char *base, size_t n, int *npoints)
     return 0;
 }
 
+/* a row of a merge: its point, its line and the file it came from */
+typedef struct merge_row {
+    int index;
+    char *line;
+    const char *from;
+} merge_row;
+
+static int by_index(const void *a, const void *b)
+{
+    const merge_row *x = a, *y = b;
+    return (x->index > y->index) - (x->index < y->index);
+}
+
+/* Memory grows with the rows read, not with the point count a header
+ * claims: the rows are collected, sorted, then checked. */
 int so_sweep_merge(const char *const *inputs, int n, const char *out, int allow_partial,
                    so_error *err)
 {
     if (n < 1) return so_error_set(err, SO_EINPUT, "merge: no input files");
     char base[512] = "", columns[4096] = "";
     int npoints = 0, rc = SO_OK;
-    char **row = NULL;
-    const char **from = NULL;
+    merge_row *row = NULL;
+    size_t nrow = 0, cap = 0;
     for (int k = 0; k < n && !rc; k++) {
         so_csv_rows r;
         int got = so_csv_rows_read(inputs[k], 0, &r, err);
         if (got == -1) { rc = so_error_set(err, SO_EINPUT, "%s: no such file", inputs[k]); break; }
-        if (got) { rc = got; break; }
+        if (got) { rc = SO_EINPUT; break; }
         char b[512];
         int np = 0;
         if (base_header(r.header, b, sizeof b, &np)) {
@@ -184,9 +218,6 @@ int so_sweep_merge(const char *const *inputs, int n, const char *out, int allow_
             snprintf(base, sizeof base, "%s", b);
             snprintf(columns, sizeof columns, "%s", r.columns);
             npoints = np;
-            row = calloc((size_t)npoints, sizeof *row);
-            from = calloc((size_t)npoints, sizeof *from);
-            if (!row || !from) rc = so_error_set(err, SO_EENV, "out of memory");
         } else if (strcmp(b, base) || strcmp(r.columns, columns)) {
             rc = so_error_set(err, SO_EINPUT,
                               "%s is from another sweep than %s:\n  '%s'\n  '%s'\n(the id is a "
@@ -196,29 +227,42 @@ int so_sweep_merge(const char *const *inputs, int n, const char *out, int allow_
             fprintf(stderr, "swingopt merge: %s: %d incomplete or malformed line%s skipped\n",
                     inputs[k], r.bad_lines, r.bad_lines == 1 ? "" : "s");
         for (int i = 0; !rc && i < r.n; i++) {
-            int ix = r.index[i];
-            if (ix >= npoints) {
+            if (r.index[i] >= npoints) {
                 rc = so_error_set(err, SO_EINPUT, "%s: row of point %d, but the sweep has %d points",
-                                  inputs[k], ix, npoints);
-            } else if (row[ix]) {
-                if (strcmp(row[ix], r.line[i]))
-                    rc = so_error_set(err, SO_EINPUT,
-                                      "point %d differs between %s and %s (results of different "
-                                      "builds or options?)", ix, from[ix], inputs[k]);
-            } else {
-                row[ix] = r.line[i];
-                r.line[i] = NULL;
-                from[ix] = inputs[k];
+                                  inputs[k], r.index[i], npoints);
+                break;
             }
+            if (nrow == cap) {
+                size_t nc = cap ? 2 * cap : 256;
+                merge_row *nr = realloc(row, nc * sizeof *nr);
+                if (!nr) { rc = so_error_set(err, SO_ENUMERIC, "out of memory"); break; }
+                row = nr;
+                cap = nc;
+            }
+            row[nrow++] = (merge_row){r.index[i], r.line[i], inputs[k]};
+            r.line[i] = NULL;
         }
         so_csv_rows_free(&r);
     }
-    int missing = 0, first_missing = -1;
-    for (int i = 0; !rc && i < npoints; i++)
-        if (!row[i]) {
-            if (first_missing < 0) first_missing = i;
-            missing++;
+    /* sorted by point; a point in two files must have equal rows (one kept) */
+    if (!rc && nrow) qsort(row, nrow, sizeof *row, by_index);
+    size_t distinct = 0;
+    int first_missing = -1;
+    for (size_t i = 0; !rc && i < nrow; i++) {
+        if (i && row[i].index == row[i - 1].index) {
+            if (strcmp(row[i].line, row[i - 1].line))
+                rc = so_error_set(err, SO_EINPUT,
+                                  "point %d differs between %s and %s (results of different "
+                                  "builds or options?)", row[i].index, row[i - 1].from, row[i].from);
+            free(row[i].line);
+            row[i].line = NULL;
+            continue;
         }
+        if (first_missing < 0 && row[i].index != (int)distinct) first_missing = (int)distinct;
+        distinct++;
+    }
+    int missing = npoints - (int)distinct;
+    if (!rc && missing && first_missing < 0) first_missing = (int)distinct;
     if (!rc && missing && !allow_partial)
         rc = so_error_set(err, SO_EINPUT,
                           "merge: %d of %d points missing (first: %d); are all shards complete? "
@@ -229,13 +273,12 @@ int so_sweep_merge(const char *const *inputs, int n, const char *out, int allow_
         if (!rc) {
             FILE *fp = of.fp;
             fprintf(fp, "%s\n%s\n", base, columns);
-            for (int i = 0; i < npoints; i++)
-                if (row[i]) fputs(row[i], fp);
+            for (size_t i = 0; i < nrow; i++)
+                if (row[i].line) fputs(row[i].line, fp);
             rc = so_file_commit(&of, err);
         }
     }
-    for (int i = 0; row && i < npoints; i++) free(row[i]);
+    for (size_t i = 0; i < nrow; i++) free(row[i].line);
     free(row);
-    free(from);
     return rc;
 }
