@@ -1,4 +1,4 @@
-so_sources += files('util/error.c', 'util/outfile.c', 'util/files.c', 'util/options.c')
+so_sources += files('util/error.c', 'util/cancel.c', 'util/outfile.c', 'util/files.c', 'util/options.c')
 subdir('model')
 subdir('dynamics')
 subdir('motion')

@@ -58,8 +58,15 @@ typedef enum so_colloc_hessian {
     SO_COLLOC_HESS_LBFGS = 1  /* Ipopt's limited-memory quasi-Newton */
 } so_colloc_hessian;
 
+/* The largest mesh so_colloc_option accepts: the size that still finishes
+ * in a few minutes on a 2-core machine (Hermite-Simpson N = 12801: 250 s
+ * and 246 MB under a load of about 18, 3 Ipopt iterations; the time grows
+ * as N^1.7, so twice the nodes would take about 13 minutes there). */
+#define SO_COLLOC_MAX_NODES 12801
+
 typedef struct so_colloc_opts {
     int nodes;                   /* mesh nodes N >= 3 (default 101) */
+    /* (SO_COLLOC_MAX_NODES below is the largest so_colloc_option accepts) */
     so_colloc_scheme scheme;     /* default Hermite-Simpson */
     double track_weight;         /* W >= 0 (default 1e6; up to ~1e10 Ipopt
                                     converges to tol, beyond rounding stops it) */
@@ -100,7 +107,7 @@ void so_colloc_defaults(so_colloc_opts *o);
 
 /* Set one option from text, as `swingopt collocate --KEY VALUE` and a
  * problem file's [collocate] KEY = VALUE take it (swingopt/options.h for
- * the messages; file NULL for the command line).  Keys: nodes (3..100000),
+ * the messages; file NULL for the command line).  Keys: nodes (3..SO_COLLOC_MAX_NODES),
  * scheme (trapezoidal|hermite-simpson), track-weight (>= 0), free
  * (coordinate list), torque-bound (N m), fix-initial, fix-final (yes|no),
  * hessian (exact|lbfgs), derivatives (cs|fd), tol (also the constraint

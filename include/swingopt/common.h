@@ -81,6 +81,19 @@ int so_make_parent_dirs(const char *path, so_error *err);
  * cancel function (src/cli/interrupt.c). */
 typedef int (*so_cancel_fn)(void *user);
 
+/* The process-wide cancel test (NULL: none, the default).  Polled where no
+ * options structure carries one: the motion-file readers (every few
+ * thousand lines), the lab between and inside its steps, and every task
+ * spec created after it is set (so_task_create takes it as its cancel
+ * test).  A reader told to stop returns SO_EINTERRUPT "PATH: interrupted
+ * while reading".  Writers never poll it: the best result so far is
+ * written whole. */
+void so_set_cancel(so_cancel_fn fn, void *user);
+/* Non-zero when the process-wide test says stop (0 without one). */
+int so_cancel_requested(void);
+/* The process-wide test itself (fn NULL when none). */
+void so_get_cancel(so_cancel_fn *fn, void **user);
+
 #if defined(__GNUC__)
 #pragma GCC visibility pop
 #endif

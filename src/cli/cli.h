@@ -36,6 +36,16 @@ int cmd_compare(int argc, char **argv);
  * and exits with SO_EINTERRUPT (3). */
 void cli_interrupt_install(const char *message);
 int cli_cancelled(void *user);
+/* on = 1: the program is in a computation that has written nothing (no
+ * output, no temporary file); a signal it does not act on within 0.5 s
+ * ends the process with SO_EINTERRUPT and a message that nothing was
+ * written.  on = 0: writing (or in a part that polls cli_cancelled
+ * itself); the signal is left to the command. */
+void cli_interrupt_arm(int on);
+/* Before a command's first write: disarms (cli_interrupt_arm(0)); when a
+ * signal has come, sets err to "interrupted before writing: nothing
+ * written" and returns SO_EINTERRUPT, else SO_OK. */
+int cli_interrupt_checkpoint(so_error *err);
 
 /* Print "swingopt CMD: message" to stderr and return err->code. */
 int cli_fail(const char *cmd, const so_error *err);

@@ -121,7 +121,9 @@ int cli_task_execute(const char *cmd, so_task_spec *t)
     int preloading = so_task_output(t, "plot") && pthread_create(&preload, NULL, preload_plot, NULL) == 0;
     so_error err = {0};
     so_task_result *r = NULL;
+    cli_interrupt_arm(1); /* the run writes nothing */
     int rc, run_rc = so_task_run(t, &r, &err);
+    cli_interrupt_arm(0);
     if (preloading) pthread_join(preload, NULL);
     so_error run_err = err;
     if (!r || so_task_state(r) == SO_RUN_FAILED) {
@@ -163,9 +165,11 @@ int cli_task_main(so_task task, int argc, char **argv)
     so_model *m = NULL;
     so_traj *s = NULL;
     so_task_spec *t = NULL;
+    cli_interrupt_arm(1); /* reading writes nothing */
     if ((rc = cli_load_model(cmd, in.model, in.map.side, &m))) return rc;
     if ((!so_task_reads_swing(task) || !(rc = cli_load_swing(cmd, m, in.data, &in.map, &s))) &&
         !(rc = build(task, m, s, &in, &g, &t))) {
+        cli_interrupt_arm(0);
         rc = cli_task_execute(cmd, t);
     }
     so_task_free(t);

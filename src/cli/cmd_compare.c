@@ -118,9 +118,11 @@ int cmd_compare(int argc, char **argv)
     so_error err = {0};
     so_motion *A = NULL, *B = NULL;
     so_compare_result r = {0};
+    cli_interrupt_arm(1); /* nothing is written before cli_interrupt_checkpoint */
     rc = so_motion_read(fa, NULL, &A, &err);
     if (!rc) rc = so_motion_read(fb, NULL, &B, &err);
     if (!rc) rc = so_compare(A, B, &o, &r, &err);
+    if (!rc) rc = cli_interrupt_checkpoint(&err);
     const char *ba = strrchr(fa, '/'), *bb = strrchr(fb, '/');
     if (!rc && plot) rc = so_compare_plot(plot, &r, ba ? ba + 1 : fa, bb ? bb + 1 : fb, &err);
     if (!rc && summary) rc = write_summary(summary, fa, fb, &r, &err);

@@ -101,6 +101,7 @@ static int plot_stick(const char *const *files, int nfiles, const char *out, con
         for (int i = 0; i < nfiles; i++) label_ptr[i] = items[i];
     }
     so_model *m = NULL;
+    cli_interrupt_arm(1); /* nothing is written before cli_interrupt_checkpoint */
     int rc = cli_load_model(cmd, model_path, 0, &m);
     if (rc) return rc;
     so_error err = {0};
@@ -113,6 +114,7 @@ static int plot_stick(const char *const *files, int nfiles, const char *out, con
         if (!rc) rc = so_swing_from_motion(m, mo[i], &map, &sw[i], &err);
     }
     so_stick_info info;
+    if (!rc) rc = cli_interrupt_checkpoint(&err);
     if (!rc) {
         so_stick_opts so;
         so_stick_defaults(&so);
@@ -266,11 +268,13 @@ static int plot_files(const plot_args *A, so_plot_kind kind, const plot_names *N
     so_motion *mo[MAX_FILES] = {0};
     const int nfiles = A->nfiles;
     int rc = SO_OK;
+    cli_interrupt_arm(1); /* nothing is written before cli_interrupt_checkpoint */
     for (int i = 0; i < nfiles && !rc; i++) {
         so_motion_read_opts ro;
         memset(&ro, 0, sizeof ro);
         rc = so_motion_read(A->files[i], &ro, &mo[i], err);
     }
+    if (!rc) rc = cli_interrupt_checkpoint(err);
     if (!rc) {
         so_plot_opts po;
         memset(&po, 0, sizeof po);

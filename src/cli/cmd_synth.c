@@ -91,6 +91,7 @@ int cmd_synth(int argc, char **argv)
         return cli_usage(cmd, "--dat: same file as --out (%s)", out);
 
     so_model *m = NULL;
+    cli_interrupt_arm(1); /* nothing is written before cli_interrupt_checkpoint */
     int rc = cli_load_model(cmd, model_path, 0, &m);
     if (rc) return rc;
 
@@ -98,6 +99,7 @@ int cmd_synth(int argc, char **argv)
     so_error err = {0};
     so_traj *s = NULL;
     rc = so_synth_swing(spec, m, rows, &s, &err);
+    if (!rc) rc = cli_interrupt_checkpoint(&err);
     if (!rc) rc = so_synth_write(spec, m, s, out, dat, &err);
     if (rc) {
         so_traj_delete(s);

@@ -1,8 +1,14 @@
 /* SIGINT/SIGTERM for the command-line program: the first signal sets a
  * flag that the commands hand to the library as a cancel function
- * (so_cancel_fn, common.h); a second one ends the process. */
+ * (so_cancel_fn, common.h); a second one ends the process.  While a
+ * computation that writes nothing is armed (cli_interrupt_arm), a watchdog
+ * thread ends the process CLI_GRACE_NS after the first signal if the
+ * computation has not stopped by itself by then (e.g. inside a MUMPS
+ * factorisation, which polls nothing). */
 #include "cli.h"
 
+#include <pthread.h>
+#include <semaphore.h>
 #include <signal.h>
 #include <stdatomic.h>
 #include <string.h>
@@ -24,6 +30,42 @@ static const char default_msg[] =
 static const char *msg = default_msg;
 static size_t msg_len = sizeof default_msg - 1;
 
+/* The watchdog: woken by the first signal (sem_post is async-signal-safe). */
+#define CLI_GRACE_NS 500000000LL
+static sem_t wake;
+static atomic_int watchdog_started, armed;
+
+static void *watchdog(void *arg)
+{
+    (void)arg;
+    while (sem_wait(&wake) != 0) {
+    }
+    struct timespec d = {CLI_GRACE_NS / 1000000000LL, CLI_GRACE_NS % 1000000000LL};
+    while (nanosleep(&d, &d) != 0) {
+    }
+    for (;;) {
+        if (atomic_load(&armed)) {
+            static const char m[] = "swingopt: interrupted: the computation did not stop within 0.5 s "
+                                    "(inside a step that cannot be interrupted); nothing was written\n";
+            ssize_t r = write(STDERR_FILENO, m, sizeof m - 1);
+            (void)r;
+            _exit(SO_EINTERRUPT);
+        }
+        struct timespec p = {0, 20000000L};
+        nanosleep(&p, NULL);
+    }
+    return NULL;
+}
+
+void cli_interrupt_arm(int on) { atomic_store(&armed, on); }
+
+int cli_interrupt_checkpoint(so_error *err)
+{
+    cli_interrupt_arm(0);
+    if (!cli_cancelled(NULL)) return SO_OK;
+    return so_error_set(err, SO_EINTERRUPT, "interrupted before writing: nothing written");
+}
+
 static void on_signal(int sig)
 {
     struct timespec ts;
@@ -37,12 +79,22 @@ static void on_signal(int sig)
     atomic_store(&interrupted, sig);
     ssize_t r = write(STDERR_FILENO, msg, msg_len);
     (void)r;
+    if (atomic_load(&watchdog_started)) sem_post(&wake);
 }
 
 void cli_interrupt_install(const char *message)
 {
     msg = message ? message : default_msg;
     msg_len = strlen(msg);
+    if (!atomic_load(&watchdog_started) && sem_init(&wake, 0, 0) == 0) {
+        pthread_t th;
+        pthread_attr_t at;
+        pthread_attr_init(&at);
+        pthread_attr_setdetachstate(&at, PTHREAD_CREATE_DETACHED);
+        pthread_attr_setstacksize(&at, 64 * 1024);
+        if (pthread_create(&th, &at, watchdog, NULL) == 0) atomic_store(&watchdog_started, 1);
+        pthread_attr_destroy(&at);
+    }
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;

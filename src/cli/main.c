@@ -62,8 +62,14 @@ int main(int argc, char **argv)
         return 0;
     }
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
-        if (!strcmp(argv[1], commands[i].name))
-            return commands[i].fn(argc - 1, argv + 1);
+        if (!strcmp(argv[1], commands[i].name)) {
+            /* issue 13 item 5: every command stops on SIGINT/SIGTERM; the
+             * library's readers and tasks poll the same flag */
+            cli_interrupt_install(NULL);
+            so_set_cancel(cli_cancelled, NULL);
+            int rc = commands[i].fn(argc - 1, argv + 1);
+            return rc == SO_OK && cli_cancelled(NULL) ? SO_EINTERRUPT : rc;
+        }
     fprintf(stderr, "swingopt: unknown command '%s' (see swingopt --help)\n", argv[1]);
     return 2;
 }

@@ -1018,6 +1018,14 @@ int so_lab_run(const so_lab_opts *o, so_lab_result *res, so_error *err)
         }
         if ((rc = record_step(&L, k, js, err))) break;
         if (st->state != SO_LAB_OK) status = SO_ENUMERIC;
+        if (so_cancel_requested()) {
+            /* the steps so far are written (an interrupted one labelled so);
+             * no lab.json and no report: the directory does not look complete */
+            rc = so_error_set(err, SO_EINTERRUPT, "interrupted during step %d/%d (%s): its best result "
+                              "and the steps before it are written; no lab.json, no report",
+                              k + 1, SO_LAB_NSTEPS, so_lab_step_title((so_lab_step_id)k));
+            break;
+        }
     }
     if (!rc) {
         rc = write_lab_json(&L, err);

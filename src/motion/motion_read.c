@@ -271,6 +271,15 @@ typedef struct parse_state {
     so_motion *mo;
 } parse_state;
 
+/* The process-wide cancel test (common.h), polled every 4096 lines: a
+ * million-row file takes about a second to parse. */
+static int interrupted(const parse_state *P, int i, so_error *err)
+{
+    if ((i & 4095) || !so_cancel_requested()) return 0;
+    so_error_set(err, SO_EINTERRUPT, "%s: interrupted while reading", P->name);
+    return 1;
+}
+
 /* Lines of buf (cut in place), refusing binary files and empty ones. */
 static int split_lines(parse_state *P, char *buf, so_error *err)
 {
@@ -285,6 +294,7 @@ static int split_lines(parse_state *P, char *buf, so_error *err)
             if (!t) { rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", name); return rc; }
             P->ln = t;
         }
+        if (interrupted(P, P->nlines, err)) return SO_EINTERRUPT;
         char *nl = strchr(p, '\n');
         if (nl) *nl = '\0';
         size_t len = strlen(p);
@@ -298,7 +308,8 @@ static int split_lines(parse_state *P, char *buf, so_error *err)
     }
     /* control characters other than whitespace mean a binary file (the
      * bytes would also garble every message that quotes a field) */
-    for (int i = 0; i < P->nlines; i++)
+    for (int i = 0; i < P->nlines; i++) {
+        if (interrupted(P, i, err)) return SO_EINTERRUPT;
         for (const unsigned char *c = (const unsigned char *)P->ln[i].s; *c; c++)
             if ((*c < 32 && !isspace(*c)) || *c == 127) {
                 rc = so_error_at(err, SO_EINPUT, name, P->ln[i].no,
@@ -306,6 +317,7 @@ static int split_lines(parse_state *P, char *buf, so_error *err)
                                  "motion file", *c, (int)(c - (const unsigned char *)P->ln[i].s) + 1);
                 return rc;
             }
+    }
     P->first_text = -1;
     for (int i = 0; i < P->nlines; i++)
         if (!is_blank(P->ln[i].s)) { P->first_text = i; break; }
@@ -486,6 +498,7 @@ static int read_rows(parse_state *P, so_error *err)
     }
     int r = 0;
     for (int i = P->body_start; i < P->nlines; i++) {
+        if (interrupted(P, i, err)) return SO_EINTERRUPT;
         if (is_blank(P->ln[i].s)) continue;
         int nf = split_fields(P->ln[i].s, &P->fields, &P->fcap);
         if (nf < 0) { rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", name); return rc; }

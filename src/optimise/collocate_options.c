@@ -13,8 +13,8 @@ int so_colloc_option(so_colloc_opts *o, const so_model *m, const char *key, cons
     if (!strcmp(key, "nodes")) {
         int n = 0;
         if ((rc = so_opt_int(v, key, file, line, &n, err))) return rc;
-        if (n < 3 || n > 100000)
-            return so_error_at(err, SO_EINPUT, file, line, "nodes must be 3..100000, not %d", n);
+        if (n < 3 || n > SO_COLLOC_MAX_NODES)
+            return so_error_at(err, SO_EINPUT, file, line, "nodes must be 3..%d, not %d", SO_COLLOC_MAX_NODES, n);
         o->nodes = n;
     } else if (!strcmp(key, "scheme")) {
         if (so_colloc_scheme_parse(v, &o->scheme))

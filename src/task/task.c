@@ -168,6 +168,7 @@ so_task_spec *so_task_create(so_task task, const so_model *m, const so_traj *s, 
     t->def = d;
     t->m = m;
     t->s = s;
+    so_get_cancel(&t->cancel, &t->cancel_user); /* the process-wide test (common.h) */
     if (d->defaults(t, err)) {
         free(t);
         return NULL;

@@ -12,7 +12,13 @@
 static const so_task_option opts[] = {
     {"nodes", "N", SO_OPT_BOTH, NULL, "problem",
      "mesh nodes, N - 1 equal intervals (default 101); Hermite-\n"
-     "Simpson adds the N - 1 midpoints as collocation points"},
+     "Simpson adds the N - 1 midpoints as collocation points;\n"
+     "3..12801.  Measured (Hermite-Simpson, 3 Ipopt iterations,\n"
+     "2 cores under a load of about 18): memory about 18 kB per\n"
+     "node (17 MB at N = 101, 75 MB at 3201, 246 MB at 12801);\n"
+     "time grows as N^1.7 (MUMPS's analysis and factorisation):\n"
+     "N = 101 0.4 s, 801 2.4 s, 3201 23 s, 12801 250 s,\n"
+     "i.e. 3, 7 and 20 ms per node"},
     {"scheme", "S", SO_OPT_BOTH, NULL, "problem",
      "trapezoidal (2nd order) or hermite-simpson (4th order;\n"
      "default)"},
@@ -289,7 +295,9 @@ const so_task_def so_task_collocate_def = {
     .epilogue = "exit status: 0 converged; 1 Ipopt failed or stopped early (outputs then hold the\n"
                 "best iterate, labelled NOT_CONVERGED); 2 bad input or usage; 3 interrupted by\n"
                 "SIGINT/SIGTERM: Ipopt stops at its next iteration and the best iterate is\n"
-                "written, labelled INTERRUPTED (a second signal stops at once)\n",
+                "written, labelled INTERRUPTED (a second signal stops at once); inside a\n"
+                "step that cannot stop (a MUMPS factorisation of a large mesh) the program\n"
+                "ends 0.5 s after the signal and writes nothing\n",
     .default_out = "results/collocate_swing.mot",
     .default_plot = "results/collocate_swing.png",
     .defaults = defaults,

@@ -30,7 +30,14 @@ int so_read_file(const char *path, size_t max_bytes, char **text, size_t *len, s
             buf = nb;
             cap *= 2;
         }
-        size_t got = fread(buf + n, 1, cap - n - 1, fp);
+        /* at most 8 MiB at a time, polling the process-wide cancel test
+         * (common.h) between them */
+        if (so_cancel_requested()) {
+            rc = so_error_set(err, SO_EINTERRUPT, "%s: interrupted while reading", path);
+            break;
+        }
+        size_t want = cap - n - 1 < ((size_t)8 << 20) ? cap - n - 1 : (size_t)8 << 20;
+        size_t got = fread(buf + n, 1, want, fp);
         n += got;
         if (max_bytes && n > max_bytes)
             rc = so_error_set(err, SO_EINPUT, "%s: file too large (over %zu MiB)", path,
