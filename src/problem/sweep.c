@@ -424,6 +424,9 @@ static char *run_point(const so_sweep *s, int i)
     for (int k = 0; k < nm; k++) r.metric[k] = NAN;
     r.state = SO_RUN_FAILED;
     if (build_point(s, i, &p, &err) == SO_OK) {
+        /* a point runs to its end (the pool stops taking new ones): an
+         * interrupted point must not enter the journal as a result */
+        so_task_set_cancel(so_problem_spec_mut(p), NULL, NULL);
         so_problem_run(p, 0, &r, &err);
         so_problem_free(p);
     } else {

@@ -10,3 +10,6 @@ test('interrupt', executable('test_interrupt', 'test_interrupt.c',
                              include_directories : include_directories('..'),
                              dependencies : swingopt_dep),
      env : test_env, protocol : 'tap', suite : 'bad_inputs', timeout : 120)
+# issue 13 item 5: SIGINT/SIGTERM for every command (exit 3, no leftovers, latency)
+test('signals_cli', find_program('bash'), args : [files('test_signals.sh')], env : test_env,
+     protocol : 'tap', suite : 'bad_inputs', timeout : 900, depends : swingopt_exe)
