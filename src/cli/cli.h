@@ -37,10 +37,12 @@ int cmd_compare(int argc, char **argv);
 void cli_interrupt_install(const char *message);
 int cli_cancelled(void *user);
 /* on = 1: the program is in a computation that has written nothing (no
- * output, no temporary file); a signal it does not act on within 0.5 s
- * ends the process with SO_EINTERRUPT and a message that nothing was
- * written.  on = 0: writing (or in a part that polls cli_cancelled
- * itself); the signal is left to the command. */
+ * output, no temporary file).  0.5 s after a signal that nothing has seen
+ * (no call of cli_cancelled returned non-zero: inside a step that polls
+ * nothing, e.g. a MUMPS factorisation), or 2.5 s after one that was seen
+ * but has not ended the computation, the process ends with SO_EINTERRUPT
+ * and a message that nothing was written.  on = 0: writing (or in a part
+ * that polls cli_cancelled itself); the signal is left to the command. */
 void cli_interrupt_arm(int on);
 /* Before a command's first write: disarms (cli_interrupt_arm(0)); when a
  * signal has come, sets err to "interrupted before writing: nothing

@@ -121,7 +121,11 @@ int cli_task_execute(const char *cmd, so_task_spec *t)
     int preloading = so_task_output(t, "plot") && pthread_create(&preload, NULL, preload_plot, NULL) == 0;
     so_error err = {0};
     so_task_result *r = NULL;
-    cli_interrupt_arm(1); /* the run writes nothing */
+    /* The run writes nothing: a task that has not polled the cancel test
+     * within 0.5 s of a signal (inside a MUMPS factorisation, a long
+     * simulation) is ended then; one that has is winding down to its best
+     * result and is left to write it. */
+    cli_interrupt_arm(1);
     int rc, run_rc = so_task_run(t, &r, &err);
     cli_interrupt_arm(0);
     if (preloading) pthread_join(preload, NULL);

@@ -32,8 +32,10 @@ static size_t msg_len = sizeof default_msg - 1;
 
 /* The watchdog: woken by the first signal (sem_post is async-signal-safe). */
 #define CLI_GRACE_NS 500000000LL
+#define CLI_WIND_DOWN_MS 2000
 static sem_t wake;
 static atomic_int watchdog_started, armed;
+static atomic_int seen;  /* cli_cancelled has returned non-zero: the work is stopping */
 
 static void *watchdog(void *arg)
 {
@@ -43,10 +45,14 @@ static void *watchdog(void *arg)
     struct timespec d = {CLI_GRACE_NS / 1000000000LL, CLI_GRACE_NS % 1000000000LL};
     while (nanosleep(&d, &d) != 0) {
     }
-    for (;;) {
-        if (atomic_load(&armed)) {
-            static const char m[] = "swingopt: interrupted: the computation did not stop within 0.5 s "
-                                    "(inside a step that cannot be interrupted); nothing was written\n";
+    /* 0.5 s after the signal: armed and not seen -> end now; seen (the
+     * work is winding down to its best result) -> at most CLI_WIND_DOWN_MS
+     * more, then end too (a search whose current simulation is long) */
+    for (int ms = 0;; ms += 20) {
+        int late = ms >= CLI_WIND_DOWN_MS;
+        if (atomic_load(&armed) && (!atomic_load(&seen) || late)) {
+            static const char m[] = "swingopt: interrupted: the computation did not stop in time "
+                                    "(inside a step that polls nothing); nothing was written\n";
             ssize_t r = write(STDERR_FILENO, m, sizeof m - 1);
             (void)r;
             _exit(SO_EINTERRUPT);
@@ -106,5 +112,7 @@ void cli_interrupt_install(const char *message)
 int cli_cancelled(void *user)
 {
     (void)user;
-    return atomic_load(&interrupted) != 0;
+    if (!atomic_load(&interrupted)) return 0;
+    atomic_store(&seen, 1);
+    return 1;
 }
