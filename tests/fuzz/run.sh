@@ -43,7 +43,7 @@ if [ ! -f "$out/default_model.c" ] || [ "$root/problems/leg_model.sd" -nt "$out/
 fi
 model_src=("$root/src/model/sd_parse.c" "$root/src/model/joint.c" "$root/src/model/build.c"
            "$root/src/model/model.c" "$root/src/model/role.c" "$root/src/model/scale.c"
-           "$out/default_model.c" "$root/src/util/error.c" "$root/src/util/outfile.c"
+           "$out/default_model.c" "$root/src/util/error.c" "$root/src/util/cancel.c" "$root/src/util/outfile.c"
            "$root/src/util/files.c" "$root/src/model/function.c" "$root/src/model/moving.c"
            "$root/src/model/osim.c")
 xml_libs=($(pkg-config --libs libxml-2.0))
