@@ -142,9 +142,11 @@ int cmd_compare(int argc, char **argv)
     if ((rc = cli_plan_check(cmd, &plan, rc, &err))) return rc;
     so_motion *A = NULL, *B = NULL;
     so_compare_result r = {0};
+    cli_interrupt_arm(1); /* nothing is written before cli_interrupt_checkpoint */
     rc = so_motion_read(fa, NULL, &A, &err);
     if (!rc) rc = so_motion_read(fb, NULL, &B, &err);
     if (!rc) rc = so_compare(A, B, &o, &r, &err);
+    if (!rc) rc = cli_interrupt_checkpoint(&err);
     const char *ba = strrchr(fa, '/'), *bb = strrchr(fb, '/');
     const char *tmp;
     if (!rc && plot)

@@ -99,6 +99,7 @@ int cmd_synth(int argc, char **argv)
     rc = cli_plan_io(plan, rc, 1, dat, "--dat", &err);
     if ((rc = cli_plan_check(cmd, &plan, rc, &err))) return rc;
     so_model *m = NULL;
+    cli_interrupt_arm(1); /* nothing is written before cli_interrupt_checkpoint */
     rc = cli_load_model(cmd, model_path, 0, &m);
     if (rc) {
         so_outplan_free(plan);
@@ -108,6 +109,7 @@ int cmd_synth(int argc, char **argv)
     const so_synth_spec *spec = so_synth_default_spec();
     so_traj *s = NULL;
     rc = so_synth_swing(spec, m, rows, &s, &err);
+    if (!rc) rc = cli_interrupt_checkpoint(&err);
     const char *tout = NULL, *tdat = NULL;
     if (!rc && (!(tout = cli_plan_stage(plan, out, &err)) || (dat && !(tdat = cli_plan_stage(plan, dat, &err)))))
         rc = err.code;

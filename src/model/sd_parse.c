@@ -61,7 +61,7 @@ static int lex(const char *text, const char *file, lexer *lx, so_error *err)
     /* a token takes its length and a NUL; tokens do not overlap, so the
      * pool needs at most 2 len + 1 bytes */
     lx->pool = malloc(2 * strlen(text) + 1);
-    if (!lx->pool) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!lx->pool) return so_error_set(err, SO_EENV, "out of memory");
     int line = 1;
     const char *p = text;
     while (*p) {

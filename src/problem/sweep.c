@@ -534,6 +534,9 @@ static char *point_row(const so_sweep *s, int i, const char *note)
     if (note) {
         snprintf(r.note, sizeof r.note, "%.500s", note);
     } else if (build_point(s, i, &p, &err) == SO_OK) {
+        /* a point runs to its end (the pool stops taking new ones): an
+         * interrupted point must not enter the journal as a result */
+        so_task_set_cancel(so_problem_spec_mut(p), NULL, NULL);
         so_problem_run(p, 0, &r, &err);
         so_problem_free(p);
     } else {

@@ -235,7 +235,7 @@ int so_sweep_merge(const char *const *inputs, int n, const char *out, int allow_
             if (nrow == cap) {
                 size_t nc = cap ? 2 * cap : 256;
                 merge_row *nr = realloc(row, nc * sizeof *nr);
-                if (!nr) { rc = so_error_set(err, SO_ENUMERIC, "out of memory"); break; }
+                if (!nr) { rc = so_error_set(err, SO_EENV, "out of memory"); break; }
                 row = nr;
                 cap = nc;
             }

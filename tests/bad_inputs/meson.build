@@ -14,3 +14,6 @@ test('interrupt', executable('test_interrupt', 'test_interrupt.c',
 # read-only tmpfs (skipped when no mount namespace is allowed)
 test('outputs', find_program('bash'), args : [files('test_outputs.sh')], env : test_env,
      protocol : 'tap', suite : 'bad_inputs', timeout : 300, depends : swingopt_exe)
+# issue 13 item 5: SIGINT/SIGTERM for every command (exit 3, no leftovers, latency)
+test('signals_cli', find_program('bash'), args : [files('test_signals.sh')], env : test_env,
+     protocol : 'tap', suite : 'bad_inputs', timeout : 900, depends : swingopt_exe)
