@@ -61,11 +61,35 @@ void so_spline_free(so_spline *s);   /* frees the arrays, not s */
  * forward and backward: 4th-order, zero phase, amplitude response
  *   |H(f)|^2 = 1 / (1 + (tan(pi f/fs) / tan(pi fc1/fs))^4),
  * tan(pi fc1/fs) = tan(pi fc/fs) / 0.802, i.e. -3 dB at fc.  The ends are
- * padded by odd reflection (2 x0 - x_k) over about 3 fs/fc samples and the
+ * padded over about 3 fs/fc samples by trend padding (so_pad_ends) and the
  * recursion starts in the steady state of the first padded value.  y may be
  * x.  Needs 0 < fc < fs/2 and n >= 4. */
 int so_filtfilt_lowpass(const double *x, int n, double fs, double fc,
                         double *y, so_error *err);
+
+/* How a record is extended beyond its ends before filtering. */
+typedef enum so_pad_mode {
+    /* the data reflected evenly about the end, less the odd part of a cubic
+     * fitted to the ~fs/(2 fc) samples nearest it (filter.c): the end keeps
+     * the data's own slope, acceleration and jerk */
+    SO_PAD_TREND = 0,
+    /* odd reflection 2 x0 - x_k (OpenSim's Storage::pad): forces the
+     * smoothed acceleration to zero at the first and last sample */
+    SO_PAD_REFLECT = 1
+} so_pad_mode;
+
+/* Fill xp (n + 2 pad values) with x padded by `pad` samples at each end
+ * (pad <= n - 1), the trend fitted over `win` samples; tp likewise with the
+ * times reflected, 2 t0 - t_k, if t and tp are not NULL (t NULL: unit
+ * sample spacing).  Returns 0, or -1 for bad sizes or out of memory. */
+int so_pad_ends(const double *t, const double *x, int n, int pad, int win,
+                so_pad_mode mode, double *tp, double *xp);
+/* The trend window of so_pad_ends for a cutoff: ceil(fs/(2 fc)) + 1
+ * samples, at least 6. */
+int so_pad_window(double fs, double fc);
+/* so_filtfilt_lowpass with the padding chosen. */
+int so_filtfilt_lowpass_padded(const double *x, int n, double fs, double fc,
+                               so_pad_mode mode, double *y, so_error *err);
 
 /* ---- OpenSim 4's coordinate processing ------------------------------- */
 
@@ -101,6 +125,11 @@ void so_spline5_free(so_spline5 *s);
  * no padding and no filter (OpenSim's -1).  n >= 6. */
 int so_opensim_coordinate(const double *t, const double *x, int n, double fc,
                           so_spline5 *out, so_error *err);
+/* The same with the padding chosen (so_opensim_coordinate: SO_PAD_REFLECT,
+ * OpenSim's). */
+int so_opensim_coordinate_padded(const double *t, const double *x, int n,
+                                 double fc, so_pad_mode mode, so_spline5 *out,
+                                 so_error *err);
 
 /* ---- gait events ------------------------------------------------------ */
 
@@ -136,6 +165,16 @@ typedef enum so_smoother {
                                 * OpenSim's lowpass_cutoff_frequency */
 } so_smoother;
 
+/* The margin a smoother needs at each end of the record, in seconds: the
+ * lag beyond which its forward-backward impulse response at cutoff fc and
+ * sample rate fs stays below 1 % of its peak (2nd-order Butterworth for
+ * butterworth and spline, whose responses agree in the analog limit;
+ * 3rd-order for opensim).  About 0.84/fc s for the Butterworth (0.14 s at
+ * 6 Hz), 1.43/fc s for opensim's (0.24 s at 6 Hz; its per-pass -3 dB point
+ * is fc itself and it is less damped).  A swing closer than this to the trial's first or last sample gets
+ * speeds and accelerations that lean on the padding.  0 for bad arguments. */
+double so_smoother_margin(so_smoother sm, double fs, double fc);
+
 typedef struct so_prepare_opts {
     so_map_opts map;         /* side ('r'/'l') and column overrides */
     int swing;               /* use the K-th complete swing, K >= 1 (1) */
@@ -150,6 +189,9 @@ typedef struct so_prepare_opts {
      * inclusive (default 101, like the lab's gait_swing.mot); 0 gives the
      * trial's own sample times inside [t0, t1]. */
     int rows;
+    /* End padding of every smoother (SO_PAD_TREND); SO_PAD_REFLECT with
+     * SO_SMOOTH_OPENSIM is exactly what OpenSim's ID tool does. */
+    so_pad_mode pad;
 } so_prepare_opts;
 
 void so_prepare_opts_default(so_prepare_opts *o);
@@ -160,6 +202,12 @@ typedef struct so_prepare_result {
     so_swing_events found;   /* all complete swings of that side */
     char grf_label[128];     /* column the events came from, or "" */
     double fs;               /* sample rate of the kinematics (Hz) */
+    double margin_s;         /* so_smoother_margin of the smoothing used */
+    double room_s[2];        /* the swing's distance to the trial's first
+                              * and last sample (s) */
+    /* a warning for stderr, or "": the swing is closer than margin_s to an
+     * end of the trial */
+    char warning[3584];
     so_traj *swing;         /* the prepared swing, SI units */
 } so_prepare_result;
 

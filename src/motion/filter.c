@@ -28,7 +28,194 @@ static void biquad(const double *x, double *y, int n, const double b[3], const d
     }
 }
 
+/* ---- end padding ------------------------------------------------------
+ *
+ * A recursive filter run over a finite record needs values beyond its ends.
+ * Odd reflection, 2 x0 - x_k, keeps value and slope continuous but makes the
+ * padded signal odd about the end sample, so every even derivative of the
+ * smoothed signal is zero there: the acceleration at the first and last
+ * sample is forced to 0 whatever the data do (on a swing cut at the ends of
+ * the record the heel-strike torques come out wrong).
+ *
+ * Trend padding (SO_PAD_TREND) reflects about the end point AND the
+ * data's trend there.  A cubic p(d) = c0 + c1 d + c2 d^2 + c3 d^3 (d the
+ * distance inward from the end) is fitted by least squares to the `win`
+ * samples nearest the end, and the record is continued outward by
+ *   x(-d) = x(d) - 2 c1 d - 2 c3 d^3 exp(-(d/L)^2):
+ * the data reflected evenly, less the odd part of the local cubic.  For a
+ * cubic signal this is its exact continuation (p(-d) = p(d) - 2 c1 d -
+ * 2 c3 d^3), so value, slope, acceleration AND jerk stay continuous at the
+ * end and the smoothed acceleration there is the data's own.  Why not
+ * extrapolate p itself, or p plus the residual reflected oddly: their
+ * padding grows like d^2..d^3 beyond the fitted window and, run through
+ * the filter, its curvature leaks into the end (measured: 30 % error on
+ * the test of tests/motion/test_prepare.c).  Here only the jerk term is
+ * extrapolated and it is tapered over L = 2 (win - 1) samples (about
+ * fs/fc), beyond which the padding is the data mirrored about the end's
+ * tangent line, bounded by the data.  The window is about half a period of
+ * the cutoff, ceil(fs/(2 fc)) + 1 samples (6 at 60 Hz and 6 Hz): short
+ * enough for a cubic to follow the signal's band, long enough to
+ * average noise (the slope from 6 samples).  On the test's swing-only
+ * trial (1 Hz + 2 Hz, cut where the acceleration is large) the end
+ * acceleration comes out within 5 % of the peak for the Butterworth, 16 %
+ * for OpenSim's wider 3rd-order filter; odd reflection misses by 56-65 %. */
+#define PAD_DEGREE 3
+
+/* Least-squares polynomial of degree PAD_DEGREE through (u_k, x_k), k < w,
+ * u scaled to [0, 1]: sum c[j] u^j.  Normal equations by Gaussian
+ * elimination with partial pivoting (4 x 4, u on [0, 1]). */
+static void fit_trend(const double *u, const double *x, int w, double c[PAD_DEGREE + 1])
+{
+    enum { D = PAD_DEGREE + 1 };
+    double A[D][D + 1];
+    memset(A, 0, sizeof A);
+    for (int k = 0; k < w; k++) {
+        double pw[2 * D];
+        pw[0] = 1.0;
+        for (int j = 1; j < 2 * D; j++) pw[j] = pw[j - 1] * u[k];
+        for (int i = 0; i < D; i++) {
+            for (int j = 0; j < D; j++) A[i][j] += pw[i + j];
+            A[i][D] += pw[i] * x[k];
+        }
+    }
+    for (int i = 0; i < D; i++) {
+        int p = i;
+        for (int r = i + 1; r < D; r++)
+            if (fabs(A[r][i]) > fabs(A[p][i])) p = r;
+        for (int j = 0; j <= D; j++) { double t = A[i][j]; A[i][j] = A[p][j]; A[p][j] = t; }
+        for (int r = i + 1; r < D; r++) {
+            double f = A[r][i] / A[i][i];
+            for (int j = i; j <= D; j++) A[r][j] -= f * A[i][j];
+        }
+    }
+    for (int i = D - 1; i >= 0; i--) {
+        double v = A[i][D];
+        for (int j = i + 1; j < D; j++) v -= A[i][j] * c[j];
+        c[i] = v / A[i][i];
+    }
+}
+
+/* One end: x read inward from the end sample e with stride s (+1 at the
+ * start, -1 at the finish); writes xout[k-1] (and tout[k-1]) for the k-th
+ * padded sample beyond the end, k = 1..pad. */
+static void pad_one_end(const double *t, const double *x, int n, int e, int s, int pad, int win,
+                        so_pad_mode mode, double *tout, double *xout)
+{
+    double u[512], xv[512], c[PAD_DEGREE + 1] = {0};
+    int w = win < n ? win : n;
+    if (w > 512) w = 512;
+    double span = t ? fabs(t[e + s * (w - 1)] - t[e]) : (double)(w - 1);
+    int fitted = mode == SO_PAD_TREND && w > PAD_DEGREE + 1;
+    if (fitted) {
+        for (int k = 0; k < w; k++) {
+            u[k] = (t ? fabs(t[e + s * k] - t[e]) : (double)k) / span;
+            xv[k] = x[e + s * k];
+        }
+        fit_trend(u, xv, w, c);
+    }
+    /* the cubic's odd coefficients per abscissa unit (inward) */
+    double v = c[1] / span, c3 = c[3] / (span * span * span), L = 2.0 * span;
+    for (int k = 1; k <= pad; k++) {
+        int i = e + s * k;
+        double dk = t ? fabs(t[i] - t[e]) : (double)k;
+        if (tout) tout[k - 1] = 2.0 * t[e] - t[i];
+        if (fitted)
+            /* even reflection less the odd part of the cubic (header) */
+            xout[k - 1] = x[i] - 2.0 * v * dk - 2.0 * c3 * dk * dk * dk * exp(-(dk / L) * (dk / L));
+        else
+            xout[k - 1] = 2.0 * x[e] - x[i];
+    }
+}
+
+int so_pad_ends(const double *t, const double *x, int n, int pad, int win, so_pad_mode mode,
+                double *tp, double *xp)
+{
+    if (n < 2 || pad < 0 || pad > n - 1) return -1;
+    double *tl = tp, *tr = tp ? tp + pad + n : NULL;
+    double *xl = malloc((size_t)(pad ? pad : 1) * sizeof *xl);
+    double *tl2 = tp ? malloc((size_t)(pad ? pad : 1) * sizeof *tl2) : NULL;
+    if (!xl || (tp && !tl2)) { free(xl); free(tl2); return -1; }
+    pad_one_end(t, x, n, 0, +1, pad, win, mode, tl2, xl);
+    for (int k = 1; k <= pad; k++) {
+        xp[pad - k] = xl[k - 1];
+        if (tl) tl[pad - k] = tl2[k - 1];
+    }
+    free(xl);
+    free(tl2);
+    for (int i = 0; i < n; i++) {
+        xp[pad + i] = x[i];
+        if (tp) tp[pad + i] = t[i];
+    }
+    pad_one_end(t, x, n, n - 1, -1, pad, win, mode, tr, xp + pad + n);
+    return 0;
+}
+
+int so_pad_window(double fs, double fc)
+{
+    int w = (int)ceil(0.5 * fs / fc) + 1;
+    return w < PAD_DEGREE + 3 ? PAD_DEGREE + 3 : w;
+}
+
+/* The time beyond which the forward-backward impulse response of the
+ * low-pass (pass = one pass's impulse response, computed here) stays below
+ * 1 % of its peak: the autocorrelation of one pass's response. */
+static double margin_of(const double *b, const double *a, int order, double fs, double fc)
+{
+    /* one pass decays as exp(-zeta wn t), zeta wn >= 0.5 * 2 pi fc for both
+     * filters here: 20 fs/fc samples take it below 1e-27 */
+    int L = (int)ceil(20.0 * fs / fc) + 64, span = (int)ceil(fs / fc) + 4;
+    double *h = malloc((size_t)L * sizeof *h);
+    if (!h) return 0.0;
+    double xs[4] = {0}, ys[4] = {0};
+    for (int i = 0; i < L; i++) {
+        double xi = i == 0 ? 1.0 : 0.0, yi = b[0] * xi;
+        for (int j = 1; j <= order; j++) yi += b[j] * xs[j - 1] - a[j] * ys[j - 1];
+        for (int j = order - 1; j > 0; j--) { xs[j] = xs[j - 1]; ys[j] = ys[j - 1]; }
+        xs[0] = xi; ys[0] = yi;
+        h[i] = yi;
+    }
+    double g0 = 0.0;
+    for (int j = 0; j < L; j++) g0 += h[j] * h[j];
+    int last = 0;
+    for (int k = 1; k < L && k <= last + span; k++) {
+        double g = 0.0;
+        for (int j = 0; j + k < L; j++) g += h[j] * h[j + k];
+        if (fabs(g) > 0.01 * g0) last = k;
+    }
+    free(h);
+    return last / fs;
+}
+
+static void butter2_coefficients(double fs, double fc, double b[3], double a[3])
+{
+    double K = tan(M_PI * fc / fs) / SO_BUTTER_PASS2_CORRECTION;
+    double norm = 1.0 / (1.0 + M_SQRT2 * K + K * K);
+    b[0] = K * K * norm; b[1] = 2.0 * K * K * norm; b[2] = K * K * norm;
+    a[0] = 1.0; a[1] = 2.0 * (K * K - 1.0) * norm; a[2] = (1.0 - M_SQRT2 * K + K * K) * norm;
+}
+
+static void iir3_coefficients(double wa, double b[4], double a[4]);
+
+double so_smoother_margin(so_smoother sm, double fs, double fc)
+{
+    if (!(fs > 0.0) || !(fc > 0.0) || !(fc < 0.5 * fs)) return 0.0;
+    if (sm == SO_SMOOTH_OPENSIM) {
+        double b[4], a[4];
+        iir3_coefficients(tan(M_PI * fc / fs), b, a);
+        return margin_of(b, a, 3, fs, fc);
+    }
+    double b[3], a[3];
+    butter2_coefficients(fs, fc, b, a);
+    return margin_of(b, a, 2, fs, fc);
+}
+
 int so_filtfilt_lowpass(const double *x, int n, double fs, double fc, double *y, so_error *err)
+{
+    return so_filtfilt_lowpass_padded(x, n, fs, fc, SO_PAD_TREND, y, err);
+}
+
+int so_filtfilt_lowpass_padded(const double *x, int n, double fs, double fc, so_pad_mode mode,
+                               double *y, so_error *err)
 {
     if (!(fs > 0.0) || !isfinite(fs))
         return so_error_set(err, SO_EINPUT, "low-pass: sample rate %g Hz must be positive", fs);
@@ -37,28 +224,21 @@ int so_filtfilt_lowpass(const double *x, int n, double fs, double fc, double *y,
                             "the Nyquist frequency %g Hz", fc, 0.5 * fs);
     if (n < 4) return so_error_set(err, SO_EINPUT, "low-pass: %d samples, at least 4 needed", n);
 
-    double K = tan(M_PI * fc / fs) / SO_BUTTER_PASS2_CORRECTION;
-    double norm = 1.0 / (1.0 + M_SQRT2 * K + K * K);
-    double b[3] = {K * K * norm, 2.0 * K * K * norm, K * K * norm};
-    double a[3] = {1.0, 2.0 * (K * K - 1.0) * norm, (1.0 - M_SQRT2 * K + K * K) * norm};
+    double b[3], a[3];
+    butter2_coefficients(fs, fc, b, a);
 
     /* The impulse response decays with time constant ~1/(0.7 * 2 pi fc1),
      * about a sixth of fs/fc samples: padding by 3 fs/fc covers ~18 time
-     * constants.  Odd reflection keeps value and slope continuous at the
-     * ends, so the padded signal has no step to ring on. */
+     * constants, so the recursion's start-up has died out before the data
+     * begin.  The padding itself (above) decides what the ends look like. */
     int pad = (int)ceil(3.0 * fs / fc);
     if (pad < 6) pad = 6;
     if (pad > n - 1) pad = n - 1;
     int m = n + 2 * pad;
     double *ext = malloc((size_t)m * sizeof *ext), *tmp = malloc((size_t)m * sizeof *tmp);
-    if (!ext || !tmp) {
+    if (!ext || !tmp || so_pad_ends(NULL, x, n, pad, so_pad_window(fs, fc), mode, NULL, ext)) {
         free(ext); free(tmp);
         return so_error_set(err, SO_ENUMERIC, "low-pass: out of memory");
-    }
-    for (int i = 0; i < n; i++) ext[pad + i] = x[i];
-    for (int k = 1; k <= pad; k++) {
-        ext[pad - k] = 2.0 * x[0] - x[k];
-        ext[pad + n - 1 + k] = 2.0 * x[n - 1] - x[n - 1 - k];
     }
     biquad(ext, tmp, m, b, a);
     /* backward pass: reverse, filter, reverse */
@@ -307,6 +487,12 @@ void so_spline5_eval(const so_spline5 *s, double t, double *y, double *dy, doubl
 int so_opensim_coordinate(const double *t, const double *x, int n, double fc, so_spline5 *out,
                           so_error *err)
 {
+    return so_opensim_coordinate_padded(t, x, n, fc, SO_PAD_REFLECT, out, err);
+}
+
+int so_opensim_coordinate_padded(const double *t, const double *x, int n, double fc,
+                                 so_pad_mode mode, so_spline5 *out, so_error *err)
+{
     memset(out, 0, sizeof *out);
     if (n < 6)
         return so_error_set(err, SO_EINPUT, "OpenSim processing: %d samples, at least 6 "
@@ -317,12 +503,12 @@ int so_opensim_coordinate(const double *t, const double *x, int n, double fc, so
     double *tr = NULL, *xr = NULL;
     int rc = SO_OK;
     if (!tp || !xp) { rc = so_error_set(err, SO_ENUMERIC, "out of memory"); goto done; }
-    for (int i = 0; i < n; i++) { tp[pad + i] = t[i]; xp[pad + i] = x[i]; }
-    for (int k = 1; k <= pad; k++) {
-        tp[pad - k] = 2.0 * t[0] - t[k];
-        xp[pad - k] = 2.0 * x[0] - x[k];
-        tp[pad + n - 1 + k] = 2.0 * t[n - 1] - t[n - 1 - k];
-        xp[pad + n - 1 + k] = 2.0 * x[n - 1] - x[n - 1 - k];
+    /* OpenSim pads by odd reflection (SO_PAD_REFLECT); SO_PAD_TREND pads
+     * about the trend of the first and last fs/fc samples instead */
+    double fs_mean = (n - 1) / (t[n - 1] - t[0]);
+    if (so_pad_ends(t, x, n, pad, fc > 0.0 ? so_pad_window(fs_mean, fc) : 10, mode, tp, xp)) {
+        rc = so_error_set(err, SO_ENUMERIC, "out of memory");
+        goto done;
     }
     if (fc <= 0.0) { rc = so_spline5_interp(out, m, tp, xp, err); goto done; }
     double dtmin = INFINITY;

@@ -1,8 +1,14 @@
 /* Preparing a measured trial: smooth the whole trial, differentiate a
  * spline analytically, cut the swing between the GRF events.
  *
- * The whole trial is smoothed before cutting (model-and-data.md), so the
- * swing's ends lie inside the record and carry no filter start-up effects.
+ * The whole trial is smoothed before cutting (model-and-data.md).  The
+ * swing's ends are free of filter start-up effects only when they lie at
+ * least so_smoother_margin inside the record; closer, the smoothed speeds
+ * and accelerations there lean on the padding beyond the record's ends.
+ * Trend padding (filter.c, the default) keeps the data's own end
+ * acceleration there, odd reflection (OpenSim's, kept as an option) forces
+ * it to zero; a swing within the margin gets a warning (res->warning)
+ * either way.
  * The swing is resampled from the spline: by default 101 rows evenly spaced
  * from toe-off to heel strike inclusive (the lab's gait_swing.mot had 101),
  * so both events are rows of the output; rows = 0 keeps the trial's own
@@ -25,6 +31,7 @@ void so_prepare_opts_default(so_prepare_opts *o)
     o->min_phase_s = 0.1;
     o->smoother = SO_SMOOTH_BUTTERWORTH;
     o->rows = 101;
+    o->pad = SO_PAD_TREND;
 }
 
 void so_prepare_result_free(so_prepare_result *res)
@@ -82,6 +89,34 @@ static int find_events(const so_motion *kin, const so_motion *grf, const so_prep
     return SO_OK;
 }
 
+/* The margin the smoother needs, the swing's room to each end of the trial,
+ * and the warning when the room is smaller. */
+static void margin_warning(const so_motion *kin, const so_prepare_opts *o, so_pad_mode pad,
+                           const double *t, int n, so_prepare_result *res)
+{
+    res->margin_s = so_smoother_margin(o->smoother, res->fs, o->cutoff_hz);
+    res->room_s[0] = res->t0 - t[0];
+    res->room_s[1] = t[n - 1] - res->t1;
+    int a = res->room_s[0] < res->margin_s, b = res->room_s[1] < res->margin_s;
+    if (!a && !b) return;
+    char where[160] = "";
+    if (a)
+        snprintf(where, sizeof where, "starts %.4f s after the trial's first sample (%.4f s)",
+                 res->room_s[0], t[0]);
+    if (b)
+        snprintf(where + strlen(where), sizeof where - strlen(where),
+                 "%sends %.4f s before its last (%.4f s)", a ? " and " : "", res->room_s[1],
+                 t[n - 1]);
+    snprintf(res->warning, sizeof res->warning,
+             "%.3000s: the swing %.4f-%.4f s %s; smoothing at %g Hz needs %.3f s at each end: "
+             "speeds and accelerations there %s",
+             kin->path, res->t0, res->t1, where, o->cutoff_hz, res->margin_s,
+             pad == SO_PAD_REFLECT ? "are pulled towards zero acceleration by odd-reflection "
+                                     "padding (--pad reflect; the default trend keeps the data's trend)"
+                                   : "rest partly on the padding (the data's own trend "
+                                     "extrapolated)");
+}
+
 int so_prepare(const so_model *m, const so_motion *kin, const so_motion *grf,
                const so_prepare_opts *o, so_prepare_result *res, so_error *err)
 {
@@ -102,6 +137,7 @@ int so_prepare(const so_model *m, const so_motion *kin, const so_motion *grf,
     double *t = malloc((size_t)n * sizeof *t), *x = malloc((size_t)n * sizeof *x);
     so_spline *sp = calloc((size_t)nd, sizeof *sp);
     so_spline5 *sp5 = calloc((size_t)nd, sizeof *sp5);
+    double *tpad = NULL, *xpad = NULL;
     if (!t || !x || !sp || !sp5) { rc = so_error_set(err, SO_ENUMERIC, "out of memory"); goto done; }
     for (int r = 0; r < n; r++) t[r] = so_motion_get(kin, r, 0);
     double h = (t[n - 1] - t[0]) / (n - 1);
@@ -127,18 +163,33 @@ int so_prepare(const so_model *m, const so_motion *kin, const so_motion *grf,
     }
     rc = find_events(kin, grf, o, res, err);
     if (rc) goto done;
+    margin_warning(kin, o, o->pad, t, n, res);
+    int spad = (int)ceil(3.0 * res->fs / o->cutoff_hz);
+    if (spad > n - 1) spad = n - 1;
+    if (o->smoother == SO_SMOOTH_SPLINE) {
+        tpad = malloc((size_t)(n + 2 * spad) * sizeof *tpad);
+        xpad = malloc((size_t)(n + 2 * spad) * sizeof *xpad);
+        if (!tpad || !xpad) { rc = so_error_set(err, SO_ENUMERIC, "out of memory"); goto done; }
+    }
 
     for (int i = 0; i < nd; i++) {
         double scale = (m->dof_kind[i] == SO_AXIS_ROT && kin->in_degrees) ? M_PI / 180.0 : 1.0;
         for (int r = 0; r < n; r++) x[r] = so_motion_get(kin, r, map.q[i]) * scale;
         if (o->smoother == SO_SMOOTH_BUTTERWORTH) {
-            rc = so_filtfilt_lowpass(x, n, res->fs, o->cutoff_hz, x, err);
+            rc = so_filtfilt_lowpass_padded(x, n, res->fs, o->cutoff_hz, o->pad, x, err);
             if (!rc) rc = so_spline_interp(&sp[i], n, t, x, err);
         } else if (o->smoother == SO_SMOOTH_OPENSIM) {
-            rc = so_opensim_coordinate(t, x, n, o->cutoff_hz, &sp5[i], err);
+            rc = so_opensim_coordinate_padded(t, x, n, o->cutoff_hz, o->pad, &sp5[i], err);
         } else {
-            rc = so_spline_smooth(&sp[i], n, t, x, so_spline_lambda_for_cutoff(h, o->cutoff_hz),
-                                  err);
+            /* the natural smoothing spline has s'' = 0 at its ends: fitted
+             * to the padded record, those ends lie outside the trial */
+            if (so_pad_ends(t, x, n, spad, so_pad_window(res->fs, o->cutoff_hz), o->pad, tpad,
+                            xpad)) {
+                rc = so_error_set(err, SO_ENUMERIC, "out of memory");
+                goto done;
+            }
+            rc = so_spline_smooth(&sp[i], n + 2 * spad, tpad, xpad,
+                                  so_spline_lambda_for_cutoff(h, o->cutoff_hz), err);
         }
         if (rc) goto done;
     }
@@ -180,6 +231,8 @@ done:
     free(sp5);
     free(t);
     free(x);
+    free(tpad);
+    free(xpad);
     if (rc) so_prepare_result_free(res);
     return rc;
 }

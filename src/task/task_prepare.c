@@ -36,7 +36,8 @@ static const so_task_option opts[] = {
      "interpolating cubic spline; spline: cubic smoothing\n"
      "spline with the same response; opensim: what OpenSim 4's\n"
      "Inverse Dynamics tool does to coordinates: pad half the\n"
-     "record at each end (odd reflection), resample at the\n"
+     "record at each end (OpenSim's odd reflection with --pad\n"
+     "reflect; trend padding by default), resample at the\n"
      "smallest interval if the times are not uniform, 3rd-order\n"
      "Butterworth forward and backward (HZ is OpenSim's\n"
      "lowpass_cutoff_frequency_for_coordinates: -3 dB per pass,\n"
@@ -47,6 +48,19 @@ static const so_task_option opts[] = {
      "GCVSPL's iterative solver, ours by a direct banded solve\n"
      "(same spline to rounding); OpenSim lowers a cutoff above\n"
      "0.49 x the sample rate, swingopt refuses it"},
+    {"pad", "MODE", SO_OPT_BOTH, "trend", G_SM,
+     "how the record is extended beyond its ends before\n"
+     "smoothing.  trend: the data reflected evenly about the end\n"
+     "less the odd part of a cubic fitted to the fs/(2 HZ)\n"
+     "samples there, so the ends keep the data's own slope,\n"
+     "acceleration and jerk; reflect: odd reflection 2 x0 - x_k\n"
+     "(OpenSim's; with --smoother opensim exactly what OpenSim's\n"
+     "ID tool does), which forces the acceleration at the\n"
+     "trial's first and last sample to zero.  Either way a\n"
+     "swing closer to the trial's ends than the smoother's\n"
+     "margin (the lag after which its impulse response stays\n"
+     "below 1 % of its peak: ~0.84/HZ s; opensim ~1.43/HZ s)\n"
+     "gets a warning"},
     {"rows", "N", SO_OPT_BOTH, NULL, G_SM,
      "output rows evenly spaced from T0 to T1 inclusive (101);\n"
      "0 keeps the trial's own sample times inside [T0, T1]"},
@@ -114,6 +128,10 @@ static int set(so_task_spec *t, const char *key, const char *value, const char *
         rc = so_opt_int(value, key, file, line, &o->rows, err);
         if (!rc && o->rows != 0 && (o->rows < 4 || o->rows > 1000000))
             rc = so_error_at(err, SO_EINPUT, file, line, "rows %d: 0, or 4 to 1000000", o->rows);
+    } else if (!strcmp(key, "pad")) {
+        if (!strcmp(value, "trend")) o->pad = SO_PAD_TREND;
+        else if (!strcmp(value, "reflect")) o->pad = SO_PAD_REFLECT;
+        else rc = so_error_at(err, SO_EINPUT, file, line, "pad '%s': trend or reflect", value);
     } else if (!strcmp(key, "smoother")) {
         if (!strcmp(value, "butterworth")) o->smoother = SO_SMOOTH_BUTTERWORTH;
         else if (!strcmp(value, "spline")) o->smoother = SO_SMOOTH_SPLINE;
@@ -178,6 +196,7 @@ static int run(const so_task_spec *t, so_task_result *r, so_error *err)
     int rc = so_motion_read(t->prep_kin, NULL, &kin, err);
     if (!rc && t->prep_grf[0]) rc = so_motion_read(t->prep_grf, NULL, &grf, err);
     if (!rc) rc = so_prepare(t->m, kin, grf, &o, &r->prep, err);
+    if (!rc && r->prep.warning[0]) fprintf(stderr, "swingopt prepare: warning: %s\n", r->prep.warning);
     so_motion_free(kin);
     so_motion_free(grf);
     r->state = rc ? SO_RUN_FAILED : SO_RUN_OK;
@@ -232,6 +251,9 @@ static int summary(const so_task_result *r, so_summary *js, so_error *err)
     rc |= so_summary_set_number(js, "cutoff_hz", o.cutoff_hz, err);
     rc |= so_summary_set_string(js, "smoother", smoother_name(o.smoother), err);
     rc |= so_summary_set_number(js, "sample_rate_hz", p->fs, err);
+    rc |= so_summary_set_string(js, "pad", o.pad == SO_PAD_REFLECT ? "reflect" : "trend", err);
+    rc |= so_summary_set_number(js, "smoothing_margin_s", p->margin_s, err);
+    rc |= so_summary_set_array(js, "room_to_trial_ends_s", p->room_s, 2, err);
     rc |= so_summary_set_string(js, "kinematics", t->prep_kin, err);
     if (o.explicit_events) {
         rc |= so_summary_set_string(js, "events_from", "explicit", err);

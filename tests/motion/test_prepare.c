@@ -125,6 +125,106 @@ static void test_synthetic(const so_model *m)
     so_motion_free(k);
 }
 
+/* Item 14.1: a swing cut at the file's own ends.  The trial is the swing
+ * alone (0.5 s at 60 Hz, 31 samples, like an OpenSim tutorial's swing-only
+ * file), every angle a sum of a 1 Hz and a 2 Hz sine whose acceleration at
+ * both ends is far from zero.  Each smoother's gain at 1 and 2 Hz is known
+ * in closed form (Butterworth: 1/(1 + (tan(pi f/fs)/K)^4); spline: the
+ * analog 1/(1 + (f/fc1)^4); OpenSim's: 1/(1 + (tan(pi f/fs)/tan(pi fc/fs))^6)),
+ * so the acceleration it should report at the ends is known.  Trend padding
+ * must give it within 8 % of the peak acceleration at both ends for the
+ * Butterworth and the spline (4.9 %, 5.4 % measured), 20 % for OpenSim's
+ * 3rd-order filter, whose margin is 1.7 times as long (16 % measured); odd
+ * reflection (OpenSim's padding) must miss by more than 30 % (56-65 %
+ * measured: the check can fail).  The margin warning must be set. */
+static double end_signal(double t, double g1, double g2, double *acc)
+{
+    const double w1 = 2 * M_PI * 1.0, w2 = 2 * M_PI * 2.0;
+    if (acc) *acc = -g1 * 30.0 * w1 * w1 * sin(w1 * t + 0.4) - g2 * 8.0 * w2 * w2 * sin(w2 * t + 2.0);
+    return g1 * 30.0 * sin(w1 * t + 0.4) + g2 * 8.0 * sin(w2 * t + 2.0);
+}
+
+static double smoother_gain(so_smoother sm, double f, double fs, double fc)
+{
+    if (sm == SO_SMOOTH_OPENSIM) {
+        double x = tan(M_PI * f / fs) / tan(M_PI * fc / fs);
+        return 1.0 / (1.0 + x * x * x * x * x * x);
+    }
+    double x = sm == SO_SMOOTH_SPLINE ? f / (fc / SO_BUTTER_PASS2_CORRECTION)
+                                      : tan(M_PI * f / fs) / (tan(M_PI * fc / fs) / SO_BUTTER_PASS2_CORRECTION);
+    return 1.0 / (1.0 + x * x * x * x);
+}
+
+/* Largest error of the knee acceleration at the two ends, relative to the
+ * peak of the expected acceleration; *warned: the margin warning was set. */
+static double end_error(const so_model *m, so_motion *k, so_smoother sm, so_pad_mode pad,
+                        int *warned, double ends[2], double want[2])
+{
+    so_prepare_opts o;
+    so_prepare_opts_default(&o);
+    o.explicit_events = 1;
+    o.t0 = so_motion_get(k, 0, 0);
+    o.t1 = so_motion_get(k, k->nrow - 1, 0);
+    o.smoother = sm;
+    o.pad = pad;
+    so_prepare_result res;
+    so_error err = {0};
+    if (so_prepare(m, k, NULL, &o, &res, &err)) {
+        printf("# prepare failed: %s\n", err.msg);
+        return INFINITY;
+    }
+    double fs = 60.0, fc = 6.0, g1 = smoother_gain(sm, 1.0, fs, fc), g2 = smoother_gain(sm, 2.0, fs, fc);
+    int N = dof(m, "knee_angle");
+    double peak = 0, e = 0;
+    for (int r = 0; r < res.swing->n; r++) {
+        double a;
+        end_signal(res.swing->t[r], g1, g2, &a);
+        peak = fmax(peak, fabs(a));
+    }
+    for (int j = 0; j < 2; j++) {
+        int r = j ? res.swing->n - 1 : 0;
+        end_signal(res.swing->t[r], g1, g2, &want[j]);
+        ends[j] = res.swing->udot[r * 6 + N] * 180.0 / M_PI;
+        e = fmax(e, fabs(ends[j] - want[j]));
+    }
+    *warned = res.warning[0] != 0;
+    so_prepare_result_free(&res);
+    return e / peak;
+}
+
+static void test_ends(const so_model *m)
+{
+    const char *lab[7] = {"time", "pelvis_tilt", "hip_flexion_r", "knee_angle_r", "ankle_angle_r",
+                          "pelvis_tx", "pelvis_ty"};
+    int n = 31;
+    so_motion *k = so_motion_create(n, 7, lab);
+    snprintf(k->path, sizeof k->path, "swing_only.mot");
+    k->in_degrees = 1;
+    for (int r = 0; r < n; r++) {
+        double t = 0.3 + r / 60.0;
+        so_motion_set(k, r, 0, t);
+        for (int c = 1; c < 5; c++) so_motion_set(k, r, c, end_signal(t, 1.0, 1.0, NULL) * (c == 3 ? 1.0 : 0.5));
+        so_motion_set(k, r, 5, 1.3 * t);
+        so_motion_set(k, r, 6, 0.95);
+    }
+    const char *names[3] = {"butterworth", "spline", "opensim"};
+    for (int sm = 0; sm < 3; sm++) {
+        int warned = 0;
+        double got[2], want[2];
+        double e = end_error(m, k, (so_smoother)sm, SO_PAD_TREND, &warned, got, want);
+        double tol = sm == SO_SMOOTH_OPENSIM ? 0.2 : 0.08;
+        tap_ok(e < tol && warned,
+               "%s, trend padding, swing cut at the file's ends: knee acceleration %.0f, %.0f "
+               "deg/s^2 at the ends, want %.0f, %.0f: error %.3f of the peak < %g; margin "
+               "warning given", names[sm], got[0], got[1], want[0], want[1], e, tol);
+        double e2 = end_error(m, k, (so_smoother)sm, SO_PAD_REFLECT, &warned, got, want);
+        tap_ok(e2 > 0.3 && warned,
+               "%s, odd reflection misses: %.0f, %.0f deg/s^2 at the ends, error %.3f of the peak "
+               "> 0.3 (the check can fail)", names[sm], got[0], got[1], e2);
+    }
+    so_motion_free(k);
+}
+
 static int run(const char *exe, const char *args)
 {
     char cmd[8192];
@@ -318,6 +418,7 @@ int main(void)
         return tap_done();
     }
     test_synthetic(m);
+    test_ends(m);
     test_real(m, tap_env("SWINGOPT_EXE", "swingopt"));
     so_model_free(m);
     char cmd[512];
