@@ -30,6 +30,8 @@ typedef enum so_units {
     SO_UNITS_RAD
 } so_units;
 
+#define SO_MOTION_WARNING_MAX 9216
+
 typedef struct so_motion {
     char name[256];       /* header "name" or file stem */
     char path[4096];      /* file read from (for messages) */
@@ -41,6 +43,11 @@ typedef struct so_motion {
     int *line;            /* source line of each row (for messages), or NULL */
     int header_lines;
     char comment[512];    /* extra header text to carry over, may be "" */
+    /* what the reader tolerated, one line each (file:line: ...), or "":
+     * a header row count (datarows, nRows) that disagrees with the rows
+     * found, a repeated last time whose row was dropped.  so_motion_read
+     * also prints each line on stderr as "swingopt: warning: ...". */
+    char warning[SO_MOTION_WARNING_MAX];
 } so_motion;
 
 typedef struct so_motion_read_opts {
@@ -56,7 +63,11 @@ typedef struct so_motion_read_opts {
 
 /* Read a motion file.  On bad input returns SO_EINPUT with a message
  * naming file:line and the problem (empty file, wrong column count,
- * non-numeric field, NaN/Inf, non-increasing time, too few rows...). */
+ * non-numeric field, NaN/Inf, non-increasing time, too few rows...).
+ * Tolerated with a warning (so_motion.warning, printed on stderr): a
+ * header row count that disagrees with the rows (the rows found are read),
+ * a last row repeating the previous time (dropped).  A time repeated
+ * inside the record stays an error: which row is meant is ambiguous. */
 int so_motion_read(const char *path, const so_motion_read_opts *opts,
                    so_motion **out, so_error *err);
 /* Same, from text in memory (name used in messages). */

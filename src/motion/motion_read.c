@@ -12,6 +12,7 @@
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -268,10 +269,24 @@ typedef struct parse_state {
     const char *const *labels;
     const char **label_tok;      /* labels of a file with a header */
     int nrow;
+    int dropped;                 /* a repeated last row was dropped */
+    char warning[SO_MOTION_WARNING_MAX];
     so_motion *mo;
 } parse_state;
 
 /* Lines of buf (cut in place), refusing binary files and empty ones. */
+/* Append one line to the file's warnings (kept in so_motion.warning). */
+static void add_warning(parse_state *P, const char *fmt, ...)
+{
+    size_t len = strlen(P->warning);
+    if (len + 2 >= sizeof P->warning) return;
+    if (len) P->warning[len++] = '\n';
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(P->warning + len, sizeof P->warning - len, fmt, ap);
+    va_end(ap);
+}
+
 static int split_lines(parse_state *P, char *buf, so_error *err)
 {
     const char *name = P->name;
@@ -511,6 +526,21 @@ static int read_rows(parse_state *P, so_error *err)
         P->mo->line[r] = P->ln[i].no;
         if (r > 0) {
             double tp = so_motion_get(P->mo, r - 1, 0), t = so_motion_get(P->mo, r, 0);
+            if (t == tp && r == P->nrow - 1) {
+                /* issue 14 item 2: a repeated final time (OpenSim's RRA
+                 * writes one) is dropped; a repeat inside the record stays
+                 * an error (which of the two rows is meant is ambiguous) */
+                double dmax = 0.0;
+                for (int c = 1; c < P->ncol; c++)
+                    dmax = fmax(dmax, fabs(so_motion_get(P->mo, r, c) - so_motion_get(P->mo, r - 1, c)));
+                add_warning(P, "%s:%d: time %.10g repeats the previous row's (line %d), the last "
+                            "row: dropped (its values differ from the previous row's by up to %.6g)",
+                            name, P->ln[i].no, t, P->mo->line[r - 1], dmax);
+                P->nrow--;
+                P->mo->nrow--;
+                P->dropped = 1;
+                break;
+            }
             if (!(t > tp)) {
                 rc = so_error_at(err, SO_EINPUT, name, P->ln[i].no,
                                  "time %.10g %s the previous row's %.10g (line %d): time must "
@@ -530,16 +560,17 @@ static int check_motion(parse_state *P, so_error *err)
     const char *name = P->name;
     const so_motion_read_opts *opts = P->opts;
     int rc = SO_OK;
-    if (P->h.datarows >= 0 && P->h.datarows != P->nrow) {
-        rc = so_error_at(err, SO_EINPUT, name, P->h.datarows_line,
-                         "datarows says %ld but the file has %d data rows", P->h.datarows, P->nrow);
-        return rc;
-    }
-    if (P->h.nrows_kv >= 0 && P->h.nrows_kv != P->nrow) {
-        rc = so_error_at(err, SO_EINPUT, name, P->h.nrows_line,
-                         "nRows=%ld but the file has %d data rows", P->h.nrows_kv, P->nrow);
-        return rc;
-    }
+    /* issue 14 item 2: a header's row count that disagrees with the rows
+     * (published OpenSim GRF files say datarows 901 over 601 rows) is
+     * warned about, the rows found are read; the count includes a dropped
+     * repeated last row */
+    int found = P->nrow + P->dropped;
+    if (P->h.datarows >= 0 && P->h.datarows != found)
+        add_warning(P, "%s:%d: datarows says %ld but the file has %d data rows: reading the %d "
+                    "rows found", name, P->h.datarows_line, P->h.datarows, found, P->nrow);
+    if (P->h.nrows_kv >= 0 && P->h.nrows_kv != found)
+        add_warning(P, "%s:%d: nRows=%ld but the file has %d data rows: reading the %d rows "
+                    "found", name, P->h.nrows_line, P->h.nrows_kv, found, P->nrow);
     if (P->nrow < MIN_ROWS) {
         rc = so_error_at(err, SO_EINPUT, name, P->mo->line[P->nrow - 1],
                          "only %d data row%s; at least %d are needed", P->nrow,
@@ -585,7 +616,10 @@ int so_motion_parse(const char *text, const char *name,
     free(P.ln);
     free(buf);
     if (rc) so_motion_free(P.mo);
-    else *out = P.mo;
+    else {
+        snprintf(P.mo->warning, sizeof P.mo->warning, "%s", P.warning);
+        *out = P.mo;
+    }
     return rc;
 }
 
@@ -603,5 +637,15 @@ int so_motion_read(const char *path, const so_motion_read_opts *opts,
     }
     rc = so_motion_parse(text, path, opts, out, err);
     free(text);
+    if (!rc && (*out)->warning[0]) {
+        /* one warning a line */
+        const char *w = (*out)->warning;
+        while (*w) {
+            const char *e = strchr(w, '\n');
+            int len = e ? (int)(e - w) : (int)strlen(w);
+            fprintf(stderr, "swingopt: warning: %.*s\n", len, w);
+            w += len + (e ? 1 : 0);
+        }
+    }
     return rc;
 }

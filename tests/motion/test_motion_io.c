@@ -314,14 +314,12 @@ static void test_bad_files(void)
     bad("duplicated label",
         "name x\ndatacolumns 3\ndatarows 4\nendheader\ntime hip_angle hip_angle\n"
         "0 1 2\n1 1 2\n2 1 2\n3 1 2\n", "bad.mot:5:", "twice");
-    bad("datarows disagrees", SIMM_HEAD "0 1 2\n1 1 2\n2 1 2\n3 1 2\n4 1 2\n", "bad.mot:3:", "datarows");
+    /* datarows / nRows disagreeing with the rows: tolerated (test_tolerated) */
     bad("datacolumns disagrees",
         "name x\ndatacolumns 4\ndatarows 4\nendheader\ntime hip_angle pelvis_tx\n"
         "0 1 2\n1 1 2\n2 1 2\n3 1 2\n", "bad.mot:2:", "datacolumns");
     bad("datarows not a number", "name x\ndatarows many\nendheader\ntime a\n0 1\n", "bad.mot:2:", "integer");
     bad("range not two numbers", "name x\nrange 0\nendheader\ntime a\n0 1\n", "bad.mot:2:", "range");
-    bad("nRows disagrees",
-        "x\nversion=1\nnRows=5\nendheader\ntime\ta\n0\t1\n1\t1\n2\t1\n3\t1\n", "bad.mot:3:", "nRows");
     bad("nColumns disagrees",
         "x\nnColumns=3\nendheader\ntime\ta\n0\t1\n1\t1\n2\t1\n3\t1\n", "bad.mot:2:", "nColumns");
     bad("inDegrees neither yes nor no", "x\ninDegrees=maybe\nendheader\ntime\ta\n0\t1\n",
@@ -374,6 +372,59 @@ static void test_angle_labels(void)
            sizeof cases / sizeof cases[0], which);
 }
 
+/* Issue 14 item 2: what real files hold and the reader tolerates. */
+static void test_tolerated(void)
+{
+    so_error err;
+    int rc;
+    /* a GRF-style SIMM header whose datarows is larger than the rows */
+    const char *grf =
+        "name grf\ndatacolumns 2\ndatarows 901\nrange 0 0.4\nendheader\n"
+        "time\tground_force_vy\n0\t700\n0.1\t650\n0.2\t10\n0.3\t0\n0.4\t400\n";
+    so_motion *mo = parse(grf, "grf.mot", NULL, &rc, &err);
+    tap_ok(rc == SO_OK && mo->nrow == 5 && so_motion_get(mo, 4, 1) == 400.0 &&
+           strstr(mo->warning, "grf.mot:3: datarows says 901 but the file has 5 data rows"),
+           "datarows 901 over 5 rows: the 5 rows read, warning names file:line, 901 and 5 "
+           "(rc %d: %s / %s)", rc, err.msg, mo ? mo->warning : "");
+    so_motion_free(mo);
+    /* an OpenSim .sto whose nRows is smaller */
+    const char *sto =
+        "states\nversion=1\nnRows=2\nnColumns=2\ninDegrees=yes\nendheader\n"
+        "time\tknee_angle_r\n0\t1\n0.01\t2\n0.02\t3\n0.03\t4\n";
+    mo = parse(sto, "rra.sto", NULL, &rc, &err);
+    tap_ok(rc == SO_OK && mo->nrow == 4 && strstr(mo->warning, "rra.sto:3: nRows=2 but the file "
+                                                              "has 4 data rows"),
+           "nRows=2 over 4 rows: read, warned (%s)", mo ? mo->warning : err.msg);
+    so_motion_free(mo);
+    /* RRA's repeated final time: the last row dropped; the header counted it */
+    const char *rra =
+        "states\nversion=1\nnRows=5\nnColumns=2\ninDegrees=yes\nendheader\n"
+        "time\tknee_angle_r\n0\t1\n0.01\t2\n0.02\t3\n0.03\t4\n0.03\t4.5\n";
+    mo = parse(rra, "rra.sto", NULL, &rc, &err);
+    tap_ok(rc == SO_OK && mo->nrow == 4 && so_motion_get(mo, 3, 1) == 4.0 &&
+           strstr(mo->warning, "rra.sto:12: time 0.03 repeats the previous row's (line 11), the "
+                  "last row: dropped") && strstr(mo->warning, "up to 0.5") &&
+           !strstr(mo->warning, "nRows"),
+           "repeated final time: last row dropped, 4 rows kept, no nRows warning (nRows counts "
+           "the file's 5) (%s)", mo ? mo->warning : err.msg);
+    so_motion_free(mo);
+    /* a repeat inside the record is ambiguous: refused */
+    const char *mid =
+        "states\nversion=1\nnRows=5\nnColumns=2\ninDegrees=yes\nendheader\n"
+        "time\tknee_angle_r\n0\t1\n0.01\t2\n0.01\t3\n0.03\t4\n0.04\t4.5\n";
+    mo = parse(mid, "mid.sto", NULL, &rc, &err);
+    tap_ok(rc == SO_EINPUT && !mo && strstr(err.msg, "mid.sto:10: time 0.01 repeats"),
+           "a repeated time inside the record stays an error (%s)", err.msg);
+    so_motion_free(mo);
+    /* a clean file has no warning */
+    const char *clean =
+        "states\nversion=1\nnRows=4\nnColumns=2\ninDegrees=yes\nendheader\n"
+        "time\tknee_angle_r\n0\t1\n0.01\t2\n0.02\t3\n0.03\t4\n";
+    mo = parse(clean, "ok.sto", NULL, &rc, &err);
+    tap_ok(rc == SO_OK && mo->warning[0] == '\0', "a consistent file: no warning");
+    so_motion_free(mo);
+}
+
 int main(void)
 {
     snprintf(tmpdir, sizeof tmpdir, "/tmp/so_motion_io_%ld", (long)getpid());
@@ -384,6 +435,7 @@ int main(void)
     test_round_trips();
     test_bad_files();
     test_angle_labels();
+    test_tolerated();
     char cmd[512];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
     if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", tmpdir);
