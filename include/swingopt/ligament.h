@@ -17,10 +17,13 @@
  * The knee default (so_ligament_knee_default): knee_angle is
  * extension-positive in this model (as in OpenSim's knee_angle), so the
  * upper limit is the hyperextension stop.  Constants: the knee
- * passive-moment coefficients that Falisse et al. (2019, J R Soc Interface
- * 16:20190402) use and attribute to Anderson and Pandy, in the same sign
- * convention:
- *   k_upper = 6.09 N m, s_upper = 33.94 /rad, upper = 0.13 rad (7.4 deg of
+ * passive-moment coefficients as Falisse et al. (2019, J R Soc Interface
+ * 16:20190402) use them, in the same sign convention; that paper is the
+ * source used here.  They trace to F. C. Anderson's dissertation (1999,
+ * University of Texas at Austin), not to the Anderson & Pandy 2001 paper
+ * cited above for the functional form (issue 14 item 7; the dissertation's
+ * table was not checked here):
+ *   k_upper = 6.09 N m, s_upper = 33.94 /rad, upper = 0.13 rad (7.45 deg of
  *   hyperextension); k_lower = 11.03 N m, s_lower = 11.33 /rad,
  *   lower = -2.4 rad (137 deg of flexion; below 1e-4 N m anywhere in a
  *   swing); damping 0.1 N m s/rad (the joint damping of the same study).

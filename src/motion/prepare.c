@@ -82,10 +82,15 @@ static int find_events(const so_motion *kin, const so_motion *grf, const so_prep
     if (!(res->t1 > res->t0))
         return so_error_set(err, SO_EINPUT, "events %g, %g: the swing must end after it "
                             "starts", res->t0, res->t1);
+    /* events within half a sample of the ends (rounded printed times, a
+     * swing-only file's first and last rows) are taken as the ends */
+    double half = 0.5 * (tb - ta) / (kin->nrow - 1);
+    if (res->t0 < ta && ta - res->t0 <= half) res->t0 = ta;
+    if (res->t1 > tb && res->t1 - tb <= half) res->t1 = tb;
     if (res->t0 < ta || res->t1 > tb)
-        return so_error_set(err, SO_EINPUT, "%s: the swing %.4f-%.4f s is not inside the "
-                            "kinematics' time range %.4f-%.4f s", kin->path, res->t0, res->t1,
-                            ta, tb);
+        return so_error_set(err, SO_EINPUT, "%s: the swing %.10g-%.10g s is not inside the "
+                            "kinematics' time range %.10g-%.10g s (by more than half a sample, "
+                            "%.3g s)", kin->path, res->t0, res->t1, ta, tb, half);
     return SO_OK;
 }
 

@@ -14,7 +14,7 @@ int so_ligament_knee_default(const so_model *m, so_ligament *l, so_error *err)
         return so_error_set(err, SO_EINPUT, "%s: the model has no knee_angle coordinate for the knee ligament",
                             m->source);
     /* Falisse et al. 2019 (J R Soc Interface 16:20190402), knee_angle
-     * coefficients attributed to Anderson and Pandy; see ligament.h */
+     * coefficients (from Anderson's 1999 dissertation); see ligament.h */
     l->k_upper = 6.09;
     l->s_upper = 33.94;
     l->upper = 0.13;

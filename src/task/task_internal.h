@@ -177,8 +177,9 @@ int so_task_lig_finish(so_task_spec *t, const char *file, so_error *err);
     {"ligament", "knee|none", where, "none", "knee ligament",                                 \
      "passive knee moment that stops hyperextension:\n"                                       \
      "tau = -k exp(s (q - limit)) + (flexion stop) - c u, with the constants of\n"            \
-     "Anderson & Pandy as used by Falisse et al. 2019 (J R Soc Interface\n"                   \
-     "16:20190402): k 6.09 N m, s 33.94 /rad, limit 7.4 deg of hyperextension,\n"             \
+     "Falisse et al. 2019 (J R Soc Interface 16:20190402; from Anderson's\n"                 \
+     "1999 dissertation): k 6.09 N m, s 33.94 /rad, limit 0.13 rad (7.45 deg) of\n"          \
+     "hyperextension,\n"                                                                      \
      "damping 0.1 N m s/rad (see include/swingopt/ligament.h)"},                              \
     {"ligament-model", "M", where_more, "anderson", "knee ligament",                          \
      "anderson, or riener: the hyperextension term of Riener & Edrich 1999\n"                 \

@@ -28,4 +28,17 @@ ok $? "prepare reads kinematics whose last time repeats (exit 0)"
 grep -q "warning: ik_rep.mot:[0-9]*: time 2.5 repeats the previous row's .*dropped" err.txt
 ok $? "the repeated last row is dropped with a warning: $(grep repeats err.txt | head -1)"
 cmp -s c.dat b.dat; ok $? "the swing is unchanged by the dropped duplicate"
+
+# ---- item 1: a swing at the trial's ends is warned about ------------------
+"$exe" prepare --quiet --kinematics "$ik" --events 0,0.45 --out e.mot --summary e.json 2> err.txt
+ok $? "prepare --events from the trial's first sample (exit 0)"
+grep -q "warning: .*subject01_walk_IK.mot: the swing 0.0000-0.4500 s starts 0.0000 s after the trial's first sample .*needs 0.133 s" err.txt
+ok $? "the margin warning names the room and the margin: $(head -c 200 err.txt)"
+[ "$(json e.json pad)" = trend ] && lt 0.13 "$(json e.json smoothing_margin_s)"
+ok $? "summary: pad trend, smoothing_margin_s $(json e.json smoothing_margin_s)"
+! grep -q warning err0.txt; ok $? "swing 1 of the shipped trial (0.165 s from the start) is not warned about"
+
+# ---- item 7: the help's ligament limit is the one the program uses --------
+lim=$(python3 -c 'import math; print("%.2f" % (0.13 * 180 / math.pi))')
+"$exe" passive --help | grep -q "limit 0.13 rad ($lim deg)"; ok $? "passive --help gives the limit as 0.13 rad ($lim deg)"
 done_testing

@@ -108,6 +108,21 @@ static void test_synthetic(const so_model *m)
     o.t1 = 3.5;
     rc = so_prepare(m, k, NULL, &o, &res, &err);
     tap_ok(rc == SO_EINPUT && strstr(err.msg, "not inside"), "events outside the trial: %s", err.msg);
+    /* item 14.7: events within half a sample of the ends are the ends; the
+     * message prints the times with enough digits to differ */
+    o.t0 = -0.4 / fs;
+    o.t1 = 3.0 + 0.4 / fs;
+    rc = so_prepare(m, k, NULL, &o, &res, &err);
+    tap_ok(rc == SO_OK && res.t0 == 0.0 && res.t1 == 3.0,
+           "events 0.4 samples outside both ends: taken as the ends (%g, %g; rc %d %s)", res.t0,
+           res.t1, rc, err.msg);
+    so_prepare_result_free(&res);
+    o.t0 = 0.1167;
+    o.t1 = 3.0 + 0.6 / fs;
+    rc = so_prepare(m, k, NULL, &o, &res, &err);
+    tap_ok(rc == SO_EINPUT && strstr(err.msg, "0.1167-3.01 s is not inside") &&
+           strstr(err.msg, "range 0-3 s"),
+           "events 0.6 samples beyond the end: refused, the times printed distinctly: %s", err.msg);
     o.t0 = 1.0;
     o.t1 = 1.45;
     o.cutoff_hz = 30.0;
