@@ -42,6 +42,8 @@ extern "C" {
 #pragma GCC visibility push(default)
 #endif
 
+#define SO_LAB_MAX_PREPARE 32
+
 typedef struct so_lab_opts {
     const char *out_dir;        /* default "results/lab" */
     const char *model;          /* .sd file; NULL: the built-in leg */
@@ -56,6 +58,12 @@ typedef struct so_lab_opts {
                                  * task's setter before anything runs */
     so_progress_fn progress;    /* one line per step; NULL for none */
     void *progress_user;
+    /* Options of the prepare task for --kinematics (cutoff, smoother,
+     * threshold, swing, rows, pad, ...: any key of its table but the
+     * input and output files), set on it as given; its summary, in the
+     * lab's data step, records them. */
+    int nprepare;
+    const char *prepare_key[SO_LAB_MAX_PREPARE], *prepare_value[SO_LAB_MAX_PREPARE];
 } so_lab_opts;
 
 void so_lab_defaults(so_lab_opts *o);

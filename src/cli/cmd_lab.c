@@ -1,6 +1,7 @@
 /* swingopt lab: the whole of Simulation Lab 2 in one run, and its report. */
 #include "cli.h"
 #include "swingopt/lab.h"
+#include "swingopt/task.h"
 
 #include <getopt.h>
 #include <stdio.h>
@@ -40,6 +41,12 @@ static void help(void)
         "  --grf FILE         ... and its ground reactions: prepared as by swingopt\n"
         "                     prepare (6 Hz zero-lag Butterworth, first complete swing,\n"
         "                     20 N threshold)\n"
+        "  --cutoff, --smoother, --threshold, --swing, --rows, --pad, --min-phase,\n"
+        "  --grf-column, --events\n"
+        "                     with --kinematics: any option of swingopt prepare (see\n"
+        "                     its --help), given to the preparation; the report's data\n"
+        "                     step records them (6 Hz is Winter's value for walking;\n"
+        "                     running is usually filtered higher: README)\n"
         "  --side r|l         OpenSim column side (default r)\n"
         "  --map Q=COL,...    column overrides\n"
         "  --model FILE.sd    model (default: built-in problems/leg_model.sd)\n"
@@ -69,6 +76,38 @@ int cmd_lab(int argc, char **argv)
     so_lab_opts o;
     so_lab_defaults(&o);
     int c, rc;
+    /* prepare's options (issue 14 item 3): any key of the prepare task's
+     * table but its files, taken out of argv and given to that task */
+    int kept = 1;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        char key[64];
+        const char *eq = a[0] == '-' && a[1] == '-' ? strchr(a, '=') : NULL;
+        size_t len = eq ? (size_t)(eq - a - 2) : strlen(a) - (a[0] == '-' && a[1] == '-' ? 2 : 0);
+        const so_task_option *po = NULL;
+        if (a[0] == '-' && a[1] == '-' && len < sizeof key) {
+            memcpy(key, a + 2, len);
+            key[len] = '\0';
+            if (strcmp(key, "kinematics") && strcmp(key, "grf") && strcmp(key, "out") &&
+                strcmp(key, "summary"))
+                po = so_task_option_find(SO_TASK_PREPARE, key);
+        }
+        if (!po || !po->arg) { argv[kept++] = argv[i]; continue; }
+        const char *v = eq ? eq + 1 : i + 1 < argc ? argv[++i] : NULL;
+        if (!v) return cli_usage(CMD, "--%s needs a value (%s)", key, po->arg);
+        if (o.nprepare == SO_LAB_MAX_PREPARE) return cli_usage(CMD, "too many prepare options");
+        o.prepare_key[o.nprepare] = po->key;
+        o.prepare_value[o.nprepare++] = v;
+    }
+    argc = kept;
+    if (o.nprepare && !o.kinematics) {
+        int has_k = 0;
+        for (int i = 1; i < argc; i++)
+            if (!strncmp(argv[i], "--kinematics", 12)) has_k = 1;
+        if (!has_k)
+            return cli_usage(CMD, "--%s is an option of the trial's preparation: give "
+                             "--kinematics and --grf", o.prepare_key[0]);
+    }
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {

@@ -136,6 +136,8 @@ static int step_data(lab *L, so_summary *js, so_error *err)
         rc = so_task_set_map(t, o->map.map, err);
         if (!rc) rc = so_task_set(t, "kinematics", o->kinematics, NULL, 0, err);
         if (!rc) rc = so_task_set(t, "grf", o->grf, NULL, 0, err);
+        for (int i = 0; i < o->nprepare && !rc; i++)
+            rc = so_task_set(t, o->prepare_key[i], o->prepare_value[i], NULL, 0, err);
         /* the lab writes the swing itself (below); out names it for the
          * check, and the lab's mot and dat keys replace the task's */
         if (!rc) rc = so_task_set(t, "out", P(L, "gait_swing.mot"), NULL, 0, err);

@@ -374,10 +374,12 @@ static void sec_run(rep *R)
         doc_p(d,
               "Data: swing %s of the inverse-kinematics trial `%s` (side %s), cut at toe-off t0 = %s s and heel "
               "strike t1 = %s s where `%s` of `%s` crosses %s N. The whole trial was low-pass filtered (%s, %s Hz, "
-              "zero lag) and differentiated before the cut; %s rows every %s s, swing duration %s s.",
+              "zero lag; end padding %s, which needs %s s of trial beyond each end of the swing) and "
+              "differentiated before the cut; %s rows every %s s, swing duration %s s.",
               fx(&R->nr, num(D, "swing"), 0), str(D, "kinematics"), str(D, "side"), fx(&R->nr, num(D, "t0"), 4),
               fx(&R->nr, num(D, "t1"), 4), str(D, "grf_column"), str(D, "grf"), fx(&R->nr, num(D, "threshold_n"), 0),
-              str(D, "smoother"), fx(&R->nr, num(D, "cutoff_hz"), 1), fx(&R->nr, num(D, "rows"), 0),
+              str(D, "smoother"), fx(&R->nr, num(D, "cutoff_hz"), 1), str(D, "pad"),
+              fx(&R->nr, num(D, "smoothing_margin_s"), 3), fx(&R->nr, num(D, "rows"), 0),
               fx(&R->nr, num(D, "sample_interval_s"), 5), fx(&R->nr, num(D, "duration_s"), 4));
     else
         doc_p(d, "Data: %s `%s`, %s rows from t0 = %s s to t1 = %s s (swing duration %s s).",

@@ -38,6 +38,18 @@ ok $? "the margin warning names the room and the margin: $(head -c 200 err.txt)"
 ok $? "summary: pad trend, smoothing_margin_s $(json e.json smoothing_margin_s)"
 ! grep -q warning err0.txt; ok $? "swing 1 of the shipped trial (0.165 s from the start) is not warned about"
 
+# ---- item 3: lab takes prepare's options (the prepare task's own table) ----
+"$exe" lab --quiet --cutoff 1000 --kinematics "$ik" --grf "$grf" --out-dir labx 2> err.txt
+[ $? -eq 2 ] && grep -q "cutoff 1000 Hz is not below the Nyquist frequency 30 Hz" err.txt
+ok $? "lab --cutoff reaches the preparation (prepare's own check refuses 1000 Hz: exit 2)"
+"$exe" lab --quiet --smoother bogus --kinematics "$ik" --grf "$grf" --out-dir labx 2> err.txt
+[ $? -eq 2 ] && grep -q "butterworth, spline or opensim" err.txt
+ok $? "lab --smoother is parsed by the prepare task's setter"
+"$exe" lab --quiet --cutoff 12 2> err.txt
+[ $? -eq 2 ] && grep -q "give --kinematics and --grf" err.txt
+ok $? "lab --cutoff without a trial to prepare: exit 2"
+"$exe" lab --help | grep -q -- "--cutoff, --smoother"; ok $? "lab --help lists prepare's options"
+
 # ---- item 7: the help's ligament limit is the one the program uses --------
 lim=$(python3 -c 'import math; print("%.2f" % (0.13 * 180 / math.pi))')
 "$exe" passive --help | grep -q "limit 0.13 rad ($lim deg)"; ok $? "passive --help gives the limit as 0.13 rad ($lim deg)"
