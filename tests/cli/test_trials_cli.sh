@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Issue 14 through the command line: what real trials hold (header row counts
+# that disagree with the rows, a repeated last time, a swing at the trial's
+# ends) and lab taking prepare's options.
+set -u
+. "$(dirname "$0")/tap.sh"
+exe=${SWINGOPT_EXE:?}
+data=${SWINGOPT_SHARED_DATA:?}/opensim-gait10dof
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cd "$tmp"
+ik=$data/subject01_walk_IK.mot grf=$data/subject01_walk_grf.mot
+
+# ---- item 2: tolerant readers --------------------------------------------
+# a GRF header claiming more rows than it holds (the published file: 901 / 601)
+sed 's/^nRows=1501\t*$/nRows=2001/' "$grf" > grf_rows.mot
+"$exe" prepare --quiet --kinematics "$ik" --grf grf_rows.mot --out a.mot --summary a.json 2> err.txt
+ok $? "prepare reads a GRF whose nRows=2001 holds 1501 rows (exit 0)"
+grep -q "^swingopt: warning: grf_rows.mot:3: nRows=2001 but the file has 1501 data rows" err.txt
+ok $? "the warning names the file, the header value and the count: $(head -1 err.txt)"
+"$exe" prepare --quiet --kinematics "$ik" --grf "$grf" --out b.mot --summary b.json 2> err0.txt
+cmp -s a.dat b.dat; ok $? "the swing is the one prepared from the consistent file"
+[ ! -s err0.txt ]; ok $? "the consistent file gives no warning"
+# RRA-style repeated final time
+{ cat "$ik"; tail -1 "$ik"; } > ik_rep.mot
+"$exe" prepare --quiet --kinematics ik_rep.mot --grf "$grf" --out c.mot 2> err.txt
+ok $? "prepare reads kinematics whose last time repeats (exit 0)"
+grep -q "warning: ik_rep.mot:[0-9]*: time 2.5 repeats the previous row's .*dropped" err.txt
+ok $? "the repeated last row is dropped with a warning: $(grep repeats err.txt | head -1)"
+cmp -s c.dat b.dat; ok $? "the swing is unchanged by the dropped duplicate"
+
+# ---- item 1: a swing at the trial's ends is warned about ------------------
+"$exe" prepare --quiet --kinematics "$ik" --events 0,0.45 --out e.mot --summary e.json 2> err.txt
+ok $? "prepare --events from the trial's first sample (exit 0)"
+grep -q "warning: .*subject01_walk_IK.mot: the swing 0.0000-0.4500 s starts 0.0000 s after the trial's first sample .*needs 0.133 s" err.txt
+ok $? "the margin warning names the room and the margin: $(head -c 200 err.txt)"
+[ "$(json e.json pad)" = trend ] && lt 0.13 "$(json e.json smoothing_margin_s)"
+ok $? "summary: pad trend, smoothing_margin_s $(json e.json smoothing_margin_s)"
+! grep -q warning err0.txt; ok $? "swing 1 of the shipped trial (0.165 s from the start) is not warned about"
+
+# ---- item 3: lab takes prepare's options (the prepare task's own table) ----
+"$exe" lab --quiet --cutoff 1000 --kinematics "$ik" --grf "$grf" --out-dir labx 2> err.txt
+[ $? -eq 2 ] && grep -q "cutoff 1000 Hz is not below the Nyquist frequency 30 Hz" err.txt
+ok $? "lab --cutoff reaches the preparation (prepare's own check refuses 1000 Hz: exit 2)"
+"$exe" lab --quiet --smoother bogus --kinematics "$ik" --grf "$grf" --out-dir labx 2> err.txt
+[ $? -eq 2 ] && grep -q "butterworth, spline or opensim" err.txt
+ok $? "lab --smoother is parsed by the prepare task's setter"
+"$exe" lab --quiet --cutoff 12 2> err.txt
+[ $? -eq 2 ] && grep -q "give --kinematics and --grf" err.txt
+ok $? "lab --cutoff without a trial to prepare: exit 2"
+"$exe" lab --help | grep -q -- "--cutoff, --smoother"; ok $? "lab --help lists prepare's options"
+
+# ---- item 7: the help's ligament limit is the one the program uses --------
+lim=$(python3 -c 'import math; print("%.2f" % (0.13 * 180 / math.pi))')
+"$exe" passive --help | grep -q "limit 0.13 rad ($lim deg)"; ok $? "passive --help gives the limit as 0.13 rad ($lim deg)"
+done_testing
