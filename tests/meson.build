@@ -15,6 +15,8 @@ test_env.set('SWINGOPT_SHARED_DATA', meson.project_source_root() / 'data')
 
 subdir('core')
 subdir('layering')
+subdir('examples')
+subdir('readme')
 subdir('synth')
 subdir('report')
 subdir('cli')

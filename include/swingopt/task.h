@@ -133,8 +133,27 @@ const so_traj *so_task_swing(const so_task_spec *t);
  * "summary"; NULL when none. */
 const char *so_task_output(const so_task_spec *t, const char *key);
 /* Defaults of the outputs when none is set (swingopt TASK sets them; a
- * sweep leaves them unset). */
+ * sweep leaves them unset): the table's results/NAME, or with a data file
+ * (so_task_set_data_file) results/<stem of the file>/NAME, so runs on
+ * different data do not replace each other's results. */
 void so_task_default_outputs(so_task_spec *t);
+/* The file the swing was read from (NULL or "": the built-in swing), for
+ * so_task_default_outputs. */
+void so_task_set_data_file(so_task_spec *t, const char *path);
+
+/* A file the driver read for this spec (the model, the data, a problem
+ * file; what names it in messages, e.g. "--data"): so_task_run refuses
+ * to run when an output is the same file (SO_EINPUT, nothing read or
+ * written).  At most 8; SO_EINPUT past that or when too long. */
+int so_task_add_input(so_task_spec *t, const char *path, const char *what, so_error *err);
+/* Add every input and output of the spec (the files the task reads
+ * itself, those of so_task_add_input, out and its companion, plot, the
+ * second figure, summary) to plan. */
+int so_task_plan(const so_task_spec *t, so_outplan *plan, so_error *err);
+/* so_task_plan and so_outplan_check: SO_EINPUT naming both paths when an
+ * output is an input or two outputs are one file.  so_task_run calls it
+ * first. */
+int so_task_check_outputs(const so_task_spec *t, so_error *err);
 
 /* Polled by the solvers; a non-zero return stops the run at its next step
  * and keeps the best point so far (state SO_RUN_INTERRUPTED). */
@@ -149,6 +168,9 @@ void so_task_set_side(so_task_spec *t, char side);
  * itself (copied; NULL: none).  The tasks on a given swing ignore it (the
  * swing was read with it).  SO_EINPUT if too long. */
 int so_task_set_map(so_task_spec *t, const char *map, so_error *err);
+/* A driver that takes the result in memory (the Python module) needs no
+ * out: prepare's check then does not ask for --out (default 0). */
+void so_task_set_out_optional(so_task_spec *t, int optional);
 /* Threads of one run when the option was not given (sweeps: 1). */
 void so_task_set_default_threads(so_task_spec *t, int threads);
 

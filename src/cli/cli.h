@@ -36,6 +36,29 @@ int cmd_compare(int argc, char **argv);
  * and exits with SO_EINTERRUPT (3). */
 void cli_interrupt_install(const char *message);
 int cli_cancelled(void *user);
+/* on = 1: the program is in a computation that has written nothing (no
+ * output, no temporary file).  0.5 s after a signal that nothing has seen
+ * (no call of cli_cancelled returned non-zero: inside a step that polls
+ * nothing, e.g. a MUMPS factorisation), or 2.5 s after one that was seen
+ * but has not ended the computation, the process ends with SO_EINTERRUPT
+ * and a message that nothing was written.  on = 0: writing (or in a part
+ * that polls cli_cancelled itself); the signal is left to the command. */
+void cli_interrupt_arm(int on);
+/* Before a command's first write: disarms (cli_interrupt_arm(0)); when a
+ * signal has come, sets err to "interrupted before writing: nothing
+ * written" and returns SO_EINTERRUPT, else SO_OK. */
+int cli_interrupt_checkpoint(so_error *err);
+
+/* The output plan of a command outside the task layer (swingopt/common.h):
+ * cli_plan_begin makes one; cli_plan_io adds an input (out 0) or output
+ * (out 1); cli_plan_check checks it (prints the message, frees the plan
+ * and returns the exit status on failure; 0 when fine).  All of them take
+ * and return rc so calls chain: rc = cli_plan_io(cmd, p, rc, ...). */
+so_outplan *cli_plan_begin(void);
+int cli_plan_io(so_outplan *p, int rc, int out, const char *path, const char *what, so_error *err);
+int cli_plan_check(const char *cmd, so_outplan **p, int rc, so_error *err);
+/* The staged name of output path (NULL: error in err). */
+const char *cli_plan_stage(so_outplan *p, const char *path, so_error *err);
 
 /* Print "swingopt CMD: message" to stderr and return err->code. */
 int cli_fail(const char *cmd, const so_error *err);
@@ -105,7 +128,7 @@ int cli_task_main(so_task task, int argc, char **argv);
  * (unless --quiet), the interrupt handler and cli_cancelled as the cancel
  * test, so_task_run, so_task_write, the report and the "wrote" lines on
  * stdout (unless --quiet).  Returns the exit status: 0, 1 not converged or
- * numerical failure, 2 bad input, 3 interrupted.  Used by swingopt TASK and
+ * numerical failure, 2 bad input, 3 interrupted, 4 environment.  Used by swingopt TASK and
  * swingopt run. */
 int cli_task_execute(const char *cmd, so_task_spec *t);
 

@@ -55,6 +55,11 @@ static int parse(so_task task, int argc, char **argv, cli_inputs *in, given *g, 
     int c, rc;
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
         if (c >= O_TABLE) {
+            const char *key = to[c - O_TABLE].key;
+            if (to[c - O_TABLE].arg && !optarg[0] &&
+                (!strcmp(key, "out") || !strcmp(key, "summary") || !strncmp(key, "plot", 4)))
+                return cli_usage(cmd, "--%s '': an empty file name (give a path%s)", key,
+                                 strcmp(key, "out") ? ", or none" : "");
             g->value[c - O_TABLE] = to[c - O_TABLE].arg ? optarg : "yes";
             continue;
         }
@@ -84,6 +89,7 @@ static int build(so_task task, const so_model *m, const so_traj *s, const cli_in
     so_task_spec *t = so_task_create(task, m, s, &err);
     if (!t) return cli_fail(cmd, &err);
     so_task_set_side(t, in->map.side);
+    if (so_task_reads_swing(task)) so_task_set_data_file(t, in->data);
     const so_task_option *to;
     int n = so_task_options(task, &to);
     int rc = SO_OK;
@@ -92,6 +98,8 @@ static int build(so_task task, const so_model *m, const so_traj *s, const cli_in
     if (!so_task_reads_swing(task) && so_task_set_map(t, in->map.map, &err)) rc = cli_usage(cmd, "--%s", err.msg);
     for (int i = 0; !rc && i < n; i++)
         if (g->value[i] && so_task_set(t, to[i].key, g->value[i], NULL, 0, &err)) rc = cli_option_error(cmd, &err);
+    if (!rc && (so_task_add_input(t, in->data, "--data", &err) || so_task_add_input(t, in->model, "--model", &err)))
+        rc = cli_fail(cmd, &err);
     if (!rc) {
         so_task_default_outputs(t);
         if (so_task_check(t, NULL, &err)) rc = cli_usage(cmd, "%s", err.msg);
@@ -121,7 +129,13 @@ int cli_task_execute(const char *cmd, so_task_spec *t)
     int preloading = so_task_output(t, "plot") && pthread_create(&preload, NULL, preload_plot, NULL) == 0;
     so_error err = {0};
     so_task_result *r = NULL;
+    /* The run writes nothing: a task that has not polled the cancel test
+     * within 0.5 s of a signal (inside a MUMPS factorisation, a long
+     * simulation) is ended then; one that has is winding down to its best
+     * result and is left to write it. */
+    cli_interrupt_arm(1);
     int rc, run_rc = so_task_run(t, &r, &err);
+    cli_interrupt_arm(0);
     if (preloading) pthread_join(preload, NULL);
     so_error run_err = err;
     if (!r || so_task_state(r) == SO_RUN_FAILED) {
@@ -163,9 +177,11 @@ int cli_task_main(so_task task, int argc, char **argv)
     so_model *m = NULL;
     so_traj *s = NULL;
     so_task_spec *t = NULL;
+    cli_interrupt_arm(1); /* reading writes nothing */
     if ((rc = cli_load_model(cmd, in.model, in.map.side, &m))) return rc;
     if ((!so_task_reads_swing(task) || !(rc = cli_load_swing(cmd, m, in.data, &in.map, &s))) &&
         !(rc = build(task, m, s, &in, &g, &t))) {
+        cli_interrupt_arm(0);
         rc = cli_task_execute(cmd, t);
     }
     so_task_free(t);

@@ -28,19 +28,26 @@ static void help(void)
            "  --from T0        window start (s; default: where both files have data)\n"
            "  --to T1          window end (s)\n"
            "  --side r|l       side of OpenSim names (default r)\n"
-           "  --plot FILE      overlay plot, one panel per column (.png, .svg or .pdf)\n"
+           "  --plot FILE      overlay plot, one panel per column (.png, .svg or .pdf;\n"
+           "                   default and none: no plot, compare writes only what\n"
+           "                   it is asked for; at most 12 panels: the first 12\n"
+           "                   matched columns, choose others with --columns)\n"
+           "  --labels A,B     legend texts of A and B, e.g. 'swingopt inverse,OpenSim\n"
+           "                   ID' (default: the file names)\n"
            "  --summary FILE   JSON summary: window, and per column (by A's label) rms_a,\n"
            "                   rms_b, rms_diff, rms_diff_percent_of_b, max_diff,\n"
            "                   t_max_diff, correlation, column_b, unit\n"
            "  --quiet          no table on stdout\n\n"
-           "exit status: 0 success, 1 numerical failure, 2 bad input or usage\n");
+           "exit status: 0 success, 1 numerical failure, 2 bad input or usage,\n"
+           "4 the environment (disk full, read-only file system, permission denied, out of\n"
+                "memory; nothing is written)\n");
 }
 
 static int write_summary(const char *path, const char *fa, const char *fb,
                          const so_compare_result *r, so_error *err)
 {
     so_summary *js = so_summary_create();
-    if (!js) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!js) return so_error_set(err, SO_EENV, "out of memory");
     int rc = so_summary_set_string(js, "command", "compare", err);
     if (!rc) rc = so_summary_set_string(js, "a", fa, err);
     if (!rc) rc = so_summary_set_string(js, "b", fb, err);
@@ -77,7 +84,9 @@ int cmd_compare(int argc, char **argv)
         {"to", required_argument, 0, 't'},      {"side", required_argument, 0, 'S'},
         {"plot", required_argument, 0, 'p'},    {"summary", required_argument, 0, 's'},
         {"quiet", no_argument, 0, 'q'},         {"help", no_argument, 0, 'h'},
-        {0, 0, 0, 0}};
+        {"labels", required_argument, 0, 'L'},  {0, 0, 0, 0}};
+    char labbuf[512] = "";
+    const char *lab_a = NULL, *lab_b = NULL;
     const char *cmd = "compare", *plot = NULL, *summary = NULL;
     so_compare_opts o = {0};
     int c, rc;
@@ -99,8 +108,17 @@ int cmd_compare(int argc, char **argv)
                 return cli_usage(cmd, "--side '%s': expected r or l", optarg);
             o.side = optarg[0];
             break;
-        case 'p': plot = optarg; break;
+        case 'p': plot = strcmp(optarg, "none") ? optarg : NULL; break;
         case 's': summary = optarg; break;
+        case 'L': {
+            snprintf(labbuf, sizeof labbuf, "%s", optarg);
+            char *comma = strchr(labbuf, ',');
+            if (!comma || strchr(comma + 1, ',') || comma == labbuf || !comma[1])
+                return cli_usage(cmd, "--labels '%s': expected two labels A,B", optarg);
+            *comma = '\0';
+            lab_a = labbuf, lab_b = comma + 1;
+            break;
+        }
         case 'q': cli_quiet = 1; break;
         case 'h': help(); return 0;
         default: return cli_usage(cmd, "unknown or incomplete option '%s'", argv[optind - 1]);
@@ -116,14 +134,29 @@ int cmd_compare(int argc, char **argv)
         return cli_usage(cmd, "--plot '%s': cannot tell the plot format from the extension "
                          "(use .png, .svg or .pdf)", plot);
     so_error err = {0};
+    so_outplan *plan = cli_plan_begin();
+    rc = cli_plan_io(plan, 0, 0, fa, "A", &err);
+    rc = cli_plan_io(plan, rc, 0, fb, "B", &err);
+    rc = cli_plan_io(plan, rc, 1, plot, "--plot", &err);
+    rc = cli_plan_io(plan, rc, 1, summary, "--summary", &err);
+    if ((rc = cli_plan_check(cmd, &plan, rc, &err))) return rc;
     so_motion *A = NULL, *B = NULL;
     so_compare_result r = {0};
+    cli_interrupt_arm(1); /* nothing is written before cli_interrupt_checkpoint */
     rc = so_motion_read(fa, NULL, &A, &err);
     if (!rc) rc = so_motion_read(fb, NULL, &B, &err);
     if (!rc) rc = so_compare(A, B, &o, &r, &err);
+    if (!rc) rc = cli_interrupt_checkpoint(&err);
     const char *ba = strrchr(fa, '/'), *bb = strrchr(fb, '/');
-    if (!rc && plot) rc = so_compare_plot(plot, &r, ba ? ba + 1 : fa, bb ? bb + 1 : fb, &err);
-    if (!rc && summary) rc = write_summary(summary, fa, fb, &r, &err);
+    const char *tmp;
+    if (!rc && plot)
+        rc = (tmp = cli_plan_stage(plan, plot, &err))
+                 ? so_compare_plot(tmp, &r, lab_a ? lab_a : ba ? ba + 1 : fa, lab_b ? lab_b : bb ? bb + 1 : fb, &err)
+                 : err.code;
+    if (!rc && summary) rc = (tmp = cli_plan_stage(plan, summary, &err)) ? write_summary(tmp, fa, fb, &r, &err) : err.code;
+    if (rc) so_outplan_explain(plan, &err);
+    if (!rc) rc = so_outplan_commit(plan, &err);
+    so_outplan_free(plan);
     if (!rc && !cli_quiet) {
         printf("%s vs %s: %d rows of A, %.4f to %.4f s\n", fa, fb, r.n, r.t0, r.t1);
         printf("  %-24s %-24s %-7s %10s %10s %10s %8s %10s %9s %7s\n", "column A", "column B",

@@ -19,7 +19,9 @@ static void help(void)
         "identical.  Journals (FILE.csv.part) of interrupted shards are accepted too.\n\n"
         "  --out FILE.csv    the merged result (required; written atomically)\n"
         "  --allow-partial   write it even if points are missing (default: error)\n"
-        "exit status: 0 merged; 2 bad input (missing points, different sweeps, ...)\n");
+        "exit status: 0 merged; 2 bad input (missing points, different sweeps, ...);\n"
+        "4 the environment (disk full, read-only file system, permission denied, out of\n"
+                "memory; nothing is written)\n");
 }
 
 int cmd_merge(int argc, char **argv)
@@ -47,7 +49,13 @@ int cmd_merge(int argc, char **argv)
         if (!strcmp(argv[i], out))
             return cli_usage(CMD, "--out %s is also an input", out);
     so_error err = {0};
-    int rc = so_sweep_merge((const char *const *)(argv + optind), argc - optind, out, partial, &err);
+    so_outplan *plan = cli_plan_begin();
+    int rc = 0;
+    for (int i = optind; i < argc; i++) rc = cli_plan_io(plan, rc, 0, argv[i], "the input", &err);
+    rc = cli_plan_io(plan, rc, 1, out, "--out", &err);
+    if ((rc = cli_plan_check(CMD, &plan, rc, &err))) return rc;
+    so_outplan_free(plan);
+    rc = so_sweep_merge((const char *const *)(argv + optind), argc - optind, out, partial, &err);
     if (rc) return cli_fail(CMD, &err);
     if (!cli_quiet) printf("wrote %s from %d file%s\n", out, argc - optind, argc - optind == 1 ? "" : "s");
     return SO_OK;

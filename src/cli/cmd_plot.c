@@ -47,7 +47,8 @@ static void help(void)
         "stick figure (--stick):\n"
         "  --stick           stroboscopic side view of the leg instead of curves:\n"
         "                    pelvis origin-hip, thigh, shank and foot (ankle, heel,\n"
-        "                    toe) at N evenly spaced instants, equal scales, ground\n"
+        "                    ball, toes bent up at the ball where they meet the\n"
+        "                    ground) at N evenly spaced instants, equal scales, ground\n"
         "                    line y = 0; FILE in black, FILE2 (same instants) in\n"
         "                    vermillion, e.g. swingopt plot --stick gait_swing.mot\n"
         "                    for_pass_swing.mot --out stick.png.  Files need the q\n"
@@ -60,7 +61,9 @@ static void help(void)
         "                    0: never)\n"
         "  --width PX        as above (default 1200; the height follows the motion)\n"        "\n"
         "exit status: 0 written, 2 bad input or usage (e.g. a file lacks a needed\n"
-        "column; no plot is written then)\n");
+        "column; no plot is written then);\n"
+        "4 the environment (disk full, read-only file system, permission denied, out of\n"
+                "memory; nothing is written)\n");
 }
 
 /* Split a comma list into at most max items (in place in buf). */
@@ -101,6 +104,7 @@ static int plot_stick(const char *const *files, int nfiles, const char *out, con
         for (int i = 0; i < nfiles; i++) label_ptr[i] = items[i];
     }
     so_model *m = NULL;
+    cli_interrupt_arm(1); /* nothing is written before cli_interrupt_checkpoint */
     int rc = cli_load_model(cmd, model_path, 0, &m);
     if (rc) return rc;
     so_error err = {0};
@@ -113,6 +117,7 @@ static int plot_stick(const char *const *files, int nfiles, const char *out, con
         if (!rc) rc = so_swing_from_motion(m, mo[i], &map, &sw[i], &err);
     }
     so_stick_info info;
+    if (!rc) rc = cli_interrupt_checkpoint(&err);
     if (!rc) {
         so_stick_opts so;
         so_stick_defaults(&so);
@@ -123,8 +128,7 @@ static int plot_stick(const char *const *files, int nfiles, const char *out, con
         rc = so_plot_stick(out, m, (const so_traj *const *)sw, label_ptr, nfiles, &so, &info, &err);
     }
     if (!rc && !cli_quiet)
-        fprintf(stderr, "swingopt plot: wrote %s (stick figure of %d file%s, %d poses every %.3f s, "
-                        "%.0f px per m)\n", out, nfiles, nfiles == 1 ? "" : "s", info.frames, info.dt,
+        printf("wrote %s (stick figure of %d file%s, %d poses every %.3f s, %.0f px per m)\n", out, nfiles, nfiles == 1 ? "" : "s", info.frames, info.dt,
                 info.px_per_m_x);
     for (int i = 0; i < 2; i++) {
         so_traj_delete(sw[i]);
@@ -266,11 +270,13 @@ static int plot_files(const plot_args *A, so_plot_kind kind, const plot_names *N
     so_motion *mo[MAX_FILES] = {0};
     const int nfiles = A->nfiles;
     int rc = SO_OK;
+    cli_interrupt_arm(1); /* nothing is written before cli_interrupt_checkpoint */
     for (int i = 0; i < nfiles && !rc; i++) {
         so_motion_read_opts ro;
         memset(&ro, 0, sizeof ro);
         rc = so_motion_read(A->files[i], &ro, &mo[i], err);
     }
+    if (!rc) rc = cli_interrupt_checkpoint(err);
     if (!rc) {
         so_plot_opts po;
         memset(&po, 0, sizeof po);
@@ -283,7 +289,7 @@ static int plot_files(const plot_args *A, so_plot_kind kind, const plot_names *N
         so_plot_kind used = kind == SO_PLOT_AUTO ? so_plot_kind_for(tables, nfiles, &po) : kind;
         rc = so_plot_motions(A->out, used, tables, N->label_ptr, nfiles, &po, err);
         if (!rc && !cli_quiet)
-            fprintf(stderr, "swingopt plot: wrote %s (%s of %d file%s)\n", A->out,
+            printf("wrote %s (%s of %d file%s)\n", A->out,
                     used == SO_PLOT_TORQUES ? "torques" : "angles", nfiles,
                     nfiles == 1 ? "" : "s");
     }
@@ -299,6 +305,13 @@ int cmd_plot(int argc, char **argv)
     plot_args A;
     int rc = parse_args(cmd, argc, argv, &A);
     if (rc) return rc < 0 ? 0 : rc;
+    so_error perr = {0};
+    so_outplan *plan = cli_plan_begin();
+    for (int i = 0; i < A.nfiles; i++) rc = cli_plan_io(plan, rc, 0, A.files[i], "the input", &perr);
+    rc = cli_plan_io(plan, rc, 0, A.model_path, "--model", &perr);
+    rc = cli_plan_io(plan, rc, 1, A.out, "--out", &perr);
+    if ((rc = cli_plan_check(cmd, &plan, rc, &perr))) return rc;
+    so_outplan_free(plan);
     if (A.stick)
         return plot_stick(A.files, A.nfiles, A.out, A.title, A.labels_s, A.model_path, A.width,
                           A.frames, A.belt);

@@ -28,7 +28,10 @@ static void help(void)
         "                           without '--' (see --keys TASK), e.g. free = hip,knee\n\n"
         "It runs the task as swingopt TASK does with the same options: the same report on\n"
         "stdout and the same outputs, but only those the task section's out, summary and\n"
-        "plot keys or the flags here name (no default outputs).\n\n"
+        "plot keys or the flags here name (no default outputs).  File names in a problem\n"
+        "file are relative to the file's folder (problems/passive.ini writes\n"
+        "../results/... = results/...); those of --set and the flags to the working\n"
+        "directory.\n\n"
         "  --set S.K=V      override an entry, e.g. --set passive.grid=9 or\n"
         "                   --set model.calcn.added-mass=0.5 (repeatable)\n"
         "  --out FILE.mot   the trajectory (as the task's --out; overrides the file)\n"
@@ -37,7 +40,9 @@ static void help(void)
         "  --keys [TASK]    list the keys of a task section (all tasks without TASK)\n"
         "  --quiet          no report on stdout\n"
         "exit status: 0 ok; 1 numerical failure or not converged (outputs of the best\n"
-        "point are still written); 2 bad input; 3 interrupted (the best point so far)\n");
+        "point are still written); 2 bad input; 3 interrupted (the best point so far);\n"
+        "4 the environment (disk full, read-only file system, permission denied, out of\n"
+                "memory; nothing is written)\n");
 }
 
 static void list_keys(const char *only)

@@ -2,6 +2,7 @@
  * threads, resumably (swingopt/sweep.h). */
 #include "cli.h"
 #include "swingopt/sweep.h"
+#include "swingopt/plot.h"
 
 #include <getopt.h>
 #include <stdio.h>
@@ -15,18 +16,20 @@ static void help(void)
 {
     printf(
         "usage: swingopt sweep SWEEP.ini [--jobs N] [--shard K/N] [--out FILE.csv]\n"
-        "                      [--restart] [--plot FILE | --no-plot] [--plot-only]\n"
+        "                      [--restart] [--plot FILE|none] [--plot-only]\n"
         "                      [--dry-run] [--quiet]\n\n"
         "Run a problem (see swingopt run --help) at every point of a parameter grid and\n"
         "write one CSV row per point: index, the parameters, status (ok, not_converged,\n"
         "failed), the task's metrics, note.  The sweep file is a problem file with a\n"
-        "[sweep] section; values refer to the parameters as ${NAME}:\n\n"
+        "[sweep] section; values refer to the parameters as ${NAME}; file names are\n"
+        "relative to the folder of the file that names them:\n\n"
         "    [sweep]\n"
-        "    base = problems/passive.ini   ; optional: the problem to start from\n"
+        "    base = passive.ini            ; optional: the problem to start from\n"
         "    foot = linspace 0 2 11        ; or logspace A B N, range A B STEP, or a\n"
         "                                  ; list V1, V2, ... (numbers or text)\n"
         "    combine = grid                ; every combination (default) or zip\n"
-        "    out = results/foot.csv        ; default results/<file stem>.csv\n"
+        "    out = ../results/foot.csv     ; default results/<file stem>.csv (in the\n"
+        "                                  ; working directory)\n"
         "    [model]\n"
         "    calcn.added-mass = ${foot}\n\n"
         "Every point is checked before anything runs.  Points that share model\n"
@@ -59,8 +62,8 @@ static void help(void)
         "  --out FILE     result CSV (default: the [sweep] out or results/<stem>.csv)\n"
         "  --restart      discard the rows of an earlier, interrupted run\n"
         "  --plot FILE    draw the figure to FILE (PNG/SVG/PDF) after the run\n"
-        "  --no-plot      do not draw it (default: drawn when [plot] exists and the run\n"
-        "                 is complete and not a shard)\n"
+        "  --plot none    do not draw it (the same as --no-plot; default: drawn when\n"
+        "                 [plot] exists and the run is complete and not a shard)\n"
         "  --plot-only    only redraw the figure from an existing CSV\n"
         "  --dry-run      list the points and exit\n"
         "  --max-points N stop after N new points, as if interrupted (for tests)\n"
@@ -70,7 +73,9 @@ static void help(void)
         "signal stops at once); the same command then resumes.  FILE.csv appears, sorted\n"
         "and complete, only at the end.\n"
         "exit status: 0 complete (failed points are rows with status failed); 2 bad input;\n"
-        "3 interrupted (rerun to resume)\n");
+        "3 interrupted (rerun to resume);\n"
+        "4 the environment (disk full, read-only file system, permission denied, out of\n"
+                "memory; nothing is written)\n");
 }
 
 typedef struct prog {
@@ -179,9 +184,16 @@ int cmd_sweep(int argc, char **argv)
                 return cli_usage(CMD, "--shard: expected K/N with 1 <= K <= N, not '%s'", optarg);
             break;
         }
-        case 'o': so.out = optarg; break;
+        case 'o':
+            if (!optarg[0]) return cli_usage(CMD, "--out '': an empty file name (give a path)");
+            so.out = optarg;
+            break;
         case 'r': so.restart = 1; break;
-        case 'p': plot = optarg; break;
+        case 'p':
+            /* --plot none, as every command that plots takes it */
+            if (!strcmp(optarg, "none")) no_plot = 1;
+            else plot = optarg;
+            break;
         case 'n': no_plot = 1; break;
         case 'P': plot_only = 1; break;
         case 'd': dry = 1; break;
@@ -197,6 +209,10 @@ int cmd_sweep(int argc, char **argv)
     if (optind >= argc) return cli_usage(CMD, "no sweep file given");
     if (optind + 1 < argc) return cli_usage(CMD, "unexpected argument '%s'", argv[optind + 1]);
     if (plot && no_plot) return cli_usage(CMD, "--plot and --no-plot contradict each other");
+    /* before the sweep runs, not after hours of it */
+    if (plot && !so_plot_device_for(plot))
+        return cli_usage(CMD, "--plot '%s': cannot tell the plot format from the extension (use "
+                         ".png, .svg or .pdf)", plot);
     so_error err = {0};
     so_sweep *s = NULL;
     if ((rc = so_sweep_read(argv[optind], &s, &err))) return cli_fail(CMD, &err);
@@ -212,12 +228,31 @@ int cmd_sweep(int argc, char **argv)
         out = outbuf;
         so.out = out;
     }
+    /* the outputs planned before anything runs: the CSV and the figure
+     * must not be an input nor one file */
+    int draw = !no_plot && (plot || plot_only || (so.nshard <= 1 && so_sweep_has_plot(s)));
+    {
+        so_outplan *pl = cli_plan_begin();
+        const char *ins[16];
+        int nin = so_sweep_inputs(s, ins, 16);
+        rc = 0;
+        for (int i = 0; i < nin; i++) rc = cli_plan_io(pl, rc, 0, ins[i], "the sweep file", &err);
+        if (plot_only) rc = cli_plan_io(pl, rc, 0, out, "the sweep result", &err);
+        else rc = cli_plan_io(pl, rc, 1, out, "--out", &err);
+        char figp[4096];
+        if (!rc && draw && !(rc = so_sweep_plot_path(s, out, plot, figp, sizeof figp, &err)))
+            rc = cli_plan_io(pl, rc, 1, figp, plot ? "--plot" : "the figure", &err);
+        if ((rc = cli_plan_check(CMD, &pl, rc, &err))) {
+            so_sweep_free(s);
+            return rc;
+        }
+        so_outplan_free(pl);
+    }
     if (!plot_only && (rc = run_points(s, &so, out, &err))) {
         so_sweep_free(s);
         return rc;
     }
     /* the figure: asked for, or described by [plot] for a whole sweep */
-    int draw = !no_plot && (plot || plot_only || (so.nshard <= 1 && so_sweep_has_plot(s)));
     if (draw) {
         char fig[4096];
         rc = so_sweep_plot(s, out, plot, fig, sizeof fig, &err);

@@ -24,7 +24,7 @@ static const struct {
     {"track", cmd_track, "forward dynamics that tracks the data (computed-torque feedback)"},
     {"prepare", cmd_prepare, "filter an IK trial, find a swing from the GRF, write .mot/.dat"},
     {"compare", cmd_compare, "compare two motion files column by column (RMS, max, r, plot)"},
-    {"plot", cmd_plot, "plot torques or joint angles from motion files (PNG/SVG)"},
+    {"plot", cmd_plot, "plot torques, joint angles or a stick figure (PNG/SVG/PDF)"},
     {"model", cmd_model, "write a model scaled to another subject (--mass, --height)"},
     {"synth", cmd_synth, "regenerate the built-in synthetic reference swing"},
     {"run", cmd_run, "run a problem file (problems/*.ini): model, data, task, options"},
@@ -44,7 +44,18 @@ static void usage(FILE *fp)
             "swing (data/gait_swing.mot).\n\ncommands:\n");
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         fprintf(fp, "  %-10s %s\n", commands[i].name, commands[i].what);
-    fprintf(fp, "\nexit status: 0 success, 1 numerical failure, 2 bad input or usage\n");
+    /* every exit status a command can return (issues 13 and 15) */
+    fprintf(fp, "\nexit status: 0 success, 1 numerical failure, 2 bad input or usage,\n"
+                "  3 interrupted (SIGINT/SIGTERM; the best result so far is written),\n"
+                "  4 environment (disk full, read-only file system, permission denied, out of memory)\n"
+                "Commands that write a result file draw its figure beside it by default\n"
+                "(--plot none: no figure).\n");
+    fprintf(fp, "\ninput checks (see README, \"Bad input\"):\n"
+                "  file size limits: .sd/.osim models 64 MiB, motion, GRF and CSV files 512 MiB,\n"
+                "    problem files 4 MiB; SWINGOPT_MAX_INPUT_MIB=N sets all of them to N MiB\n"
+                "  motion files with speed or acceleration columns: integrated over the swing\n"
+                "    they must match the positions within 1 deg (speeds within 10 deg/s);\n"
+                "    SWINGOPT_CONSISTENCY_TOL=DEG changes it (0: off)\n");
 }
 
 int main(int argc, char **argv)
@@ -62,8 +73,14 @@ int main(int argc, char **argv)
         return 0;
     }
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
-        if (!strcmp(argv[1], commands[i].name))
-            return commands[i].fn(argc - 1, argv + 1);
+        if (!strcmp(argv[1], commands[i].name)) {
+            /* issue 13 item 5: every command stops on SIGINT/SIGTERM; the
+             * library's readers and tasks poll the same flag */
+            cli_interrupt_install(NULL);
+            so_set_cancel(cli_cancelled, NULL);
+            int rc = commands[i].fn(argc - 1, argv + 1);
+            return rc == SO_OK && cli_cancelled(NULL) ? SO_EINTERRUPT : rc;
+        }
     fprintf(stderr, "swingopt: unknown command '%s' (see swingopt --help)\n", argv[1]);
     return 2;
 }

@@ -21,11 +21,15 @@
 #include "swingopt/track.h"
 
 #include <cjson/cJSON.h>
+#include <dirent.h>
+#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #define DEG (180.0 / M_PI)
 
@@ -40,7 +44,9 @@ void so_lab_defaults(so_lab_opts *o)
 typedef struct lab {
     const so_lab_opts *o;
     so_lab_result *res;
-    char dir[4096];
+    char dir[4096];               /* where the files are written: a new
+                                   * staging directory in final */
+    char final[4096];             /* the out-dir */
     char path[4300];              /* scratch for P() */
     so_model *m;
     so_traj *s;
@@ -62,7 +68,13 @@ static const char *P(lab *L, const char *file)
     return L->path;
 }
 
-static int oom(so_error *err) { return so_error_set(err, SO_ENUMERIC, "out of memory"); }
+static int oom(so_error *err) { return so_error_set(err, SO_EENV, "out of memory"); }
+
+/* The legend text of the data: what the curve is, not its file. */
+static const char *data_label(const lab *L)
+{
+    return L->data_from && !strcmp(L->data_from, "builtin") ? "data (synthetic)" : "measured";
+}
 
 /* The trajectory of step k's result, NULL when it has none. */
 static const so_traj *traj_of(const lab *L, int k)
@@ -136,6 +148,8 @@ static int step_data(lab *L, so_summary *js, so_error *err)
         rc = so_task_set_map(t, o->map.map, err);
         if (!rc) rc = so_task_set(t, "kinematics", o->kinematics, NULL, 0, err);
         if (!rc) rc = so_task_set(t, "grf", o->grf, NULL, 0, err);
+        for (int i = 0; i < o->nprepare && !rc; i++)
+            rc = so_task_set(t, o->prepare_key[i], o->prepare_value[i], NULL, 0, err);
         /* the lab writes the swing itself (below); out names it for the
          * check, and the lab's mot and dat keys replace the task's */
         if (!rc) rc = so_task_set(t, "out", P(L, "gait_swing.mot"), NULL, 0, err);
@@ -233,6 +247,11 @@ static int step_model(lab *L, so_summary *js, so_error *err)
         so_data *d = so_data_create(m);
         if (!d) return oom(err);
         so_stick_points(m, d, &g, q, p);
+        /* the rigid foot (the pose has the pelvis origin at y = 0, so the
+         * drawing would bend the toes up at the ground) */
+        double tip[3];
+        so_body_point(m, d, q, g.foot, g.toe, tip);
+        p[SO_STICK_TOE][0] = tip[0], p[SO_STICK_TOE][1] = tip[1];
         so_data_free(d);
         so_summary_set_number(js, "segments_m.pelvis_origin_to_hip", dist2(p[SO_STICK_PELVIS], p[SO_STICK_HIP]), err);
         so_summary_set_number(js, "segments_m.thigh_hip_to_knee", dist2(p[SO_STICK_HIP], p[SO_STICK_KNEE]), err);
@@ -391,7 +410,9 @@ static int plot_pelvis(lab *L, const double *ne, so_error *err)
         }
         lines[p][0] = (so_plot_line){s->t, a, s->n, "inverse dynamics", 0, 3.5};
         lines[p][1] = (so_plot_line){s->t, b, s->n, "Newton-Euler check", 2, 2.0};
-        snprintf(yl[p], sizeof yl[p], "%s (%s)", m->dof_name[i], m->dof_kind[i] == SO_AXIS_ROT ? "N m" : "N");
+        /* a generalized force is a force in N along a translation and a
+         * moment in N m about a rotation (OpenSim's *_force, *_moment) */
+        so_plot_force_label(yl[p], sizeof yl[p], m->dof_name[i], m->dof_kind[i] == SO_AXIS_ROT);
         pan[p] = (so_plot_panel){NULL, "time (s)", yl[p], lines[p], 2, p == 0, 0, 0};
     }
     so_plot_opts po = {0};
@@ -533,7 +554,7 @@ static int plot_forward(lab *L, so_error *err)
     static const char *const lab_[3] = {"sampled torques", "consistent torques",
                                         "pelvis+ankle prescribed"};
     const so_motion *tabs[4] = {L->data_mo};
-    const char *labels[4] = {"data (inv_swing.mot)"};
+    const char *labels[4] = {data_label(L)};
     so_motion *mos[3] = {0};
     int nt = 1, rc = SO_OK;
     for (int w = 0; w < 3; w++)
@@ -595,7 +616,7 @@ static int stick_pair(lab *L, const char *file, const so_traj *tr, const char *l
                       so_summary *js, so_error *err)
 {
     const so_traj *pair[2] = {L->s, tr};
-    const char *labels[2] = {"data", label};
+    const char *labels[2] = {data_label(L), label};
     so_stick_opts so;
     so_stick_defaults(&so);
     so.title = title;
@@ -648,8 +669,8 @@ static int extra_passive(lab *L, const so_task_result *r, so_summary *js, so_err
     so_motion *mo = so_task_motion(r, err);
     if (!mo) return err->code;
     const so_motion *tabs[2] = {L->data_mo, mo};
-    const char *labels[2] = {"data (inv_swing.mot)", so_task_state(r) == SO_RUN_OK ? "passive (for_pass_swing.mot)"
-                                                                                    : "passive, NOT CONVERGED"};
+    const char *labels[2] = {data_label(L), so_task_state(r) == SO_RUN_OK ? "passive (zero hip and knee torque)"
+                                                                           : "passive, NOT CONVERGED"};
     so_plot_opts popt = {0};
     popt.title = "Passive swing and the data";
     popt.width = 1000;
@@ -675,7 +696,7 @@ static int extra_passive_ligament(lab *L, const so_task_result *r, so_summary *j
     /* the three passive variants together */
     static const char *const lab_[3] = {"passive", "passive, free ankle", "passive, knee ligament"};
     const so_motion *tabs[4] = {L->data_mo};
-    const char *labels[4] = {"data"};
+    const char *labels[4] = {data_label(L)};
     so_motion *mos[3] = {0};
     int nt = 1;
     for (int w = 0; w < 3 && !rc; w++) {
@@ -700,7 +721,7 @@ static int extra_track(lab *L, const so_task_result *r, so_summary *js, so_error
     (void)js;
     const so_model *m = L->m;
     const so_track_result *tr = so_task_track_result(r);
-    static const char *const yl[3] = {"hip (N m)", "knee (N m)", "ankle (N m)"};
+    static const char *const yl[3] = {"hip torque (N m)", "knee torque (N m)", "ankle torque (N m)"};
     double *buf = malloc(sizeof(double) * 6 * (size_t)tr->n);
     so_plot_line lines[3][2];
     so_plot_panel pan[3];
@@ -864,7 +885,7 @@ static int write_lab_json(lab *L, so_error *err)
     so_summary_set_string(js, "status", worst == SO_LAB_OK ? "ok" : "incomplete", err);
     so_summary_set_string(js, "command", "lab", err);
     so_summary_set_string(js, "version", SO_VERSION, err);
-    so_summary_set_string(js, "out_dir", L->dir, err);
+    so_summary_set_string(js, "out_dir", L->final, err);
     so_summary_set_string(js, "model", L->m->source, err);
     so_summary_set_string(js, "data_from", L->data_from ? L->data_from : "", err);
     cJSON *arr = cJSON_AddArrayToObject(so_summary_root(js), "steps");
@@ -965,6 +986,67 @@ static int record_step(lab *L, int k, so_summary *js, so_error *err)
     return SO_OK;
 }
 
+/* Every file the lab writes into its directory: none may be an input. */
+static const char *const lab_files[] = {
+    "gait_swing.mot", "gait_swing.dat", "leg_model.sd", "inv_swing.mot", "for_swing.mot",
+    "for_swing_consistent.mot", "for_pres_swing.mot", "for_pass_swing.mot",
+    "for_pass_swing_free_ankle.mot", "for_pass_swing_ligament.mot", "track_swing.mot",
+    "collocate_swing.mot", "inv_torques.png", "pelvis_forces.png", "for_angles.png",
+    "for_errors.png", "pass_angles.png", "pass_stretch_angles.png", "stick_passive.png",
+    "stick_passive_free_ankle.png", "stick_passive_ligament.png", "track_torques.png",
+    "collocate.png", "lab.json", "report.md", "report.html"};
+
+/* Move every file of the staging directory into the out-dir (lab.json and
+ * the report last, so a directory that has them is complete), or, when
+ * commit is 0, remove them; then the staging directory itself. */
+static int finish_staging(lab *L, int commit, so_error *err)
+{
+    int rc = SO_OK;
+    DIR *d = opendir(L->dir);
+    if (d) {
+        struct dirent *e;
+        static const char *const last[] = {"lab.json", "report.md", "report.html"};
+        char from[8400], to[8400];
+        for (int pass = 0; pass < 2; pass++) {
+            rewinddir(d);
+            while ((e = readdir(d))) {
+                if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+                int is_last = 0;
+                for (int i = 0; i < 3; i++) is_last |= !strcmp(e->d_name, last[i]);
+                if (commit && is_last != pass) continue;
+                if (!commit && pass) continue;
+                snprintf(from, sizeof from, "%s/%s", L->dir, e->d_name);
+                snprintf(to, sizeof to, "%s/%s", L->final, e->d_name);
+                if (commit && !rc && rename(from, to) != 0) {
+                    int x = errno;
+                    rc = so_error_set(err, so_errno_status(x), "%s: cannot rename into place: %s", to, strerror(x));
+                }
+                if (!commit || rc) unlink(from);
+            }
+            if (!commit) break;
+        }
+        closedir(d);
+    }
+    rmdir(L->dir);
+    return rc;
+}
+
+static int plan_lab(lab *L, so_error *err)
+{
+    so_outplan *p = so_outplan_create();
+    if (!p) return oom(err);
+    const so_lab_opts *o = L->o;
+    int rc = so_outplan_input(p, o->data, "--data", err);
+    if (!rc) rc = so_outplan_input(p, o->kinematics, "--kinematics", err);
+    if (!rc) rc = so_outplan_input(p, o->grf, "--grf", err);
+    if (!rc) rc = so_outplan_input(p, o->model, "--model", err);
+    for (size_t i = 0; !rc && i < sizeof lab_files / sizeof lab_files[0]; i++)
+        rc = so_outplan_output(p, P(L, lab_files[i]), "the output", err);
+    if (!rc) rc = so_outplan_check(p, err);
+    so_outplan_free(p);
+    return rc;
+}
+
 int so_lab_run(const so_lab_opts *o, so_lab_result *res, so_error *err)
 {
     so_lab_opts def;
@@ -985,14 +1067,29 @@ int so_lab_run(const so_lab_opts *o, so_lab_result *res, so_error *err)
         return so_error_set(err, SO_EINPUT, "--grf goes with --kinematics (an IK trial to prepare)");
     if (o->data && o->kinematics)
         return so_error_set(err, SO_EINPUT, "give either --data or --kinematics/--grf, not both");
-    int rc = so_make_parent_dirs(P(&L, "lab.json"), err);
+    int rc = plan_lab(&L, err);
     if (rc) return rc;
+    rc = so_make_parent_dirs(P(&L, "lab.json"), err);
+    if (rc) return rc;
+    /* every file goes to a new staging directory inside the out-dir first
+     * and is moved into place when the report was written (all or
+     * nothing: a failed run leaves the out-dir as it was) */
+    snprintf(L.final, sizeof L.final, "%s", L.dir);
+    snprintf(L.dir, sizeof L.dir, "%.4000s/.so-lab-XXXXXX", L.final);
+    if (!mkdtemp(L.dir)) {
+        int x = errno;
+        return so_error_set(err, so_errno_status(x), "%s: cannot write: %s", L.final, strerror(x));
+    }
     L.m = o->model ? so_model_read(o->model, err) : so_model_default(err);
-    if (!L.m) return err && err->code ? err->code : SO_EINPUT;
+    if (!L.m) {
+        finish_staging(&L, 0, NULL);
+        return err && err->code ? err->code : SO_EINPUT;
+    }
     L.hka[0] = so_model_dof(L.m, "hip_angle");
     L.hka[1] = so_model_dof(L.m, "knee_angle");
     L.hka[2] = so_model_dof(L.m, "ankle_angle");
     if ((rc = check_threads(&L, err))) {
+        finish_staging(&L, 0, NULL);
         so_model_free(L.m);
         return rc;
     }
@@ -1018,16 +1115,25 @@ int so_lab_run(const so_lab_opts *o, so_lab_result *res, so_error *err)
         }
         if ((rc = record_step(&L, k, js, err))) break;
         if (st->state != SO_LAB_OK) status = SO_ENUMERIC;
+        if (so_cancel_requested()) {
+            /* the steps so far are written (an interrupted one labelled so);
+             * no lab.json and no report: the directory does not look complete */
+            rc = so_error_set(err, SO_EINTERRUPT, "interrupted during step %d/%d (%s): its best result "
+                              "and the steps before it are written; no lab.json, no report",
+                              k + 1, SO_LAB_NSTEPS, so_lab_step_title((so_lab_step_id)k));
+            break;
+        }
     }
     if (!rc) {
         rc = write_lab_json(&L, err);
         if (!rc) {
             double t0 = so_wall_seconds();
             rc = so_lab_report(L.dir, err);
+            if (!rc) rc = finish_staging(&L, 1, err);
             if (!rc) {
                 res->report_written = 1;
-                snprintf(res->report_md, sizeof res->report_md, "%s/report.md", L.dir);
-                snprintf(res->report_html, sizeof res->report_html, "%s/report.html", L.dir);
+                snprintf(res->report_md, sizeof res->report_md, "%s/report.md", L.final);
+                snprintf(res->report_html, sizeof res->report_html, "%s/report.html", L.final);
                 progress(&L, "report: wrote %s and report.html, %.2f s (elapsed %.2f s)", res->report_md,
                          so_wall_seconds() - t0, so_wall_seconds() - L.t_start);
             }
@@ -1036,9 +1142,10 @@ int so_lab_run(const so_lab_opts *o, so_lab_result *res, so_error *err)
             int nbad = 0;
             for (int k = 0; k < SO_LAB_NSTEPS; k++) nbad += res->step[k].state != SO_LAB_OK;
             rc = so_error_set(err, SO_ENUMERIC, "%d step%s did not finish cleanly (see %s/report.md)", nbad,
-                              nbad == 1 ? "" : "s", L.dir);
+                              nbad == 1 ? "" : "s", L.final);
         }
     }
+    if (!res->report_written) finish_staging(&L, 0, NULL);
     res->wall_seconds = so_wall_seconds() - L.t_start;
 
     for (int k = 0; k < SO_LAB_NSTEPS; k++) {

@@ -5,6 +5,7 @@
  * and a value list may span lines ("inertia = ..." over three lines). */
 #include "model/joint.h"
 #include "model/model_internal.h"
+#include "swingopt/options.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -13,8 +14,14 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The longest token (a name or a number). */
+#define SD_TOKEN_MAX (SO_NAME_LEN * 2)
+
+/* A token: its text in the lexer's pool (NUL-terminated).  The pool holds
+ * at most the text and one NUL a token, so the lexer's memory is
+ * proportional to the file: 2 bytes a byte of text and 16 a token. */
 typedef struct tok {
-    char text[SO_NAME_LEN * 2];
+    const char *text;
     int line;
     int annot;  /* from a "#@" annotation line */
 } tok;
@@ -22,22 +29,27 @@ typedef struct tok {
 typedef struct lexer {
     tok *t;
     int n, cap;
+    char *pool;
+    size_t used;
 } lexer;
 
 static int push(lexer *lx, const char *s, size_t len, int line, int annot,
                 const char *file, so_error *err)
 {
-    if (len >= sizeof lx->t[0].text)
+    if (len >= SD_TOKEN_MAX)
         return so_error_at(err, SO_EINPUT, file, line, "token too long ('%.20s...')", s);
     if (lx->n == lx->cap) {
         int cap = lx->cap ? 2 * lx->cap : 256;
         tok *t = realloc(lx->t, (size_t)cap * sizeof *t);
-        if (!t) return so_error_set(err, SO_ENUMERIC, "out of memory");
+        if (!t) return so_error_set(err, SO_EENV, "out of memory");
         lx->t = t;
         lx->cap = cap;
     }
-    memcpy(lx->t[lx->n].text, s, len);
-    lx->t[lx->n].text[len] = '\0';
+    char *c = lx->pool + lx->used;
+    memcpy(c, s, len);
+    c[len] = '\0';
+    lx->used += len + 1;
+    lx->t[lx->n].text = c;
     lx->t[lx->n].line = line;
     lx->t[lx->n].annot = annot;
     lx->n++;
@@ -46,10 +58,15 @@ static int push(lexer *lx, const char *s, size_t len, int line, int annot,
 
 static int lex(const char *text, const char *file, lexer *lx, so_error *err)
 {
+    /* a token takes its length and a NUL; tokens do not overlap, so the
+     * pool needs at most 2 len + 1 bytes */
+    lx->pool = malloc(2 * strlen(text) + 1);
+    if (!lx->pool) return so_error_set(err, SO_EENV, "out of memory");
     int line = 1;
     const char *p = text;
     while (*p) {
-        const char *eol = strchr(p, '\n');
+        /* a line ends at LF, CR LF or a lone CR */
+        const char *eol = strpbrk(p, "\r\n");
         size_t len = eol ? (size_t)(eol - p) : strlen(p);
         int annot = 0;
         size_t start = 0;
@@ -88,7 +105,7 @@ static int lex(const char *text, const char *file, lexer *lx, so_error *err)
             if (rc) return rc;
         }
         if (!eol) break;
-        p = eol + 1;
+        p = eol + (eol[0] == '\r' && eol[1] == '\n' ? 2 : 1);
         line++;
     }
     return SO_OK;
@@ -145,7 +162,10 @@ static int numbers(parser *ps, const char *key, int line, double *out, int max, 
             break;
         if (!is_number(t->text, &x))
             return so_error_at(ps->err, SO_EINPUT, ps->file, t->line,
-                               "%s: '%s' is not a finite number", key, t->text);
+                               so_is_subnormal_text(t->text)
+                                   ? "%s: '%s' is a subnormal number (below 2.2e-308, the smallest "
+                                     "normal double): not a usable value"
+                                   : "%s: '%s' is not a finite number", key, t->text);
         if (n == max)
             return so_error_at(ps->err, SO_EINPUT, ps->file, line,
                                "%s: more than %d numbers", key, max);
@@ -171,7 +191,7 @@ static int expect_n(parser *ps, const char *key, int line, double *out, int want
 
 static int parse_joint_type(parser *ps, const tok *t, so_body *b)
 {
-    char low[sizeof t->text];
+    char low[SD_TOKEN_MAX];
     size_t n = strlen(t->text);
     for (size_t i = 0; i <= n; i++) low[i] = (char)tolower((unsigned char)t->text[i]);
     b->joint = so_joint_from_name(low);
@@ -205,7 +225,14 @@ static int kw_gravity(parser *ps, int line, int bi)
         return so_error_at(ps->err, SO_EINPUT, ps->file, line,
                            "gravity given twice (first at line %d)", ps->gravity_line);
     ps->gravity_line = line;
-    return expect_n(ps, "gravity", line, ps->m->gravity, 3);
+    int rc = expect_n(ps, "gravity", line, ps->m->gravity, 3);
+    const double *g = ps->m->gravity;
+    double gn = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+    if (!rc && gn > SO_MAX_GRAVITY)
+        rc = so_error_at(ps->err, SO_EINPUT, ps->file, line,
+                         "gravity of %g m/s^2 is beyond the physical bound of %g m/s^2", gn,
+                         SO_MAX_GRAVITY);
+    return rc;
 }
 
 static int kw_language(parser *ps, int line, int bi)
@@ -296,6 +323,10 @@ static int kw_mass(parser *ps, int line, int bi)
     if (!(b->mass > 0.0))
         return so_error_at(ps->err, SO_EINPUT, ps->file, line,
                            "mass of body '%s' must be positive (got %g)", b->name, b->mass);
+    if (b->mass > SO_MAX_BODY_MASS)
+        return so_error_at(ps->err, SO_EINPUT, ps->file, line,
+                           "mass of body '%s' is %g kg, beyond the physical bound of %g kg for a "
+                           "segment of a leg", b->name, b->mass, SO_MAX_BODY_MASS);
     ps->have_mass[bi] = 1;
     return SO_OK;
 }
@@ -492,7 +523,7 @@ so_model *so_model_parse(const char *text, const char *name, so_error *err)
     ps.err = err;
     so_model *m = calloc(1, sizeof *m);
     if (!m) {
-        so_error_set(err, SO_ENUMERIC, "out of memory");
+        so_error_set(err, SO_EENV, "out of memory");
         return NULL;
     }
     ps.m = m;
@@ -548,6 +579,7 @@ so_model *so_model_parse(const char *text, const char *name, so_error *err)
         rc = so_model_build(m, &nm, err);
     }
     free(ps.lx.t);
+    free(ps.lx.pool);
     if (rc) {
         free(m);
         return NULL;

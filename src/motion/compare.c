@@ -212,7 +212,7 @@ int so_compare(const so_motion *A, const so_motion *B, const so_compare_opts *o,
     if (B->nrow < 4) return so_error_set(err, SO_EINPUT, "%s: %d rows, at least 4 needed to "
                                          "interpolate", B->path, B->nrow);
     int *pa = malloc((size_t)A->ncol * sizeof *pa), *pb = malloc((size_t)A->ncol * sizeof *pb);
-    if (!pa || !pb) { free(pa); free(pb); return so_error_set(err, SO_ENUMERIC, "out of memory"); }
+    if (!pa || !pb) { free(pa); free(pb); return so_error_set(err, SO_EENV, "out of memory"); }
     int np = 0, first = 0, n = 0;
     int rc = select_columns(A, B, o, side, pa, pb, &np, err);
     if (!rc) rc = time_window(A, B, o, &first, &n, err);
@@ -226,7 +226,7 @@ int so_compare(const so_motion *A, const so_motion *B, const so_compare_opts *o,
     double *tb = malloc((size_t)B->nrow * sizeof *tb), *yb = malloc((size_t)B->nrow * sizeof *yb);
     if (!r->col || !r->t || !r->a || !r->b || !tb || !yb) {
         free(tb); free(yb);
-        rc = so_error_set(err, SO_ENUMERIC, "out of memory");
+        rc = so_error_set(err, SO_EENV, "out of memory");
         goto fail;
     }
     for (int k = 0; k < n; k++) r->t[k] = so_motion_get(A, first + k, 0);
@@ -251,21 +251,30 @@ fail:
 int so_compare_plot(const char *path, const so_compare_result *r, const char *label_a,
                     const char *label_b, so_error *err)
 {
-    int np = r->ncol;
+    /* so_plot_panels draws at most 12 panels: the first 12 columns */
+    int np = r->ncol < 12 ? r->ncol : 12;
     so_plot_panel *p = calloc((size_t)np, sizeof *p);
     so_plot_line *l = calloc((size_t)np * 2, sizeof *l);
     char (*yl)[300] = calloc((size_t)np, sizeof *yl);
     char (*ti)[600] = calloc((size_t)np, sizeof *ti);
     if (!p || !l || !yl || !ti) {
         free(p); free(l); free(yl); free(ti);
-        return so_error_set(err, SO_ENUMERIC, "out of memory");
+        return so_error_set(err, SO_EENV, "out of memory");
     }
     for (int c = 0; c < np; c++) {
         const so_compare_column *cc = &r->col[c];
         l[2 * c] = (so_plot_line){r->t, r->a + (size_t)c * r->n, r->n, label_a, 0, 0};
         l[2 * c + 1] = (so_plot_line){r->t, r->b + (size_t)c * r->n, r->n, label_b, 1, 0};
-        snprintf(yl[c], sizeof yl[c], "%s%s%s%s", cc->key, cc->unit[0] ? " (" : "", cc->unit,
-                 cc->unit[0] ? ")" : "");
+        /* generalized forces: a force (N) along a translation, a moment
+         * (N m) about a rotation */
+        if (!strcmp(cc->unit, "N") || !strcmp(cc->unit, "N m")) {
+            so_plot_force_label(yl[c], sizeof yl[c], cc->key, !strcmp(cc->unit, "N m"));
+        } else {
+            snprintf(yl[c], sizeof yl[c], "%s%s%s%s", cc->key, cc->unit[0] ? " (" : "", cc->unit,
+                     cc->unit[0] ? ")" : "");
+            for (char *u = yl[c]; *u; u++)
+                if (*u == '_') *u = ' ';
+        }
         snprintf(ti[c], sizeof ti[c], "%s: RMS diff %.3g %s (%.0f %%), r %.3f", cc->name_b,
                  cc->rms_diff, cc->unit, cc->rms_b > 0 ? 100.0 * cc->rms_diff / cc->rms_b : NAN,
                  cc->corr);

@@ -12,6 +12,7 @@
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -137,6 +138,7 @@ typedef struct {
     int simm_keywords;
     long datacolumns, datarows; int datacolumns_line, datarows_line;
     long nrows_kv, ncols_kv; int nrows_line, ncols_line;
+    double range0, range1; int range_line;   /* SIMM's "range T0 T1" (line 0: none) */
     int in_degrees;          /* -1 unknown */
     char comment[512];
 } header_info;
@@ -205,6 +207,9 @@ static int parse_header(const char *file, text_line *ln, int nlines, header_info
             if (nf != 2 || parse_num(f[0], &a) || parse_num(f[1], &b))
                 return so_error_at(err, SO_EINPUT, file, ln[i].no,
                                    "range '%s': expected two numbers", rest);
+            h->range0 = a;
+            h->range1 = b;
+            h->range_line = ln[i].no;
             h->simm_keywords = 1;
         } else if (was_first && !h->have_name) {
             /* OpenSim's free-text first line is the table's name */
@@ -268,10 +273,33 @@ typedef struct parse_state {
     const char *const *labels;
     const char **label_tok;      /* labels of a file with a header */
     int nrow;
+    int dropped;                 /* a repeated last row was dropped */
+    char warning[SO_MOTION_WARNING_MAX];
     so_motion *mo;
 } parse_state;
 
+/* The process-wide cancel test (common.h), polled every 4096 lines: a
+ * million-row file takes about a second to parse. */
+static int interrupted(const parse_state *P, int i, so_error *err)
+{
+    if ((i & 4095) || !so_cancel_requested()) return 0;
+    so_error_set(err, SO_EINTERRUPT, "%s: interrupted while reading", P->name);
+    return 1;
+}
+
 /* Lines of buf (cut in place), refusing binary files and empty ones. */
+/* Append one line to the file's warnings (kept in so_motion.warning). */
+static void add_warning(parse_state *P, const char *fmt, ...)
+{
+    size_t len = strlen(P->warning);
+    if (len + 2 >= sizeof P->warning) return;
+    if (len) P->warning[len++] = '\n';
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(P->warning + len, sizeof P->warning - len, fmt, ap);
+    va_end(ap);
+}
+
 static int split_lines(parse_state *P, char *buf, so_error *err)
 {
     const char *name = P->name;
@@ -282,23 +310,25 @@ static int split_lines(parse_state *P, char *buf, so_error *err)
         if (P->nlines == lcap) {
             lcap = lcap ? 2 * lcap : 256;
             text_line *t = realloc(P->ln, (size_t)lcap * sizeof *t);
-            if (!t) { rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", name); return rc; }
+            if (!t) { rc = so_error_set(err, SO_EENV, "%s: out of memory", name); return rc; }
             P->ln = t;
         }
-        char *nl = strchr(p, '\n');
+        if (interrupted(P, P->nlines, err)) return SO_EINTERRUPT;
+        /* a line ends at LF, CR LF or a lone CR */
+        char *nl = strpbrk(p, "\r\n");
+        int crlf = nl && nl[0] == '\r' && nl[1] == '\n';
         if (nl) *nl = '\0';
-        size_t len = strlen(p);
-        if (len && p[len - 1] == '\r') p[len - 1] = '\0';
         P->ln[P->nlines].s = p;
         P->ln[P->nlines].no = P->nlines + 1;
         P->nlines++;
         if (!nl) break;
-        p = nl + 1;
+        p = nl + 1 + crlf;
         if (!*p) break;
     }
     /* control characters other than whitespace mean a binary file (the
      * bytes would also garble every message that quotes a field) */
-    for (int i = 0; i < P->nlines; i++)
+    for (int i = 0; i < P->nlines; i++) {
+        if (interrupted(P, i, err)) return SO_EINTERRUPT;
         for (const unsigned char *c = (const unsigned char *)P->ln[i].s; *c; c++)
             if ((*c < 32 && !isspace(*c)) || *c == 127) {
                 rc = so_error_at(err, SO_EINPUT, name, P->ln[i].no,
@@ -306,6 +336,7 @@ static int split_lines(parse_state *P, char *buf, so_error *err)
                                  "motion file", *c, (int)(c - (const unsigned char *)P->ln[i].s) + 1);
                 return rc;
             }
+    }
     P->first_text = -1;
     for (int i = 0; i < P->nlines; i++)
         if (!is_blank(P->ln[i].s)) { P->first_text = i; break; }
@@ -380,7 +411,7 @@ static int read_labels(parse_state *P, so_error *err)
         P->label_line = P->ln[P->label_idx].no;
         char *copy = P->ln[P->label_idx].s;
         P->ncol = split_fields(copy, &P->fields, &P->fcap);
-        if (P->ncol < 0) { rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", name); return rc; }
+        if (P->ncol < 0) { rc = so_error_set(err, SO_EENV, "%s: out of memory", name); return rc; }
         double x;
         if (parse_num(P->fields[0], &x) == 0) {
             rc = so_error_at(err, SO_EINPUT, name, P->label_line,
@@ -412,7 +443,7 @@ static int read_labels(parse_state *P, so_error *err)
             return rc;
         }
         P->label_tok = malloc((size_t)P->ncol * sizeof *P->label_tok);
-        if (!P->label_tok) { rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", name); return rc; }
+        if (!P->label_tok) { rc = so_error_set(err, SO_EENV, "%s: out of memory", name); return rc; }
         memcpy(P->label_tok, P->fields, (size_t)P->ncol * sizeof *P->label_tok);
         P->label_tok[0] = "time";
         P->labels = P->label_tok;
@@ -420,7 +451,7 @@ static int read_labels(parse_state *P, so_error *err)
         /* column count from the first row */
         char *tmp = strdup(P->ln[P->first_text].s);
         P->ncol = tmp ? split_fields(tmp, &P->fields, &P->fcap) : -1;
-        if (P->ncol < 0) { free(tmp); rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", name); return rc; }
+        if (P->ncol < 0) { free(tmp); rc = so_error_set(err, SO_EENV, "%s: out of memory", name); return rc; }
         for (int c = 0; c < P->ncol; c++) {
             double x;
             if (parse_num(P->fields[c], &x) == 1) {
@@ -476,7 +507,7 @@ static int read_rows(parse_state *P, so_error *err)
     free(P->label_tok);
     P->label_tok = NULL;
     if (!P->mo || !(P->mo->line = calloc((size_t)(P->nrow > 0 ? P->nrow : 1), sizeof *P->mo->line))) {
-        rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", name);
+        rc = so_error_set(err, SO_EENV, "%s: out of memory", name);
         return rc;
     }
     if (P->nrow == 0) {
@@ -486,9 +517,10 @@ static int read_rows(parse_state *P, so_error *err)
     }
     int r = 0;
     for (int i = P->body_start; i < P->nlines; i++) {
+        if (interrupted(P, i, err)) return SO_EINTERRUPT;
         if (is_blank(P->ln[i].s)) continue;
         int nf = split_fields(P->ln[i].s, &P->fields, &P->fcap);
-        if (nf < 0) { rc = so_error_set(err, SO_ENUMERIC, "%s: out of memory", name); return rc; }
+        if (nf < 0) { rc = so_error_set(err, SO_EENV, "%s: out of memory", name); return rc; }
         if (nf != P->ncol) {
             rc = so_error_at(err, SO_EINPUT, name, P->ln[i].no,
                              "row has %d fields, expected %d (%s)%s", nf, P->ncol,
@@ -511,6 +543,21 @@ static int read_rows(parse_state *P, so_error *err)
         P->mo->line[r] = P->ln[i].no;
         if (r > 0) {
             double tp = so_motion_get(P->mo, r - 1, 0), t = so_motion_get(P->mo, r, 0);
+            if (t == tp && r == P->nrow - 1) {
+                /* issue 14 item 2: a repeated final time (OpenSim's RRA
+                 * writes one) is dropped; a repeat inside the record stays
+                 * an error (which of the two rows is meant is ambiguous) */
+                double dmax = 0.0;
+                for (int c = 1; c < P->ncol; c++)
+                    dmax = fmax(dmax, fabs(so_motion_get(P->mo, r, c) - so_motion_get(P->mo, r - 1, c)));
+                add_warning(P, "%s:%d: time %.10g repeats the previous row's (line %d), the last "
+                            "row: dropped (its values differ from the previous row's by up to %.6g)",
+                            name, P->ln[i].no, t, P->mo->line[r - 1], dmax);
+                P->nrow--;
+                P->mo->nrow--;
+                P->dropped = 1;
+                break;
+            }
             if (!(t > tp)) {
                 rc = so_error_at(err, SO_EINPUT, name, P->ln[i].no,
                                  "time %.10g %s the previous row's %.10g (line %d): time must "
@@ -530,16 +577,17 @@ static int check_motion(parse_state *P, so_error *err)
     const char *name = P->name;
     const so_motion_read_opts *opts = P->opts;
     int rc = SO_OK;
-    if (P->h.datarows >= 0 && P->h.datarows != P->nrow) {
-        rc = so_error_at(err, SO_EINPUT, name, P->h.datarows_line,
-                         "datarows says %ld but the file has %d data rows", P->h.datarows, P->nrow);
-        return rc;
-    }
-    if (P->h.nrows_kv >= 0 && P->h.nrows_kv != P->nrow) {
-        rc = so_error_at(err, SO_EINPUT, name, P->h.nrows_line,
-                         "nRows=%ld but the file has %d data rows", P->h.nrows_kv, P->nrow);
-        return rc;
-    }
+    /* issue 14 item 2: a header's row count that disagrees with the rows
+     * (published OpenSim GRF files say datarows 901 over 601 rows) is
+     * warned about, the rows found are read; the count includes a dropped
+     * repeated last row */
+    int found = P->nrow + P->dropped;
+    if (P->h.datarows >= 0 && P->h.datarows != found)
+        add_warning(P, "%s:%d: datarows says %ld but the file has %d data rows: reading the %d "
+                    "rows found", name, P->h.datarows_line, P->h.datarows, found, P->nrow);
+    if (P->h.nrows_kv >= 0 && P->h.nrows_kv != found)
+        add_warning(P, "%s:%d: nRows=%ld but the file has %d data rows: reading the %d rows "
+                    "found", name, P->h.nrows_line, P->h.nrows_kv, found, P->nrow);
     if (P->nrow < MIN_ROWS) {
         rc = so_error_at(err, SO_EINPUT, name, P->mo->line[P->nrow - 1],
                          "only %d data row%s; at least %d are needed", P->nrow,
@@ -563,6 +611,21 @@ static int check_motion(parse_state *P, so_error *err)
     return rc;
 }
 
+/* A header "range T0 T1" must be the time span of the rows (within half
+ * a mean sample step): one that contradicts them is refused. */
+static int check_range(parse_state *P, so_error *err)
+{
+    if (!P->h.range_line || P->nrow < 2) return SO_OK;
+    const so_motion *mo = P->mo;
+    double t0 = so_motion_get(mo, 0, 0), t1 = so_motion_get(mo, P->nrow - 1, 0);
+    double slack = 0.5 * (t1 - t0) / (P->nrow - 1) + 1e-9;
+    if (fabs(P->h.range0 - t0) > slack || fabs(P->h.range1 - t1) > slack)
+        return so_error_at(err, SO_EINPUT, P->name, P->h.range_line,
+                           "range %g %g contradicts the rows, which span %g .. %g s", P->h.range0,
+                           P->h.range1, t0, t1);
+    return SO_OK;
+}
+
 int so_motion_parse(const char *text, const char *name,
                     const so_motion_read_opts *opts, so_motion **out,
                     so_error *err)
@@ -574,18 +637,22 @@ int so_motion_parse(const char *text, const char *name,
     P.name = name ? name : "<text>";
     *out = NULL;
     char *buf = strdup(text ? text : "");
-    if (!buf) return so_error_set(err, SO_ENUMERIC, "%s: out of memory", P.name);
+    if (!buf) return so_error_set(err, SO_EENV, "%s: out of memory", P.name);
     int rc = split_lines(&P, buf, err);
     if (!rc) rc = read_header(&P, err);
     if (!rc) rc = read_labels(&P, err);
     if (!rc) rc = read_rows(&P, err);
     if (!rc) rc = check_motion(&P, err);
+    if (!rc) rc = check_range(&P, err);
     free(P.label_tok);
     free(P.fields);
     free(P.ln);
     free(buf);
     if (rc) so_motion_free(P.mo);
-    else *out = P.mo;
+    else {
+        snprintf(P.mo->warning, sizeof P.mo->warning, "%s", P.warning);
+        *out = P.mo;
+    }
     return rc;
 }
 
@@ -595,7 +662,7 @@ int so_motion_read(const char *path, const so_motion_read_opts *opts,
     *out = NULL;
     char *text = NULL;
     size_t n = 0;
-    int rc = so_read_file(path, 0, &text, &n, err);
+    int rc = so_read_file(path, so_input_limit(SO_INPUT_MOTION), &text, &n, err);
     if (rc) return rc;
     if (memchr(text, '\0', n)) {
         free(text);
@@ -603,5 +670,15 @@ int so_motion_read(const char *path, const so_motion_read_opts *opts,
     }
     rc = so_motion_parse(text, path, opts, out, err);
     free(text);
+    if (!rc && (*out)->warning[0]) {
+        /* one warning a line */
+        const char *w = (*out)->warning;
+        while (*w) {
+            const char *e = strchr(w, '\n');
+            int len = e ? (int)(e - w) : (int)strlen(w);
+            fprintf(stderr, "swingopt: warning: %.*s\n", len, w);
+            w += len + (e ? 1 : 0);
+        }
+    }
     return rc;
 }

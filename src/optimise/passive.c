@@ -133,6 +133,44 @@ static void objective_of(const pctx *c, const so_sim_result *r, double *f, doubl
         for (int j = 0; j < nf * nf; j++) H[j] = HH[j] / c->wsum;
 }
 
+/* objective_of's sums, accumulated at each output time while the
+ * integrator runs (so_sim_opts.sample) instead of from a stored
+ * trajectory: the same terms in the same order, so the same bits.  The
+ * output times are the swing's rows, where so_swing_eval gives the row's
+ * q exactly, so the data are read, not interpolated.  State layout: the
+ * free coordinates (= c->fd, in coordinate order) are the simulation's
+ * free coordinates. */
+typedef struct objsum {
+    const pctx *c;
+    int grad;
+    double F, G[NF_MAX], HH[NF_MAX * NF_MAX];
+} objsum;
+
+static void objective_sample(int k, int N, int row, double t, const double *y, const double *const *yS,
+                             void *user)
+{
+    (void)t;
+    objsum *o = user;
+    const pctx *c = o->c;
+    const int n = c->m->ndof, nf = c->nf;
+    const double wk = 1.0 / N + (k == N - 1 ? c->o->end_weight : 0.0);
+    const double *qd = c->s->q + (size_t)row * n;
+    for (int f = 0; f < nf; f++) {
+        int i = c->fd[f];
+        if (c->w[i] == 0.0) continue;
+        double e = y[f] - qd[i];
+        double a = c->w[i] * wk;
+        o->F += a * e * e;
+        if (!o->grad) continue;
+        double S[NF_MAX];
+        for (int j = 0; j < nf; j++) S[j] = yS[j][f];
+        for (int j = 0; j < nf; j++) {
+            o->G[j] += 2.0 * a * e * S[j];
+            for (int l = 0; l < nf; l++) o->HH[j * nf + l] += 2.0 * a * S[j] * S[l];
+        }
+    }
+}
+
 /* One simulation at p.  Returns 0, or the so_simulate error (w->err). */
 static int evaluate(worker *w, const double *p, double rtol, int sens, double *f, double *g, double *H,
                     so_sim_result *keep)
@@ -149,11 +187,31 @@ static int evaluate(worker *w, const double *p, double rtol, int sens, double *f
     so_sim_result r;
     w->sims++;
     if (sens) w->sens_sims++;
+    objsum acc;
+    if (!keep) {
+        /* only the sums are needed: no trajectory is stored */
+        memset(&acc, 0, sizeof acc);
+        acc.c = c;
+        acc.grad = sens;
+        so.sample = objective_sample;
+        so.sample_user = &acc;
+    }
     int rc = so_simulate(c->m, c->s, &so, &r, &w->err);
-    if (rc) return rc;
-    objective_of(c, &r, f, sens ? g : NULL, sens ? H : NULL);
-    if (keep) *keep = r;
-    else so_sim_result_free(&r);
+    if (rc) {
+        so_sim_result_free(&r);
+        return rc;
+    }
+    if (keep) {
+        objective_of(c, &r, f, sens ? g : NULL, sens ? H : NULL);
+        *keep = r;
+        return 0;
+    }
+    so_sim_result_free(&r);
+    *f = acc.F / c->wsum;
+    if (sens) {
+        for (int j = 0; j < c->nf; j++) g[j] = acc.G[j] / c->wsum;
+        for (int j = 0; j < c->nf * c->nf; j++) H[j] = acc.HH[j] / c->wsum;
+    }
     return 0;
 }
 
@@ -815,6 +873,28 @@ static void run_parallel(void *(*fn)(void *), void *jobs, size_t size, int njob,
 
 /* ---- the search --------------------------------------------------------- */
 
+const char *so_passive_stop_words(const char *name, int stopped_by_step)
+{
+    static const struct { const char *name, *words; } tab[] = {
+        {"SUCCESS", "NLopt reported success"},
+        {"STOPVAL_REACHED", "the error reached the stop value"},
+        {"FTOL_REACHED", "the change of the error fell below ftol"},
+        {"XTOL_REACHED", "the change of the initial velocities fell below xtol"},
+        {"MAXEVAL_REACHED", "the simulation budget (--maxeval) ran out"},
+        {"MAXTIME_REACHED", "the time limit ran out"},
+        {"ROUNDOFF_LIMITED", "integration noise stopped further progress (roundoff limited)"},
+        {"FORCED_STOP", "the search was stopped (interrupted)"},
+        {"FAILURE", "NLopt failed"},
+        {"INVALID_ARGS", "NLopt rejected its arguments"},
+        {"OUT_OF_MEMORY", "NLopt ran out of memory"},
+    };
+    if (stopped_by_step) return "the Gauss-Newton step fell below --step-tol";
+    if (!name) return "no search ran";
+    for (size_t i = 0; i < sizeof tab / sizeof tab[0]; i++)
+        if (!strcmp(name, tab[i].name)) return tab[i].words;
+    return name;
+}
+
 void so_passive_result_free(so_passive_result *res)
 {
     if (!res) return;
@@ -977,14 +1057,14 @@ static int grid_stage(const pctx *c, int nt, double wall0, double (**startsp)[NF
     if (!F || !starts) {
         free(F);
         free(starts);
-        return so_error_set(err, SO_ENUMERIC, "out of memory");
+        return so_error_set(err, SO_EENV, "out of memory");
     }
     grid_evaluate(c, dims, npts, F, nt, res);
     int nstart = grid_pick_starts(c, dims, npts, F, starts, res);
     free(F);
     if (nstart < 0) {
         free(starts);
-        return so_error_set(err, SO_ENUMERIC, "out of memory");
+        return so_error_set(err, SO_EENV, "out of memory");
     }
     if (nstart == 0 && cancelled(c)) {
         /* interrupted before any grid point: start from the data */
@@ -1050,7 +1130,7 @@ static int local_stage(const pctx *c, int nt, double (*starts)[NF_MAX + 1], int 
     const so_passive_opts *o = c->o;
     const int nf = c->nf;
     local_job *jobs = calloc((size_t)nstart, sizeof *jobs);
-    if (!jobs) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!jobs) return so_error_set(err, SO_EENV, "out of memory");
     for (int k = 0; k < nstart; k++) {
         worker_init(&jobs[k].w, c, o->rtol_coarse, 0);
         memcpy(jobs[k].start, &starts[k][1], (size_t)nf * sizeof(double));
@@ -1073,9 +1153,10 @@ static int local_stage(const pctx *c, int nt, double (*starts)[NF_MAX + 1], int 
         if (usable) usable = add_minimum(c, w, res);
         worker_free(w);
         if (usable)
-            progress(o, "local search %d/%d (%s, rtol %g): %.4f deg RMS after %d simulations, %s", k + 1, nstart,
-                     nlopt_algorithm_to_string((nlopt_algorithm)o->algorithm), o->rtol_coarse,
-                     sqrt(w->result_f) * DEG, w->sims, nlopt_result_to_string((nlopt_result)w->nlopt_result));
+            progress(o, "local search %d/%d (%s, rtol %g): %.4f deg RMS after %d simulations, stopped: %s", k + 1,
+                     nstart, nlopt_algorithm_to_string((nlopt_algorithm)o->algorithm), o->rtol_coarse,
+                     sqrt(w->result_f) * DEG, w->sims,
+                     so_passive_stop_words(nlopt_result_to_string((nlopt_result)w->nlopt_result), w->stopped_by_step));
     }
     free(jobs);
     return SO_OK;
@@ -1092,9 +1173,9 @@ static void polish_stage(const pctx *c, worker *pw, const double *polish_start, 
      * reported as such */
     if (!pw->stopped_by_step && !pw->failed && isfinite(pw->best_f) && pw->best_has_grad && !cancelled(c) &&
         pw->nlopt_result != NLOPT_MAXEVAL_REACHED && pw->nlopt_result != NLOPT_MAXTIME_REACHED) {
-        progress(o, "polish: NLopt stopped with %s short of the step test; quasi-Newton steps on the exact "
+        progress(o, "polish: NLopt stopped (%s) short of the step test; quasi-Newton steps on the exact "
                     "gradient from its best point",
-                 nlopt_result_to_string((nlopt_result)pw->nlopt_result));
+                 so_passive_stop_words(nlopt_result_to_string((nlopt_result)pw->nlopt_result), 0));
         res->gn_steps = gauss_newton_refine(pw, c->step_tol, 4, 0);
         if (!pw->stopped_by_step && !pw->failed) {
             /* stalled: the integration noise of the gradient is above the
@@ -1184,9 +1265,10 @@ static int finish(const pctx *c, worker *pw, int lfailed, const so_error *lerr, 
     else if (lfailed)
         snprintf(res->note, sizeof res->note, "a local search from the grid failed (%.150s); the others agree",
                  lerr->msg);
-    progress(o, "polish (rtol %g): %.5f deg RMS after %d simulations in %.1f ms, %s, Gauss-Newton step %.2g rad/s",
+    progress(o, "polish (rtol %g): %.5f deg RMS after %d simulations in %.1f ms, stopped: %s, Gauss-Newton step "
+                "%.2g rad/s",
              o->rtol, res->objective_rms * DEG, res->sim_polish, 1e3 * (so_wall_seconds() - wall_polish),
-             res->nlopt_result_name, res->newton_step);
+             so_passive_stop_words(res->nlopt_result_name, res->stopped_by_step), res->newton_step);
     res->wall_seconds = so_wall_seconds() - wall0;
     if (res->interrupted)
         return so_error_set(err, SO_EINTERRUPT, "the passive search was %s", res->note);
@@ -1222,7 +1304,7 @@ int so_passive(const so_model *m, const so_traj *swing, const so_passive_opts *o
         if ((rc = grid_stage(&c, nt, wall0, &starts, &nstart, res, err))) return rc;
     } else {
         starts = malloc(sizeof *starts);
-        if (!starts) return so_error_set(err, SO_ENUMERIC, "out of memory");
+        if (!starts) return so_error_set(err, SO_EENV, "out of memory");
         starts[0][0] = 0;
         for (int j = 0; j < nf; j++)
             starts[0][1 + j] = o->start_set[c.fd[j]] ? o->start[c.fd[j]] : c.data_p[j];

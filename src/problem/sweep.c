@@ -29,10 +29,10 @@ static void fmt_num(double x, double scale, char *out, size_t n)
 static int add_value(so_sweep_param *p, const char *v, so_error *err)
 {
     char **nv = realloc(p->values, (size_t)(p->n + 1) * sizeof *nv);
-    if (!nv) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!nv) return so_error_set(err, SO_EENV, "out of memory");
     p->values = nv;
     p->values[p->n] = strdup(v);
-    if (!p->values[p->n]) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!p->values[p->n]) return so_error_set(err, SO_EENV, "out of memory");
     p->n++;
     return SO_OK;
 }
@@ -70,7 +70,8 @@ static int parse_param(so_sweep_param *p, const char *value, so_error *err)
         if ((rc = three_numbers(s + 9, x, err, f, l, lg ? "logspace A B N" : "linspace A B N"))) return rc;
         int n = (int)x[2];
         if (x[2] != n || n < 1 || n > SO_SWEEP_MAX_POINTS)
-            return so_error_at(err, SO_EINPUT, f, l, "%s: N must be a whole number >= 1", p->name);
+            return so_error_at(err, SO_EINPUT, f, l, "%s: N must be a whole number 1..%d (the most "
+                               "points a sweep may have)", p->name, SO_SWEEP_MAX_POINTS);
         if (lg && !(x[0] > 0 && x[1] > 0))
             return so_error_at(err, SO_EINPUT, f, l, "%s: logspace needs A > 0 and B > 0", p->name);
         double scale = fmax(fabs(x[0]), fabs(x[1]));
@@ -161,6 +162,8 @@ void so_sweep_free(so_sweep *s)
         for (int i = 0; i < s->param[k].n; i++) free(s->param[k].values[i]);
         free(s->param[k].values);
     }
+    for (int i = 0; i < s->ninput; i++) free(s->input[i]);
+    free(s->input);
     so_ptext_free(&s->text);
     so_resources_free(s->res);
     free(s);
@@ -182,7 +185,7 @@ static int build_point(const so_sweep *s, int i, so_problem **p, so_error *err)
 static int read_text(so_sweep *s, const char *path, so_error *err)
 {
     so_ptext first = {0};
-    int rc = so_ptext_read(&first, path, err);
+    int rc = so_ptext_read_file(&first, path, err);
     const so_entry *be = rc ? NULL : so_ptext_find(&first, "sweep", "base");
     if (!rc && be) {
         char base[SO_PATH_MAX];
@@ -190,12 +193,12 @@ static int read_text(so_sweep *s, const char *path, so_error *err)
         int bl = be->line;
         if (so_has_ref(base))
             rc = so_error_at(err, SO_EINPUT, path, bl, "base cannot be a sweep parameter");
-        if (!rc) rc = so_ptext_read(&s->text, base, err);
+        if (!rc) rc = so_ptext_read_file(&s->text, base, err);
         for (int i = 0; !rc && i < s->text.n; i++)
             if (!strcmp(s->text.e[i].section, "sweep"))
                 rc = so_error_at(err, SO_EINPUT, s->text.e[i].file, s->text.e[i].line,
                                  "the base problem of a sweep cannot have a [sweep] section");
-        if (!rc) rc = so_ptext_read(&s->text, path, err);
+        if (!rc) rc = so_ptext_read_file(&s->text, path, err);
         so_ptext_free(&first);
     } else if (!rc) {
         s->text = first;
@@ -284,7 +287,8 @@ static int count_points(so_sweep *s, so_error *err)
             np *= p->n;
             if (np > SO_SWEEP_MAX_POINTS)
                 return so_error_at(err, SO_EINPUT, p->file, p->line,
-                                   "the grid has more than %d points", SO_SWEEP_MAX_POINTS);
+                                   "the grid has more than %d points (the most a sweep may have; "
+                                   "split it into several sweeps)", SO_SWEEP_MAX_POINTS);
         }
     }
     s->npoints = (int)np;
@@ -344,8 +348,96 @@ static void make_columns(so_sweep *s)
     s->ncolumns = 1 + s->nparam + 1 + nm + 1;
 }
 
+/* ---- the files a sweep reads ------------------------------------------------------ */
+
+/* The read hook while the sweep is read: every file read (problem, base,
+ * models, data, torques) is listed once with the hash of its content. */
+static void add_input(so_sweep *s, const char *path, unsigned long long hash)
+{
+    for (int i = 0; i < s->ninput; i++)
+        if (!strcmp(s->input[i] + 17, path)) return;
+    char **ni = realloc(s->input, (size_t)(s->ninput + 1) * sizeof *ni);
+    if (!ni) return;
+    s->input = ni;
+    size_t n = strlen(path) + 18;
+    char *e = malloc(n);
+    if (!e) return;
+    snprintf(e, n, "%016llx %s", hash, path);
+    s->input[s->ninput++] = e;
+}
+
+static void note_input(const char *path, const char *text, size_t len, void *user)
+{
+    add_input(user, path, so_fnv64(SO_FNV_START, text, len));
+}
+
+/* whether entry e leaves the rows alone (output names, the figure) */
+static int output_entry(const so_entry *e)
+{
+    return !strcmp(e->section, "plot") || !strcmp(e->key, "out") || !strcmp(e->key, "summary") ||
+           !strcmp(e->key, "plot");
+}
+
+/* The problem and base files: what they say (their entries but the output
+ * names and the figure), so that moving or renaming an output keeps the
+ * sweep; listed first (s->nproblem of them). */
+static void note_problem_files(so_sweep *s)
+{
+    for (int f = 0; f < s->text.nfiles; f++) {
+        unsigned long long h = SO_FNV_START;
+        for (int i = 0; i < s->text.n; i++) {
+            const so_entry *e = &s->text.e[i];
+            if (e->file != s->text.files[f] || output_entry(e)) continue;
+            h = fnv(h, e->section);
+            h = fnv(h, e->key);
+            h = fnv(h, e->value);
+        }
+        add_input(s, s->text.files[f], h);
+    }
+    s->nproblem = s->ninput;
+}
+
+/* Files a task reads only when it runs (prepare's kinematics and GRF):
+ * the values that name an existing regular file are hashed too. */
+static void note_named_files(so_sweep *s)
+{
+    for (int i = 0; i < s->text.n; i++) {
+        const so_entry *e = &s->text.e[i];
+        if (output_entry(e) || so_has_ref(e->value)) continue;
+        struct stat st;
+        if (stat(e->value, &st) || !S_ISREG(st.st_mode)) continue;
+        char *text = NULL;
+        so_read_file(e->value, so_input_limit(SO_INPUT_MOTION), &text, NULL, NULL);
+        free(text);
+    }
+}
+
+/* "HASH PATH" lines: the path of the first entry of a that b lacks or
+ * holds with another hash (into what, n bytes), or 0 if none. */
+static int changed_input(const char *a, char *const *b, int nb, char *what, size_t n)
+{
+    for (const char *l = a; l && *l;) {
+        const char *nl = strchr(l, '\n');
+        size_t len = nl ? (size_t)(nl - l) : strlen(l);
+        int same = 0, seen = 0;
+        for (int k = 0; k < nb && !seen; k++) {
+            size_t bl = strlen(b[k]);
+            if (bl == len && !strncmp(b[k], l, len)) same = seen = 1;
+            else if (len > 17 && bl > 17 && bl - 17 == len - 17 && !strncmp(b[k] + 17, l + 17, len - 17))
+                seen = 1;
+        }
+        if (!same && len > 17) {
+            if (!seen) return 0; /* other files: another sweep */
+            snprintf(what, n, "%.*s has changed", (int)(len - 17), l + 17);
+            return 1;
+        }
+        l = nl ? nl + 1 : NULL;
+    }
+    return 0;
+}
+
 /* the id: a hash of everything that changes the rows (not the output
- * names nor the [plot] section) */
+ * names nor the [plot] section), the content of every file read included */
 static uint64_t sweep_id(const so_sweep *s)
 {
     uint64_t h = 1469598103934665603ULL;
@@ -364,6 +456,8 @@ static uint64_t sweep_id(const so_sweep *s)
         h = fnv(h, e->key);
         h = fnv(h, e->value);
     }
+    /* the problem files' entries are in already: not their names */
+    for (int i = s->nproblem; i < s->ninput; i++) h = fnv(h, s->input[i]);
     return h;
 }
 
@@ -374,7 +468,7 @@ int so_sweep_read(const char *path, so_sweep **out, so_error *err)
 {
     *out = NULL;
     so_sweep *s = calloc(1, sizeof *s);
-    if (!s) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!s) return so_error_set(err, SO_EENV, "out of memory");
     snprintf(s->path, sizeof s->path, "%s", path);
     const char *b = strrchr(path, '/');
     snprintf(s->name, sizeof s->name, "%s", b ? b + 1 : path);
@@ -383,11 +477,15 @@ int so_sweep_read(const char *path, so_sweep **out, so_error *err)
     snprintf(s->out, sizeof s->out, "results/%s.csv", s->name);
 
     int rc = read_text(s, path, err);
+    if (!rc) note_problem_files(s);
+    so_read_hook_set(note_input, s);
     if (!rc) rc = read_params(s, path, err);
     if (!rc) rc = check_refs(s, err);
     if (!rc) rc = count_points(s, err);
-    if (!rc && !(s->res = so_resources_create())) rc = so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!rc && !(s->res = so_resources_create())) rc = so_error_set(err, SO_EENV, "out of memory");
     if (!rc) rc = check_points(s, err);
+    if (!rc) note_named_files(s);
+    so_read_hook_set(NULL, NULL);
     if (rc) {
         so_sweep_free(s);
         return rc;
@@ -409,8 +507,18 @@ const char *so_sweep_default_out(const so_sweep *s) { return s->out; }
 
 /* ---- one point ------------------------------------------------------------------- */
 
+static char *point_row(const so_sweep *s, int i, const char *note);
+
 /* The CSV row of point i (malloc'd, with the newline). */
 static char *run_point(const so_sweep *s, int i)
+{
+    return point_row(s, i, NULL);
+}
+
+static char *failed_row(const so_sweep *s, int i, const char *note) { return point_row(s, i, note); }
+
+/* Point i's row: computed, or (note not NULL) failed with that note. */
+static char *point_row(const so_sweep *s, int i, const char *note)
 {
     const char *values[SO_SWEEP_MAX_PARAMS];
     so_sweep_point(s, i, values);
@@ -423,7 +531,12 @@ static char *run_point(const so_sweep *s, int i)
     r.nmetric = nm;
     for (int k = 0; k < nm; k++) r.metric[k] = NAN;
     r.state = SO_RUN_FAILED;
-    if (build_point(s, i, &p, &err) == SO_OK) {
+    if (note) {
+        snprintf(r.note, sizeof r.note, "%.500s", note);
+    } else if (build_point(s, i, &p, &err) == SO_OK) {
+        /* a point runs to its end (the pool stops taking new ones): an
+         * interrupted point must not enter the journal as a result */
+        so_task_set_cancel(so_problem_spec_mut(p), NULL, NULL);
         so_problem_run(p, 0, &r, &err);
         so_problem_free(p);
     } else {
@@ -460,6 +573,8 @@ typedef struct pool {
     int ntodo;
     atomic_int next;
     atomic_int finished_workers;
+    atomic_int slots;         /* worker threads started (their slot numbers) */
+    so_sweep_procs *procs;    /* worker processes, or NULL: points in the threads */
     int limit;
     int fd;
     pthread_mutex_t mu;
@@ -496,6 +611,7 @@ static int row_state(const so_sweep *s, const char *row)
 static void *worker(void *arg)
 {
     pool *P = arg;
+    int slot = atomic_fetch_add(&P->slots, 1);
     for (;;) {
         if (P->o->cancel && P->o->cancel(P->o->cancel_user)) break;
         int k = atomic_fetch_add(&P->next, 1);
@@ -505,7 +621,10 @@ static void *worker(void *arg)
         pthread_mutex_unlock(&P->mu);
         if (bad) break;
         int idx = P->todo[k];
-        char *row = run_point(P->s, idx);
+        int intr = 0;
+        char *row = P->procs ? so__sweep_procs_point(P->procs, slot, idx, P->o->cancel, P->o->cancel_user, &intr)
+                             : run_point(P->s, idx);
+        if (intr) break;
         if (!row) {
             pthread_mutex_lock(&P->mu);
             P->write_failed = 1;
@@ -637,7 +756,8 @@ static int resume_journal(pool *P, const run_plan *pl, so_error *err)
     const so_sweep *s = P->s;
     so_csv_rows old;
     int got = so_csv_rows_read(pl->out, s->ncolumns, &old, err);
-    if (got > 0) return got;
+    if (got == -2) so_error_clear(err); /* an empty or cut result: nothing to take */
+    else if (got > 0) return got;
     if (got == 0) {
         if (!P->o->restart && !strcmp(old.header, pl->header) && !strcmp(old.columns, s->columns))
             adopt_rows(P, &old, pl);
@@ -645,8 +765,31 @@ static int resume_journal(pool *P, const run_plan *pl, so_error *err)
     }
     const char *part = pl->part;
     got = so_csv_rows_read(part, s->ncolumns, &old, err);
+    if (got == -2) {
+        /* empty, or its header cut short by an interrupted start: it holds
+         * no rows, so it is no journal */
+        so_error_clear(err);
+        if (unlink(part) != 0)
+            return so_error_set(err, SO_EINPUT, "%s: an empty journal that cannot be removed: %s",
+                                part, strerror(errno));
+        got = -1;
+    }
+    if (got > 0 && err) {
+        size_t u = strlen(err->msg);
+        snprintf(err->msg + u, sizeof err->msg - u, " (the sweep's journal: remove it, or pass --restart)");
+    }
     if (got > 0) return got;
     if (got == 0) {
+        char what[SO_PATH_MAX + 32];
+        if (strcmp(old.header, pl->header) && old.inputs &&
+            changed_input(old.inputs, s->input, s->ninput, what, sizeof what)) {
+            int rc = so_error_set(err, SO_EINPUT,
+                                  "%s: cannot resume: %s since the journal was written (its rows are "
+                                  "of the old content); pass --restart to run the sweep again",
+                                  part, what);
+            so_csv_rows_free(&old);
+            return rc;
+        }
         if (strcmp(old.header, pl->header) || strcmp(old.columns, s->columns)) {
             int rc = so_error_set(err, SO_EINPUT,
                                   "%s is the journal of another sweep (or shard, or version):\n  %s\n"
@@ -665,11 +808,19 @@ static int resume_journal(pool *P, const run_plan *pl, so_error *err)
         return SO_OK;
     }
     P->fd = open(part, O_WRONLY | O_APPEND | O_CREAT | O_EXCL, 0644);
-    if (P->fd < 0) return so_error_set(err, SO_EINPUT, "%s: cannot create: %s", part, strerror(errno));
-    char head[sizeof pl->header + sizeof s->columns + 4];
-    int hl = snprintf(head, sizeof head, "%s\n%s\n", pl->header, s->columns);
-    if (write(P->fd, head, (size_t)hl) != hl)
-        return so_error_set(err, SO_EINPUT, "%s: write failed: %s", part, strerror(errno));
+    if (P->fd < 0) return so_error_set(err, so_errno_status(errno), "%s: cannot create: %s", part, strerror(errno));
+    /* the header, the files read and the columns in one write */
+    size_t cap = sizeof pl->header + sizeof s->columns + 4;
+    for (int i = 0; i < s->ninput; i++) cap += strlen(s->input[i]) + 10;
+    char *head = malloc(cap);
+    if (!head) return so_error_set(err, SO_EENV, "out of memory");
+    size_t hl = (size_t)snprintf(head, cap, "%s\n", pl->header);
+    for (int i = 0; i < s->ninput; i++) hl += (size_t)snprintf(head + hl, cap - hl, "# input %s\n", s->input[i]);
+    hl += (size_t)snprintf(head + hl, cap - hl, "%s\n", s->columns);
+    ssize_t w = write(P->fd, head, hl);
+    free(head);
+    if (w != (ssize_t)hl)
+        return so_error_set(err, so_errno_status(errno), "%s: write failed: %s", part, strerror(errno));
     return SO_OK;
 }
 
@@ -680,7 +831,16 @@ static int run_pool(pool *P, double t0, int resumed, int nmine, so_error *err)
     if (P->ntodo == 0) return SO_OK;
     int nt = P->o->jobs < P->ntodo ? P->o->jobs : P->ntodo;
     pthread_t *th = calloc((size_t)nt, sizeof *th);
-    if (!th) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!th) return so_error_set(err, SO_EENV, "out of memory");
+    /* points that call Ipopt (collocation) in worker processes
+     * (sweep_pool.c says why) */
+    if (nt > 1 && P->s->task == SO_TASK_COLLOCATE) {
+        P->procs = so__sweep_procs_start(P->s, nt, run_point, failed_row, err);
+        if (!P->procs) {
+            free(th);
+            return SO_ENUMERIC;
+        }
+    }
     /* signals go to this thread, which only watches */
     sigset_t old_mask;
     block_stop_signals(&old_mask);
@@ -691,6 +851,8 @@ static int run_pool(pool *P, double t0, int resumed, int nmine, so_error *err)
     pthread_sigmask(SIG_SETMASK, &old_mask, NULL);
     if (started == 0) {
         free(th);
+        so__sweep_procs_stop(P->procs);
+        P->procs = NULL;
         return so_error_set(err, SO_ENUMERIC, "cannot start worker threads");
     }
     /* wake for the progress line every half second, or when the last
@@ -712,6 +874,8 @@ static int run_pool(pool *P, double t0, int resumed, int nmine, so_error *err)
     pthread_mutex_unlock(&P->mu);
     for (int k = 0; k < started; k++) pthread_join(th[k], NULL);
     free(th);
+    so__sweep_procs_stop(P->procs);
+    P->procs = NULL;
     return SO_OK;
 }
 
@@ -764,7 +928,7 @@ int so_sweep_run(so_sweep *s, const so_sweep_opts *o, so_sweep_stats *st, so_err
     int *mine = malloc(sizeof *mine * (size_t)s->npoints);
     P.todo = malloc(sizeof *P.todo * (size_t)s->npoints);
     int nmine = 0;
-    if (!P.rows || !mine || !P.todo) { rc = so_error_set(err, SO_ENUMERIC, "out of memory"); goto done; }
+    if (!P.rows || !mine || !P.todo) { rc = so_error_set(err, SO_EENV, "out of memory"); goto done; }
     for (int i = pl.shard - 1; i < s->npoints; i += pl.nshard) mine[nmine++] = i;
     st->points = nmine;
     if ((rc = so_make_parent_dirs(pl.out, err))) goto done;
@@ -785,7 +949,7 @@ int so_sweep_run(so_sweep *s, const so_sweep_opts *o, so_sweep_stats *st, so_err
     st->not_converged += P.not_conv;
     progress(&P, t0, st->resumed, nmine, 1);
     if (P.write_failed) {
-        rc = so_error_set(err, SO_ENUMERIC, "%s: %s (completed rows are kept; rerun to resume)",
+        rc = so_error_set(err, SO_EENV, "%s: %s (completed rows are kept; rerun to resume)",
                           pl.part, P.write_msg);
         goto done;
     }

@@ -19,7 +19,11 @@ static const so_task_option opts[] = {
      "              results/inv_swing.mot, linearly interpolated\n"
      "  consistent  inverse dynamics evaluated at every integrator\n"
      "              step from the smooth interpolant of the data\n"
-     "              (Risher et al. 1997)"},
+     "              (Risher et al. 1997)\n"
+     "Why the default differs from swingopt track's (consistent):\n"
+     "forward reproduces the lab, whose question is how far the\n"
+     "sampled torques drift; track's error dynamics are exactly\n"
+     "e'' + Kd e' + Kp e = 0 only with consistent feedforward."},
     {"prescribe", "LIST", SO_OPT_BOTH, NULL, "problem",
      "coordinates that follow the data (q, u, udot), e.g.\n"
      "pelvis_tx,pelvis_ty,pelvis_rotation,ankle_angle (default none)"},
@@ -31,7 +35,9 @@ static const so_task_option opts[] = {
     SO_TASK_LIG_ROWS(SO_OPT_INI, SO_OPT_INI),
     SO_TASK_OUTPUT_ROWS3("output (default results/for_swing.mot): the simulated q, u,\n"
                          "udot and <q>_torque",
-                         "hip/knee/ankle angles, data against simulation (PNG/SVG)",
+                         "hip/knee/ankle angles, data against simulation\n"
+                         "(PNG, SVG or PDF by the extension; default: --out with\n"
+                         ".png; none: no figure)",
                          "JSON: status, rms_error_deg, max_error_deg, rhs_evaluations,\n"
                          "steps, wall_seconds"),
 };
@@ -76,12 +82,28 @@ static int set(so_task_spec *t, const char *key, const char *v, const char *file
     return SO_OK;
 }
 
+/* A torques file must cover the swing's time span (within a microsecond
+ * per second of swing): torques are not extrapolated. */
+static int torques_cover(const so_task_spec *t, so_error *err)
+{
+    if (t->fwd_drive != 2 || !t->s || t->s->n < 1 || t->fwd_tau.n < 1) return SO_OK;
+    double s0 = t->s->t[0], s1 = t->s->t[t->s->n - 1];
+    double a = t->fwd_tau.t[0], b = t->fwd_tau.t[t->fwd_tau.n - 1];
+    double eps = 1e-9 + 1e-6 * (s1 - s0);
+    if (a > s0 + eps || b < s1 - eps)
+        return so_error_set(err, SO_EINPUT,
+                            "torques: %s covers %g .. %g s, but the swing runs %g .. %g s (torques "
+                            "are not extrapolated)", t->fwd_tau_file, a, b, s0, s1);
+    return SO_OK;
+}
+
 static int check(so_task_spec *t, const char *file, so_error *err)
 {
     so_sim_opts *o = &t->sim;
     if (so_task_flag_message(file, so_sim_check_options(o, t->m, file, err), err)) return SO_EINPUT;
     int rc = so_task_lig_finish(t, file, err);
     if (rc) return rc;
+    if ((rc = torques_cover(t, err))) return rc;
     if (t->lig.n) {
         o->extra = so_ligament_extra;
         o->extra_user = &t->lig;
@@ -108,7 +130,7 @@ static int run(const so_task_spec *t, so_task_result *r, so_error *err)
     } else {
         o.drive = SO_DRIVE_SAMPLED;
         tau = malloc((size_t)s->n * (size_t)m->ndof * sizeof *tau);
-        if (!tau) return so_error_set(err, SO_ENUMERIC, "out of memory");
+        if (!tau) return so_error_set(err, SO_EENV, "out of memory");
         if ((rc = so_swing_inverse(m, s, tau, err))) { free(tau); return rc; }
         o.ntau = s->n;
         o.tau_t = s->t;
@@ -178,7 +200,11 @@ static void report(const so_task_result *r, FILE *f)
 
 static int plot(const so_task_result *r, const char *path, so_error *err)
 {
-    return so_task_plot_angles(r, motion(r), r->spec->out[0] ? r->spec->out : "forward", path, err);
+    /* the legend says what the curve is, not which file holds it */
+    char label[64];
+    snprintf(label, sizeof label, "forward dynamics, %s torques",
+             r->spec->fwd_drive == 2 ? "given" : torques_name(r->spec));
+    return so_task_plot_angles(r, motion(r), label, path, err);
 }
 
 const so_task_def so_task_forward_def = {
@@ -195,9 +221,11 @@ const so_task_def so_task_forward_def = {
     .description = "Forward dynamics with SUNDIALS CVODES from the data's initial state, and the joint\n"
                    "angle error against the data.",
     .epilogue = "exit status 1 if the integrator fails (the message says when and what was tried),\n"
-                "2 on bad input\n",
+                "2 on bad input,\n"
+                "4 the environment (disk full, read-only file system, permission denied, out of\n"
+                "memory; nothing is written)\n",
     .default_out = "results/for_swing.mot",
-    .silent_summary = 1,
+    .default_plot = "",
     .defaults = defaults,
     .set = set,
     .check = check,

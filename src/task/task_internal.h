@@ -55,6 +55,15 @@ struct so_task_spec {
     char out[SO_TASK_PATH_MAX], summary[SO_TASK_PATH_MAX], plot[SO_TASK_PATH_MAX];
     char plot2[SO_TASK_PATH_MAX]; /* the def's second figure (plot2_key) */
     int plot_none;             /* plot = none given */
+    int out_optional;          /* so_task_set_out_optional */
+    /* stem of the data file (so_task_set_data_file; "" for the built-in
+     * swing): the default outputs go to results/<stem>/ */
+    char data_stem[256];
+    /* the files read by the driver for this spec (model, data, problem):
+     * checked against the outputs (so_task_add_input) */
+    int ninputs;
+    char inputs[8][SO_TASK_PATH_MAX];
+    char input_what[8][32];
     so_write_opts wfmt;        /* format of out (side: the data's) */
     /* run control */
     so_cancel_fn cancel;
@@ -177,8 +186,9 @@ int so_task_lig_finish(so_task_spec *t, const char *file, so_error *err);
     {"ligament", "knee|none", where, "none", "knee ligament",                                 \
      "passive knee moment that stops hyperextension:\n"                                       \
      "tau = -k exp(s (q - limit)) + (flexion stop) - c u, with the constants of\n"            \
-     "Anderson & Pandy as used by Falisse et al. 2019 (J R Soc Interface\n"                   \
-     "16:20190402): k 6.09 N m, s 33.94 /rad, limit 7.4 deg of hyperextension,\n"             \
+     "Falisse et al. 2019 (J R Soc Interface 16:20190402; from Anderson's\n"                 \
+     "1999 dissertation): k 6.09 N m, s 33.94 /rad, limit 0.13 rad (7.45 deg) of\n"          \
+     "hyperextension,\n"                                                                      \
      "damping 0.1 N m s/rad (see include/swingopt/ligament.h)"},                              \
     {"ligament-model", "M", where_more, "anderson", "knee ligament",                          \
      "anderson, or riener: the hyperextension term of Riener & Edrich 1999\n"                 \

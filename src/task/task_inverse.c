@@ -11,7 +11,8 @@
 static const so_task_option opts[] = {
     SO_TASK_OUTPUT_ROWS3("output SIMM motion file: q, u, udot and the <q>_torque\n"
                          "columns (default results/inv_swing.mot)",
-                         "joint torque plot (PNG, SVG or PDF by extension)",
+                         "joint torques against time (PNG, SVG or PDF by the\n"
+                         "extension; default: --out with .png; none: no figure)",
                          "JSON summary (peak and RMS torques per joint)"),
 };
 
@@ -43,7 +44,7 @@ static int run(const so_task_spec *t, so_task_result *r, so_error *err)
 {
     const so_traj *s = t->s;
     r->tau = calloc((size_t)s->n * (size_t)t->m->ndof, sizeof *r->tau);
-    if (!r->tau) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!r->tau) return so_error_set(err, SO_EENV, "out of memory");
     int rc = so_swing_inverse(t->m, s, r->tau, err);
     r->state = rc ? SO_RUN_FAILED : SO_RUN_OK;
     r->inv_view = *s; /* a view: the swing's arrays and these torques */
@@ -137,8 +138,10 @@ static so_motion *motion(const so_task_result *r)
 static int plot(const so_task_result *r, const char *path, so_error *err)
 {
     so_motion *mo = motion(r);
-    if (!mo) return so_error_set(err, SO_ENUMERIC, "out of memory");
-    int rc = so_plot_torques(path, mo, NULL, err);
+    if (!mo) return so_error_set(err, SO_EENV, "out of memory");
+    so_plot_opts po = {0};
+    po.title = "Joint torques, inverse dynamics";
+    int rc = so_plot_torques(path, mo, &po, err);
     so_motion_free(mo);
     return rc;
 }
@@ -150,17 +153,18 @@ const so_task_def so_task_inverse_def = {
     .metrics = metrics,
     .nmetrics = (int)(sizeof metrics / sizeof *metrics),
     .usage = "usage: swingopt inverse [--data FILE] [--model FILE.sd] [--out FILE.mot]\n"
-             "                        [--plot FILE.png|svg] [--summary FILE.json]",
+             "                        [--plot FILE.png|svg|pdf|none] [--summary FILE.json]",
     .description =
         "Inverse dynamics (recursive Newton-Euler) of the swing at every sample: the\n"
         "generalized forces pelvis_tx_torque, pelvis_ty_torque (N), pelvis_rotation_torque,\n"
         "hip_angle_torque, knee_angle_torque, ankle_angle_torque (N m) that reproduce the\n"
         "data's q, u and udot.  The pelvis forces are the net external force and moment\n"
         "that the rest of the body (and the ground) must apply to the leg.",
-    .epilogue = "exit status: 0 ok; 1 numerical failure; 2 bad input\n",
+    .epilogue = "exit status: 0 ok; 1 numerical failure; 2 bad input;\n"
+                "4 the environment (disk full, read-only file system, permission denied, out of\n"
+                "memory; nothing is written)\n",
     .default_out = "results/inv_swing.mot",
-    .default_plot = NULL,
-    .silent_summary = 1,
+    .default_plot = "",
     .defaults = defaults,
     .set = set,
     .check = check,

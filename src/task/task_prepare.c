@@ -36,7 +36,8 @@ static const so_task_option opts[] = {
      "interpolating cubic spline; spline: cubic smoothing\n"
      "spline with the same response; opensim: what OpenSim 4's\n"
      "Inverse Dynamics tool does to coordinates: pad half the\n"
-     "record at each end (odd reflection), resample at the\n"
+     "record at each end (OpenSim's odd reflection with --pad\n"
+     "reflect; trend padding by default), resample at the\n"
      "smallest interval if the times are not uniform, 3rd-order\n"
      "Butterworth forward and backward (HZ is OpenSim's\n"
      "lowpass_cutoff_frequency_for_coordinates: -3 dB per pass,\n"
@@ -47,6 +48,19 @@ static const so_task_option opts[] = {
      "GCVSPL's iterative solver, ours by a direct banded solve\n"
      "(same spline to rounding); OpenSim lowers a cutoff above\n"
      "0.49 x the sample rate, swingopt refuses it"},
+    {"pad", "MODE", SO_OPT_BOTH, "trend", G_SM,
+     "how the record is extended beyond its ends before\n"
+     "smoothing.  trend: the data reflected evenly about the end\n"
+     "less the odd part of a cubic fitted to the fs/(2 HZ)\n"
+     "samples there, so the ends keep the data's own slope,\n"
+     "acceleration and jerk; reflect: odd reflection 2 x0 - x_k\n"
+     "(OpenSim's; with --smoother opensim exactly what OpenSim's\n"
+     "ID tool does), which forces the acceleration at the\n"
+     "trial's first and last sample to zero.  Either way a\n"
+     "swing closer to the trial's ends than the smoother's\n"
+     "margin (the lag after which its impulse response stays\n"
+     "below 1 % of its peak: ~0.84/HZ s; opensim ~1.43/HZ s)\n"
+     "gets a warning"},
     {"rows", "N", SO_OPT_BOTH, NULL, G_SM,
      "output rows evenly spaced from T0 to T1 inclusive (101);\n"
      "0 keeps the trial's own sample times inside [T0, T1]"},
@@ -114,6 +128,10 @@ static int set(so_task_spec *t, const char *key, const char *value, const char *
         rc = so_opt_int(value, key, file, line, &o->rows, err);
         if (!rc && o->rows != 0 && (o->rows < 4 || o->rows > 1000000))
             rc = so_error_at(err, SO_EINPUT, file, line, "rows %d: 0, or 4 to 1000000", o->rows);
+    } else if (!strcmp(key, "pad")) {
+        if (!strcmp(value, "trend")) o->pad = SO_PAD_TREND;
+        else if (!strcmp(value, "reflect")) o->pad = SO_PAD_REFLECT;
+        else rc = so_error_at(err, SO_EINPUT, file, line, "pad '%s': trend or reflect", value);
     } else if (!strcmp(key, "smoother")) {
         if (!strcmp(value, "butterworth")) o->smoother = SO_SMOOTH_BUTTERWORTH;
         else if (!strcmp(value, "spline")) o->smoother = SO_SMOOTH_SPLINE;
@@ -140,7 +158,7 @@ static int check(so_task_spec *t, const char *file, so_error *err)
         return check_fail(file, err, "--kinematics FILE is required", "kinematics = FILE is required");
     /* swingopt prepare writes its swing; a problem file or a sweep may
      * only want the events */
-    if (!file && !t->out[0]) return check_fail(file, err, "--out DIR/NAME.mot is required", "");
+    if (!file && !t->out[0] && !t->out_optional) return check_fail(file, err, "--out DIR/NAME.mot is required", "");
     if (!t->prep_grf[0] && !o->explicit_events)
         return check_fail(file, err, "give --grf FILE to find the swing, or --events T0,T1",
                           "give grf = FILE to find the swing, or events = T0,T1");
@@ -152,11 +170,7 @@ static int check(so_task_spec *t, const char *file, so_error *err)
         return so_task_flag_message(file, so_error_at(err, SO_EINPUT, file, 0,
                                                       "out '%s': must name a .mot file (NAME.mot)", t->out),
                                     err);
-    char dat[SO_TASK_PATH_MAX];
-    if (t->summary[0] && (!strcmp(t->summary, t->out) ||
-                          (so_task_companion(t, dat, sizeof dat) == 0 && !strcmp(t->summary, dat))))
-        return so_task_flag_message(file, so_error_at(err, SO_EINPUT, file, 0,
-                                                      "summary: same file as an output"), err);
+    /* the summary on out or the .dat: refused by so_task_run's output plan */
     return SO_OK;
 }
 
@@ -178,6 +192,7 @@ static int run(const so_task_spec *t, so_task_result *r, so_error *err)
     int rc = so_motion_read(t->prep_kin, NULL, &kin, err);
     if (!rc && t->prep_grf[0]) rc = so_motion_read(t->prep_grf, NULL, &grf, err);
     if (!rc) rc = so_prepare(t->m, kin, grf, &o, &r->prep, err);
+    if (!rc && r->prep.warning[0]) fprintf(stderr, "swingopt prepare: warning: %s\n", r->prep.warning);
     so_motion_free(kin);
     so_motion_free(grf);
     r->state = rc ? SO_RUN_FAILED : SO_RUN_OK;
@@ -202,12 +217,12 @@ static const char *smoother_name(so_smoother s)
 static int add_found(so_summary *js, const so_swing_events *ev, so_error *err)
 {
     cJSON *found = cJSON_CreateArray();
-    if (!found) return so_error_set(err, SO_ENUMERIC, "out of memory");
+    if (!found) return so_error_set(err, SO_EENV, "out of memory");
     for (int k = 0; k < ev->n; k++) {
         cJSON *pair = cJSON_CreateArray();
         if (!pair) {
             cJSON_Delete(found);
-            return so_error_set(err, SO_ENUMERIC, "out of memory");
+            return so_error_set(err, SO_EENV, "out of memory");
         }
         cJSON_AddItemToArray(pair, cJSON_CreateNumber(ev->t_off[k]));
         cJSON_AddItemToArray(pair, cJSON_CreateNumber(ev->t_strike[k]));
@@ -232,6 +247,9 @@ static int summary(const so_task_result *r, so_summary *js, so_error *err)
     rc |= so_summary_set_number(js, "cutoff_hz", o.cutoff_hz, err);
     rc |= so_summary_set_string(js, "smoother", smoother_name(o.smoother), err);
     rc |= so_summary_set_number(js, "sample_rate_hz", p->fs, err);
+    rc |= so_summary_set_string(js, "pad", o.pad == SO_PAD_REFLECT ? "reflect" : "trend", err);
+    rc |= so_summary_set_number(js, "smoothing_margin_s", p->margin_s, err);
+    rc |= so_summary_set_array(js, "room_to_trial_ends_s", p->room_s, 2, err);
     rc |= so_summary_set_string(js, "kinematics", t->prep_kin, err);
     if (o.explicit_events) {
         rc |= so_summary_set_string(js, "events_from", "explicit", err);
@@ -271,11 +289,13 @@ static void report(const so_task_result *r, FILE *f)
                       : o.smoother == SO_SMOOTH_OPENSIM ? "OpenSim (3rd-order IIR, quintic)"
                                                         : "Butterworth";
     char dat[SO_TASK_PATH_MAX];
-    if (t->out[0] && so_task_companion(t, dat, sizeof dat) == 0)
-        fprintf(f, "wrote %s and %s: ", t->out, dat);
+    const int wrote = t->out[0] && so_task_companion(t, dat, sizeof dat) == 0;
+    if (wrote)
+        fprintf(f, "wrote %s: ", t->out);
     else
         fprintf(f, "prepared swing: ");
     fprintf(f, "%d rows, %s smoothing at %g Hz (trial at %.4g Hz)\n", p->swing->n, how, o.cutoff_hz, p->fs);
+    if (wrote) fprintf(f, "wrote %s\n", dat);
 }
 
 /* NAME of NAME.mot (the motion's name line), or "prepared_swing". */
@@ -324,7 +344,9 @@ const so_task_def so_task_prepare_def = {
         "names for the chosen side (pelvis_tilt, hip_flexion_r, knee_angle_r,\n"
         "ankle_angle_r).  When the file uses OpenSim names, its pelvis_rotation (about\n"
         "the vertical axis) is never taken for the planar pelvis rotation.",
-    .epilogue = "exit status: 0 success, 1 numerical failure, 2 bad input or usage\n",
+    .epilogue = "exit status: 0 success, 1 numerical failure, 2 bad input or usage,\n"
+                "4 the environment (disk full, read-only file system, permission denied, out of\n"
+                "memory; nothing is written)\n",
     .default_out = NULL,
     .default_plot = NULL,
     .no_swing = 1,

@@ -76,6 +76,8 @@ for i in range(40):
 w("many_bodies.sd", "\n".join(chain) + "\n")
 # problem file: a line longer than inih takes
 w("long_line.ini", "[problem]\ntask = inverse\n; " + "x" * 10000 + "\n")
+# issue 13.7: a problem file over the 4 MiB limit of problem files
+w("p13_big.ini", "[problem]\ntask = inverse\n" + ("; " + "x" * 1000 + "\n") * 5000)
 # a very long command-line value
 w("long_map", "hip_angle=" + "h" * 100000)
 PY
@@ -88,7 +90,7 @@ defaults=(results/inv_swing.mot results/for_swing.mot results/for_pass_swing.mot
 snapshot() {  # every file with its checksum, and every directory
     (cd "$1" && {
         find . -mindepth 1 \( -path ./in -o -path ./gen \) -prune -o -type f -exec md5sum {} +
-        find . -mindepth 1 \( -path ./in -o -path ./gen \) -prune -o -print
+        find . -mindepth 1 \( -path ./in -o -path ./gen \) -prune -o -printf '%p %M %l\n'
     } | sort)
 }
 
@@ -107,6 +109,11 @@ while IFS= read -r line || [ -n "$line" ]; do
     case "$cmdline" in *'$'*|*'`'*)
         ok 1 "$id: command line must not hold \$ or backquotes"; continue ;;
     esac
+    # "SETUP ;; ARGS": shell commands run in the case directory after the
+    # outputs are pre-created and before the snapshot (copies of inputs,
+    # links, directories; issue 13.1-4)
+    setup=""
+    case "$cmdline" in *' ;; '*) setup=${cmdline%% ;; *}; cmdline=${cmdline#* ;; } ;; esac
     eval "args=($cmdline)"
     for i in "${!args[@]}"; do
         case "${args[$i]}" in @gen/*) args[$i]=$(cat "$gen/${args[$i]#@gen/}") ;; esac
@@ -127,8 +134,11 @@ while IFS= read -r line || [ -n "$line" ]; do
         case "$f" in */*) [ -d "$dir/${f%/*}" ] || mkdir -p "$dir/${f%/*}" ;; esac
         printf 'known content of %s before case %s\n' "$f" "$id" > "$dir/$f"
     done
+    if [ -n "$setup" ] && ! (cd "$dir" && eval "$setup"); then
+        ok 1 "$id: setup failed: $setup"; continue
+    fi
     before=$(snapshot "$dir")
-    (cd "$dir" && exec timeout 120 "${wrap[@]}" "$exe" "${args[@]}") \
+    (cd "$dir" && umask 022 && exec timeout 120 "${wrap[@]}" "$exe" "${args[@]}") \
         > "$tmp/$id.out" 2> "$tmp/$id.err" < /dev/null
     got=$?
     after=$(snapshot "$dir")

@@ -10,8 +10,9 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cd "$tmp" || exit 1
 
-# rows of a CSV (no header lines), distinct point indices
-rows() { tail -n +3 "$1" | wc -l; }
+# rows of a CSV or journal (not its header, "# input" and column lines),
+# distinct point indices
+rows() { grep -c '^[0-9]' "$1"; }
 distinct() { tail -n +3 "$1" | cut -d, -f1 | sort -u | wc -l; }
 sorted() { tail -n +3 "$1" | cut -d, -f1 | sort -c -n 2>/dev/null; }
 
@@ -100,6 +101,40 @@ grep -q "0 run now, 24 from an earlier run" out.txt && cmp -s res.csv j1.csv; ok
 "$exe" sweep small.ini --out res.csv --no-plot --restart --quiet > /dev/null && cmp -s res.csv j1.csv
 ok $? "--restart discards it"
 
+# the identity is the content of the files read (issue 13 item 6): an
+# edited model reruns a finished sweep and stops a resume
+"$exe" model --out leg.sd > /dev/null
+sed -e 's/^\[forward\]$/[forward]/' -e '/^\[problem\]$/a model = leg.sd' -e '/^\[plot\]/,$d' small.ini > ed.ini
+"$exe" sweep ed.ini --jobs 2 --out ed.csv --quiet > /dev/null; r=$?
+id1=$(head -1 ed.csv | sed 's/.*id //'); cp ed.csv ed_before.csv
+"$exe" sweep ed.ini --out ed.csv > out.txt 2>&1
+[ $r -eq 0 ] && grep -q "0 run now, 24 from an earlier run" out.txt; ok $? "a finished sweep on leg.sd: the rerun runs nothing"
+# the femur 10 % heavier (its first 'mass =' line)
+awk '!d && /^mass = / { printf "mass = %.5f\n", $3 * 1.1; d = 1; next } { print }' leg.sd > leg2.sd && mv leg2.sd leg.sd
+"$exe" sweep ed.ini --jobs 2 --out ed.csv > out.txt 2>&1; r=$?
+id2=$(head -1 ed.csv | sed 's/.*id //')
+[ $r -eq 0 ] && grep -q "24 run now, 0 from an earlier run" out.txt && [ "$id1" != "$id2" ] && ! cmp -s ed.csv ed_before.csv
+ok $? "leg.sd edited: the finished sweep reruns all 24 points (id $id1 -> $id2, other rows)"
+"$exe" sweep ed.ini --jobs 2 --out ed2.csv --max-points 3 --quiet > /dev/null 2>&1
+cp ed2.csv.part journal_before
+awk '!d && /^mass = / { printf "mass = %.5f\n", $3 * 1.1; d = 1; next } { print }' leg.sd > leg2.sd && mv leg2.sd leg.sd
+"$exe" sweep ed.ini --out ed2.csv --quiet > /dev/null 2> err.txt; r=$?
+[ $r -eq 2 ] && grep -q "ed2.csv.part: cannot resume: leg.sd has changed since the journal was written.*--restart" err.txt \
+    && [ "$(wc -l < err.txt)" -eq 1 ] && cmp -s ed2.csv.part journal_before && [ ! -f ed2.csv ]
+ok $? "resume after editing leg.sd: exit 2 naming leg.sd and --restart; the journal untouched"
+"$exe" sweep ed.ini --jobs 2 --out ed2.csv --restart --quiet > /dev/null && [ "$(rows ed2.csv)" -eq 24 ] && [ ! -f ed2.csv.part ]
+ok $? "--restart after the edit runs the 24 points"
+# an empty or cut journal header is no journal
+: > res.csv.part
+"$exe" sweep small.ini --jobs 2 --out res.csv --no-plot --quiet > /dev/null 2> err.txt && cmp -s res.csv j1.csv && [ ! -f res.csv.part ]
+ok $? "an empty journal is no journal: the sweep runs, = the reference"
+printf '# swingopt sweep small: 24 po' > res.csv.part
+"$exe" sweep small.ini --jobs 2 --out res.csv --no-plot --quiet > /dev/null 2>&1 && cmp -s res.csv j1.csv && [ ! -f res.csv.part ]
+ok $? "a journal cut inside its header line is no journal"
+head -1 j1.csv > res.csv.part
+"$exe" sweep small.ini --jobs 2 --out res.csv --no-plot --quiet > /dev/null 2>&1 && cmp -s res.csv j1.csv
+ok $? "a journal cut before its column line is no journal"
+
 # killed: SIGKILL in the middle of a longer sweep, rerun
 cp "$here/long_sweep.ini" long.ini
 "$exe" sweep long.ini --jobs 2 --out ref.csv --quiet > /dev/null; ok $? "reference run of a 184-point sweep"
@@ -107,12 +142,12 @@ cp "$here/long_sweep.ini" long.ini
 pid=$!
 n=0
 for _ in $(seq 1 2000); do
-    [ -f kill.csv.part ] && n=$(($(wc -l < kill.csv.part) - 2))
+    [ -f kill.csv.part ] && n=$(rows kill.csv.part)
     [ "$n" -ge 30 ] && break
     sleep 0.01
 done
 kill -KILL $pid 2>/dev/null; wait $pid 2>/dev/null
-n=$(($(wc -l < kill.csv.part) - 2))
+n=$(rows kill.csv.part)
 [ ! -f kill.csv ] && [ "$n" -ge 30 ] && [ "$n" -lt 184 ]; ok $? "SIGKILL after $n of 184 rows: no CSV, the journal kept"
 "$exe" sweep long.ini --jobs 2 --out kill.csv --quiet > out.txt 2>&1; ok $? "rerun after the kill"
 [ "$(rows kill.csv)" -eq 184 ] && [ "$(distinct kill.csv)" -eq 184 ] && sorted kill.csv; ok $? "184 rows, 184 distinct indices, sorted"
@@ -121,11 +156,11 @@ cmp -s kill.csv ref.csv; ok $? "killed and resumed = uninterrupted, byte for byt
 "$exe" sweep long.ini --jobs 2 --out term.csv --quiet > /dev/null 2> err.txt &
 pid=$!
 for _ in $(seq 1 2000); do
-    [ -f term.csv.part ] && [ $(($(wc -l < term.csv.part) - 2)) -ge 20 ] && break
+    [ -f term.csv.part ] && [ $(rows term.csv.part) -ge 20 ] && break
     sleep 0.01
 done
 kill -TERM $pid; wait $pid; r=$?
-n=$(($(wc -l < term.csv.part) - 2))
+n=$(rows term.csv.part)
 [ $r -eq 3 ] && [ ! -f term.csv ] && [ -z "$(find . -maxdepth 1 -name '*.tmp.*')" ]; ok $? "SIGTERM: exit 3 after $n rows, no CSV, no temporary files"
 [ "$(tail -c 1 term.csv.part | od -An -c | tr -d ' ')" = '\n' ]; ok $? "the journal ends with a whole line"
 "$exe" sweep long.ini --jobs 1 --out term.csv --quiet > /dev/null && cmp -s term.csv ref.csv; ok $? "resumed with --jobs 1 = reference"
@@ -178,7 +213,7 @@ fi
 echo 4242
 SBATCH
 chmod +x fakebin/sbatch
-{ sed -n '1,/^\[problem\]/p' small.ini | sed '$d'; echo "out = results/small.csv"
+{ sed -n '1,/^\[problem\]/p' small.ini | sed '$d'; echo "out = ../results/small.csv"  # relative to the file (problems/)
   sed -n '/^\[problem\]/,/^\[plot\]/p' small.ini | sed '$d'; } > slurm/problems/small.ini
 (cd slurm && PATH="$tmp/fakebin:$PATH" SWINGOPT="$exe" bash "$src/problems/slurm_sweep.sh" problems/small.ini 3 > ../slurm.txt 2>&1)
 ok $? "problems/slurm_sweep.sh submits (a stand-in sbatch runs the jobs)"
@@ -216,4 +251,42 @@ done
 for f in sweep_foot_mass sweep_track_weight sweep_landscape; do
     (cd "$src" && "$exe" sweep "problems/$f.ini" --dry-run > "$tmp/$f.txt"); ok $? "problems/$f.ini reads and checks"
 done
+# issue 17 item 2: collocation (Ipopt) points run in worker processes with
+# --jobs > 1; the CSV is byte-identical to --jobs 1, and a worker killed
+# with SIGKILL is a failed point saying so, not a hung sweep
+cat > coll.ini <<'EOF'
+[sweep]
+weight = list 1e2, 1e3, 1e4, 1e5, 1e6, 1e7
+[problem]
+task = collocate
+[collocate]
+nodes = 41
+track-weight = ${weight}
+free = hip,knee
+plot = none
+EOF
+"$exe" sweep coll.ini --jobs 1 --out c1.csv --quiet --no-plot > /dev/null; r1=$?
+"$exe" sweep coll.ini --jobs 2 --out c2.csv --quiet --no-plot > /dev/null; r2=$?
+[ $r1 -eq 0 ] && [ $r2 -eq 0 ] && [ "$(rows c1.csv)" -eq 6 ] && [ "$(grep -c ',ok,' c1.csv)" -eq 6 ]
+ok $? "collocation sweep with --jobs 1 and --jobs 2 (6 points, all ok)"
+cmp -s c1.csv c2.csv; ok $? "collocation: --jobs 1 and --jobs 2 (worker processes) byte-identical"
+"$exe" sweep coll.ini --jobs 2 --out ck.csv --quiet --no-plot > /dev/null 2>&1 &
+pid=$!
+child=""
+for _ in $(seq 1 200); do
+    child=$(pgrep -P $pid | head -1)
+    [ -n "$child" ] && break
+    sleep 0.02
+done
+[ -n "$child" ]; ok $? "--jobs 2 on a collocation sweep starts worker processes"
+[ -n "$child" ] && kill -KILL "$child"
+wait $pid; r=$?
+nfail=$(grep -c ',failed,' ck.csv 2>/dev/null)
+[ $r -eq 0 ] && [ "$(rows ck.csv)" -eq 6 ] && [ "$nfail" -eq 1 ] \
+    && grep ',failed,' ck.csv | grep -q "killed by signal 9"
+ok $? "a worker killed with SIGKILL: the sweep completes, its point failed with the signal named"
+# every other row is the uninterrupted run's
+failed_ix=$(grep ',failed,' ck.csv | cut -d, -f1)
+[ "$(grep -v ',failed,' ck.csv | tail -n +3)" = "$(grep -v "^$failed_ix," c1.csv | tail -n +3)" ]
+ok $? "the other 5 rows equal --jobs 1's"
 done_testing
