@@ -632,8 +632,13 @@ int so_colloc_ordering_used(const so_colloc_opts *o)
      * MUMPS's own choice (auto) it took 0.70-1.04 of the CPU time from
      * N = 201 to 6401 (median 0.83), and no other ordering was faster by
      * more than the machine's noise at more than one size.  The ordering
-     * changes only rounding: the objective agrees to 1e-12. */
-    return SO_COLLOC_ORDER_AMD;
+     * changes only rounding: the objective agrees to 1e-12.  Measured for
+     * the exact (Newton) Hessian, the default; the limited-memory Hessian
+     * keeps MUMPS's own choice: its long quasi-Newton runs are sensitive
+     * to rounding, and with AMD the N = 21 case of test_colloc_deriv.c
+     * ends in Restoration_Failed one iteration before the tolerance that
+     * auto (and metis) reach. */
+    return o->hessian == SO_COLLOC_HESS_LBFGS ? SO_COLLOC_ORDER_AUTO : SO_COLLOC_ORDER_AMD;
 }
 
 const char *so_colloc_scheme_name(so_colloc_scheme s)

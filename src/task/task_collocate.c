@@ -51,8 +51,8 @@ static const so_task_option opts[] = {
      "and report the deviation from the collocation trajectory"},
     {"mumps-ordering", "O", SO_OPT_BOTH, NULL, "solver",
      "MUMPS fill-reducing ordering: default (swingopt's choice,\n"
-     "measured: see bench/README.md), auto (MUMPS chooses), amd,\n"
-     "amf, scotch, pord, metis or qamd"},
+     "measured: amd, or auto with --hessian lbfgs; bench/README.md),\n"
+     "auto (MUMPS chooses), amd, amf, scotch, pord, metis or qamd"},
     {"ipopt-options", "FILE", SO_OPT_BOTH, NULL, "solver",
      "an Ipopt options file (\"name value\" lines), read after\n"
      "swingopt's options so its settings win; the report and\n"

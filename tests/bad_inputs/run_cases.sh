@@ -142,8 +142,10 @@ while IFS= read -r line || [ -n "$line" ]; do
         > "$tmp/$id.out" 2> "$tmp/$id.err" < /dev/null
     got=$?
     after=$(snapshot "$dir")
-    msgs=$(grep -av '^(see swingopt .* --help)$' "$tmp/$id.err" | grep -ac .)
-    first=$(grep -av '^(see swingopt .* --help)$' "$tmp/$id.err" | head -1 | cut -c1-400)
+    # one message: the usage hint and warnings (the data's own, e.g. a
+    # swing close to the trial's ends) are not the error
+    msgs=$(grep -av '^(see swingopt .* --help)$' "$tmp/$id.err" | grep -av '^swingopt [a-z]*: warning: ' | grep -ac .)
+    first=$(grep -av '^(see swingopt .* --help)$' "$tmp/$id.err" | grep -av '^swingopt [a-z]*: warning: ' | head -1 | cut -c1-400)
     why=""
     [ "$got" -eq "$want" ] || why="$why exit $got, want $want;"
     [ "$msgs" -eq 1 ] || why="$why $msgs stderr lines, want 1;"

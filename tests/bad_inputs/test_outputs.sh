@@ -40,7 +40,7 @@ done
 # a temporary name of the new form: a link there must not be used either
 ln -s ../outside/victim1 work/.so-XXXXXX-o.mot
 nlinks=$(find work -type l | wc -l)
-"$exe" inverse --quiet --out work/o.mot --summary work/o.json
+"$exe" inverse --quiet --plot none --out work/o.mot --summary work/o.json
 rc=$?
 [ $rc -eq 0 ] && [ -f work/o.mot ] && [ ! -L work/o.mot ] && [ -f work/o.json ]; ok $? "planted links: inverse writes its outputs (exit $rc)"
 [ "$(sums outside)" = "$before_out" ]; ok $? "planted links: the $nlinks files they point to are unchanged"

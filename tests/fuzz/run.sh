@@ -52,7 +52,7 @@ for t in "${targets[@]}"; do
     sd) src=("${model_src[@]}"); libs=("${xml_libs[@]}" -lm) ;;
     motion) src=("${model_src[@]}" "$root/src/motion/motion_read.c" "$root/src/motion/motion.c"
                  "$root/src/motion/columns.c"); libs=("${xml_libs[@]}" -lm) ;;
-    problem) src=("$root/src/problem/ptext.c" "$root/src/util/error.c" "$root/src/util/files.c"); libs=($(pkg-config --libs inih) -lm) ;;
+    problem) src=("$root/src/problem/ptext.c" "$root/src/util/error.c" "$root/src/util/files.c" "$root/src/util/cancel.c"); libs=($(pkg-config --libs inih) -lm) ;;
     esac
     "$cc" "${flags[@]}" -o "$out/fuzz_$t" "$root/tests/fuzz/fuzz_$t.c" "${src[@]}" "${libs[@]}" ||
         { echo "fuzz: building fuzz_$t failed" >&2; exit 2; }
