@@ -173,10 +173,21 @@ int so_opt_dofs(const so_model *m, const char *v, const char *key, const char *f
 int so_opt_dof_values(const so_model *m, const char *v, const char *key, const char *file,
                       int line, int to_si, int *set, double *val, so_error *err);
 
-/* Anthropometric scaling (Winter 1990 fractions for femur and tibia; pelvis
- * and foot scaled from the lab's 75 kg / 1.77 m values).  Writes .sd text
- * into a malloc'd string. */
+/* Scaling the leg to a subject of another mass and height (src/model/scale.c).
+ * The lab's leg (so_model_default, problems/leg_model.sd, 75 kg, 1.77 m) is
+ * the one source of truth:
+ *   SO_SEGMENTS_LAB     the lab's leg scaled geometrically (masses M/75,
+ *                       lengths H/1.77, inertia (M/75)(H/1.77)^2); at
+ *                       75 kg, 1.77 m it is the built-in model exactly.
+ *   SO_SEGMENTS_WINTER  femur and tibia from Winter's (1990) fractions of
+ *                       mass and height; pelvis and foot as for LAB.
+ * Writes .sd text into a malloc'd string; so_model_scaled_text uses LAB. */
+typedef enum so_segments { SO_SEGMENTS_LAB = 0, SO_SEGMENTS_WINTER = 1 } so_segments;
 char *so_model_scaled_text(double mass_kg, double height_m, so_error *err);
+char *so_model_scaled_text_segments(double mass_kg, double height_m, so_segments segments,
+                                    so_error *err);
+/* "lab" or "winter" into *out; -1 for another name. */
+int so_segments_parse(const char *name, so_segments *out);
 
 /* Read a model by file extension: .osim (case-insensitive) is an OpenSim
  * model imported for leg `side` ('r' or 'l'; 0 = 'r'), see osim.h; any other

@@ -9,7 +9,7 @@
  *     map   = hip_angle=hip_flexion_l ; --map
  *
  *     [model]                  ; optional: another subject, other segments
- *     mass   = 80              ; subject mass (kg): the Winter-scaled leg
+ *     mass   = 80              ; subject mass (kg): the lab's leg scaled
  *     height = 1.85            ; subject height (m)   (as swingopt model)
  *     calcn.added-mass = 0.5   ; BODY.CHANGE, see so_model_change below
  *

@@ -9,15 +9,22 @@
 
 static void help(void)
 {
-    printf("usage: swingopt model [--mass KG] [--height M] [--out FILE.sd]\n"
+    printf("usage: swingopt model [--mass KG] [--height M] [--segments lab|winter] [--out FILE.sd]\n"
            "       swingopt model --osim FILE.osim [--side r|l] --out FILE.sd\n"
            "       swingopt model --print-default\n\n"
-           "Write an SD/FAST system description of the four-link leg scaled to a subject:\n"
-           "femur and tibia from Winter (1990) fractions of body mass and height, pelvis\n"
-           "and foot scaled from the lab's 75 kg / 1.77 m values.  The file is checked by\n"
-           "parsing it back before it is written.\n\n"
+           "Write an SD/FAST system description of the four-link leg scaled to a subject.\n"
+           "The built-in model (the lab's 75 kg, 1.77 m leg, problems/leg_model.sd) is the\n"
+           "source of every number: with no options the file written is the built-in\n"
+           "model, mass for mass, length for length.  The file is checked by parsing it\n"
+           "back before it is written.\n\n"
            "  --mass KG        body mass (default 75)\n"
            "  --height M       body height (default 1.77)\n"
+           "  --segments lab   (default) the lab's leg scaled geometrically: masses with\n"
+           "                   M/75, lengths with H/1.77, inertia with (M/75)(H/1.77)^2\n"
+           "  --segments winter  femur and tibia from Winter (1990, Table 3.1) fractions\n"
+           "                   of mass and height (at 75 kg: femur 7.50 kg, tibia 3.49 kg,\n"
+           "                   ankle 0.2469 m below the tibia COM, against the lab's 7.76 kg,\n"
+           "                   3.71 kg, 0.243 m); pelvis and foot as for lab\n"
            "  --out FILE.sd    output (default results/leg_model_scaled.sd)\n"
            "  --print-default  print the built-in model (problems/leg_model.sd) and exit\n\n"
            "With --osim, import the leg of an OpenSim 4 model instead (pelvis, femur,\n"
@@ -64,10 +71,12 @@ int cmd_model(int argc, char **argv)
         {"mass", required_argument, 0, 'm'}, {"height", required_argument, 0, 'H'},
         {"out", required_argument, 0, 'o'},  {"print-default", no_argument, 0, 'p'},
         {"osim", required_argument, 0, 'O'}, {"side", required_argument, 0, 'S'},
+        {"segments", required_argument, 0, 'g'},
         {"help", no_argument, 0, 'h'},       {0, 0, 0, 0}};
     const char *osim = NULL;
     char side = 'r';
     double mass = 75.0, height = 1.77;
+    so_segments segments = SO_SEGMENTS_LAB;
     const char *out = "results/leg_model_scaled.sd";
     int c, rc;
     optind = 1;
@@ -77,6 +86,10 @@ int cmd_model(int argc, char **argv)
         case 'm': if ((rc = cli_parse_double("model", "--mass", optarg, &mass))) return rc; break;
         case 'H': if ((rc = cli_parse_double("model", "--height", optarg, &height))) return rc; break;
         case 'o': out = optarg; break;
+        case 'g':
+            if (so_segments_parse(optarg, &segments))
+                return cli_usage("model", "--segments must be lab or winter, not '%s'", optarg);
+            break;
         case 'p': fputs(so_model_default_text(), stdout); return 0;
         case 'O': osim = optarg; break;
         case 'S':
@@ -91,7 +104,7 @@ int cmd_model(int argc, char **argv)
     if (optind < argc) return cli_usage("model", "unexpected argument '%s'", argv[optind]);
     so_error err = {0};
     if (osim) return import_osim(osim, side, out);
-    char *text = so_model_scaled_text(mass, height, &err);
+    char *text = so_model_scaled_text_segments(mass, height, segments, &err);
     if (!text) return cli_fail("model", &err);
     so_model *m = so_model_parse(text, out, &err);
     if (!m) {

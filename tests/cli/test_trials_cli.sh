@@ -53,4 +53,27 @@ ok $? "lab --cutoff without a trial to prepare: exit 2"
 # ---- item 7: the help's ligament limit is the one the program uses --------
 lim=$(python3 -c 'import math; print("%.2f" % (0.13 * 180 / math.pi))')
 "$exe" passive --help | grep -q "limit 0.13 rad ($lim deg)"; ok $? "passive --help gives the limit as 0.13 rad ($lim deg)"
+# ---- item 6: `swingopt model` with no options writes the built-in model ---
+"$exe" model --out dflt.sd > model_out.txt; ok $? "model with no options (exit 0)"
+grep -q "femur 7.760 kg, tibia 3.710 kg" model_out.txt; ok $? "it reports the lab's masses: $(cat model_out.txt)"
+# the numbers of every body equal the built-in model's to the printed digits
+"$exe" model --print-default > builtin.sd
+python3 - dflt.sd builtin.sd <<'PY'
+import re, sys
+def nums(path):
+    out = []
+    for line in open(path):
+        line = line.split('#')[0]
+        if re.match(r'\s*(mass|inertia|bodytojoint|inbtojoint|gravity)\s*=|\s+[-0-9.]', line):
+            out += [float(x) for x in re.findall(r'-?[0-9]+\.?[0-9]*(?:e[-+]?[0-9]+)?', line.split('=')[-1])]
+    return out
+a, b = nums(sys.argv[1]), nums(sys.argv[2])
+sys.exit(0 if len(a) == len(b) == 67 and a == b else 1)
+PY
+ok $? "the written masses, inertias and joint points are the built-in model's (67 numbers with gravity)"
+"$exe" inverse --quiet --model dflt.sd --out inv_d.mot && "$exe" inverse --quiet --out inv_b.mot
+cmp -s inv_d.mot inv_b.mot; ok $? "inverse dynamics with it is byte-identical to the built-in model's"
+"$exe" model --segments winter --out w.sd | grep -q "femur 7.500 kg, tibia 3.487 kg"
+ok $? "model --segments winter gives Winter's fractions (0.100 M, 0.0465 M)"
+grep -q "^inbtojoint = 0 -0.24688" w.sd; ok $? "winter: ankle 0.567 L = 0.24688 m below the tibia COM"
 done_testing

@@ -85,17 +85,59 @@ int main(void)
            "prescribed = ? flags parsed");
     remove(path);
 
-    /* a scaled subject: 75 kg / 1.77 m gives Winter's masses */
+    /* issue 14 item 6: the default subject of the scaling (75 kg, 1.77 m,
+     * lab segments) is the built-in model, number for number (exact: the
+     * numbers are the built-in model's times 1, printed with %.10g, so
+     * the other subjects below agree to 1e-10, ten digits of numbers < 1) */
     char *txt = so_model_scaled_text(75, 1.77, &err);
     so_model *ms = txt ? so_model_parse(txt, "scaled.sd", &err) : NULL;
     tap_ok(ms != NULL, "scaled model parses (%s)", ms ? "ok" : err.msg);
     if (ms) {
-        TAP_NEAR(ms->body[1].mass, 7.5, 1e-9, "scaled femur mass = 0.100 x 75 kg");
-        TAP_NEAR(ms->body[2].mass, 3.4875, 1e-9, "scaled tibia mass = 0.0465 x 75 kg");
-        TAP_NEAR(ms->body[1].inertia[8], 7.5 * pow(0.323 * 0.245 * 1.77, 2), 1e-5, "scaled femur Iz");
+        int nsame = 0, nnum = 0;
+        for (int b = 0; b < m->nbody && b < ms->nbody; b++) {
+            nnum += 1 + 9 + 3 + 3;
+            nsame += ms->body[b].mass == m->body[b].mass;
+            for (int k = 0; k < 9; k++) nsame += ms->body[b].inertia[k] == m->body[b].inertia[k];
+            for (int k = 0; k < 3; k++) nsame += ms->body[b].btj[k] == m->body[b].btj[k];
+            for (int k = 0; k < 3; k++) nsame += ms->body[b].itj[k] == m->body[b].itj[k];
+        }
+        tap_ok(ms->nbody == m->nbody && nsame == nnum && nnum == 64,
+               "75 kg, 1.77 m, lab segments = the built-in model: %d of %d masses, inertias, "
+               "joint points equal", nsame, nnum);
+        TAP_NEAR(ms->body[1].mass, 7.76, 0, "femur 7.76 kg (the lab's)");
+        TAP_NEAR(ms->body[2].mass, 3.71, 0, "tibia 3.71 kg (the lab's)");
+        TAP_NEAR(ms->body[3].itj[1], -0.243, 0, "ankle 0.243 m below the tibia COM (the lab's)");
     }
     free(txt);
     so_model_free(ms);
+    /* lab segments scale geometrically: 80 kg, 1.85 m */
+    txt = so_model_scaled_text(80, 1.85, &err);
+    ms = txt ? so_model_parse(txt, "scaled.sd", &err) : NULL;
+    if (ms) {
+        TAP_NEAR(ms->body[1].mass, 7.76 * 80 / 75, 1e-9, "lab femur mass x 80/75");
+        TAP_NEAR(ms->body[2].inertia[8], 0.06415 * 80 / 75 * pow(1.85 / 1.77, 2), 1e-10,
+                 "lab tibia Iz x (80/75)(1.85/1.77)^2");
+        TAP_NEAR(ms->body[3].itj[1], -0.243 * 1.85 / 1.77, 1e-10, "lab ankle x 1.85/1.77");
+    } else tap_ok(0, "scaled 80 kg model: %s", err.msg);
+    free(txt);
+    so_model_free(ms);
+    /* Winter's segments at 75 kg / 1.77 m give Winter's masses */
+    txt = so_model_scaled_text_segments(75, 1.77, SO_SEGMENTS_WINTER, &err);
+    ms = txt ? so_model_parse(txt, "scaled.sd", &err) : NULL;
+    tap_ok(ms != NULL, "Winter-scaled model parses (%s)", ms ? "ok" : err.msg);
+    if (ms) {
+        TAP_NEAR(ms->body[1].mass, 7.5, 1e-9, "scaled femur mass = 0.100 x 75 kg");
+        TAP_NEAR(ms->body[2].mass, 3.4875, 1e-9, "scaled tibia mass = 0.0465 x 75 kg");
+        TAP_NEAR(ms->body[1].inertia[8], 7.5 * pow(0.323 * 0.245 * 1.77, 2), 1e-10, "scaled femur Iz");
+        TAP_NEAR(ms->body[3].itj[1], -0.567 * 0.246 * 1.77, 1e-10, "ankle 0.567 L below the tibia COM");
+        TAP_NEAR(ms->body[0].mass, 11.77, 0, "pelvis: the lab's");
+    }
+    free(txt);
+    so_model_free(ms);
+    so_segments sg;
+    tap_ok(so_segments_parse("winter", &sg) == 0 && sg == SO_SEGMENTS_WINTER &&
+               so_segments_parse("dempster", &sg) == -1,
+           "segment table names: lab, winter; others refused");
     txt = so_model_scaled_text(90, 1.9, &err);
     ms = txt ? so_model_parse(txt, "scaled.sd", &err) : NULL;
     if (ms) TAP_NEAR(ms->body[0].mass, 11.77 * 90 / 75, 1e-4, "scaled pelvis mass 90 kg");
