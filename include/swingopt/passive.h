@@ -193,6 +193,8 @@ typedef struct so_passive_result {
     double newton_step;          /* max |H^-1 g| (rad/s), projected */
     double rms[SO_MAX_DOF], max[SO_MAX_DOF]; /* angle error per coordinate (rad) */
     int at_bound;                /* the best point lies on a bound */
+    int at_bound_dof[SO_MAX_DOF];/* +1 on the upper bound, -1 on the lower,
+                                  * 0 inside, per coordinate (free ones) */
     double step_tol;             /* the convergence test used (rad/s) */
     int local_searches;          /* local searches run (stage 2, or 1) */
     int local_minima;            /* distinct minima of the local stage */

@@ -821,6 +821,15 @@ void so_passive_result_free(so_passive_result *res)
     so_sim_result_free(&res->sim);
 }
 
+/* +1 if free coordinate i's value x lies on its upper bound, -1 on the
+ * lower, 0 inside (or unbounded) */
+static int on_bound(const pctx *c, int i, double x)
+{
+    double tol = 1e-9 * fmax(1.0, fabs(c->hi[i] - c->lo[i]));
+    if (!c->bounded[i]) return 0;
+    return x >= c->hi[i] - tol ? 1 : x <= c->lo[i] + tol ? -1 : 0;
+}
+
 /* projected Gauss-Newton step at the best point */
 static double newton_step(const pctx *c, const double *p, const double *g, const double *H, int *at_bound)
 {
@@ -828,11 +837,9 @@ static double newton_step(const pctx *c, const double *p, const double *g, const
     int act[NF_MAX], idx[NF_MAX], nfree = 0;
     *at_bound = 0;
     for (int i = 0; i < n; i++) {
-        double tol = 1e-9 * fmax(1.0, fabs(c->hi[i] - c->lo[i]));
-        act[i] = 0;
-        if (c->bounded[i] && ((p[i] >= c->hi[i] - tol && g[i] < 0) || (p[i] <= c->lo[i] + tol && g[i] > 0)))
-            act[i] = 1;
-        if (c->bounded[i] && (p[i] >= c->hi[i] - tol || p[i] <= c->lo[i] + tol)) *at_bound = 1;
+        int ob = on_bound(c, i, p[i]);
+        act[i] = (ob > 0 && g[i] < 0) || (ob < 0 && g[i] > 0);
+        if (ob) *at_bound = 1;
         if (!act[i]) idx[nfree++] = i;
     }
     if (nfree == 0) return 0.0;
@@ -1155,6 +1162,11 @@ static int finish(const pctx *c, worker *pw, int lfailed, const so_error *lerr, 
     res->objective = pw->best_f;
     res->objective_rms = sqrt(pw->best_f);
     res->newton_step = pw->best_has_grad ? newton_step(c, pw->best_p, pw->best_g, pw->best_H, &res->at_bound) : NAN;
+    res->at_bound = 0;
+    for (int j = 0; j < nf; j++) {
+        res->at_bound_dof[c->fd[j]] = on_bound(c, j, pw->best_p[j]);
+        if (res->at_bound_dof[c->fd[j]]) res->at_bound = 1;
+    }
     res->sim = pw->best_sim;
     memset(&pw->best_sim, 0, sizeof pw->best_sim);
     worker_free(pw);

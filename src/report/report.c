@@ -695,6 +695,35 @@ static void passive_table(rep *R, const so_summary *S, int nj)
     doc_table_end(d);
 }
 
+/* Issue 14 item 5: a passive search whose first answer was on a bound of
+ * the initial-velocity box says so, and what the widened search gave. */
+static void passive_bound_note(rep *R, const so_summary *S)
+{
+    if (!S || !so_summary_has(S, "search.widened")) return;
+    doc *d = &R->d;
+    char first[512] = "", wide[512] = "";
+    for (int j = 0; j < 3; j++) {
+        double u = num(S, "search.widened.first_answer_deg_s.%s", joints[j]);
+        if (!isfinite(u)) continue;
+        size_t l = strlen(first), w = strlen(wide);
+        snprintf(first + l, sizeof first - l, "%s%s %s deg/s", l ? ", " : "", joints[j], fx(&R->nr, u, 2));
+        snprintf(wide + w, sizeof wide - w, "%s%s [%s, %s] deg/s", w ? ", " : "", joints[j],
+                 fx(&R->nr, num(S, "search.widened.bounds_deg_s.%s.lower", joints[j]), 0),
+                 fx(&R->nr, num(S, "search.widened.bounds_deg_s.%s.upper", joints[j]), 0));
+    }
+    const int still = strstr(str(S, "note"), "at the bound of the widened box") != NULL;
+    doc_p(d,
+          "**Warning: the first search ended on a bound** of the [%s, %s] deg/s box (%s): the best point of the "
+          "box, not a minimum of the error. It was searched again in a box widened around the data's initial "
+          "velocity (%s). %s",
+          fx(&R->nr, num(S, "search.bounds_deg_s.lower"), 0), fx(&R->nr, num(S, "search.bounds_deg_s.upper"), 0), first,
+          wide,
+          still ? "The answer is **still on a bound of the widened box**: no minimum was found, the passive leg would "
+                  "need a still larger initial velocity, and the numbers below are the best point of the box (status "
+                  "not converged)."
+                : "The answer lies inside the widened box: it is an interior minimum, and the numbers below are its.");
+}
+
 static void sec_passive(rep *R)
 {
     doc *d = &R->d;
@@ -711,6 +740,7 @@ static void sec_passive(rep *R)
           fx(&R->nr, num(S, "search.bounds_deg_s.upper"), 0), str(S, "search.algorithm"), sg(&R->nr, num(S, "search.rtol")),
           str(S, "status"), str(S, "search.nlopt_result"), sg(&R->nr, num(S, "search.gauss_newton_step_rad_s")),
           fx(&R->nr, num(S, "simulations"), 0), fx(&R->nr, num(S, "wall_seconds"), 2));
+    passive_bound_note(R, S);
     passive_table(R, S, 2);
     doc_fig(d, "pass_angles.png", "Passive swing (for_pass_swing.mot) against the data (inv_swing.mot).");
     doc_fig(d, "stick_passive.png",
@@ -806,6 +836,7 @@ static void stretch_free_ankle(rep *R)
                  "Search: **%s** (%s simulations, %s s).",
               fx(&R->nr, num(PA, "search.grid_points"), 0), str(PA, "status"), fx(&R->nr, num(PA, "simulations"), 0),
               fx(&R->nr, num(PA, "wall_seconds"), 2));
+        passive_bound_note(R, PA);
         passive_table(R, PA, 3);
         doc_p(d,
               "What it changes: without the dorsiflexor torque that holds it (inverse dynamics: RMS %s N m), the "
@@ -841,6 +872,7 @@ static void stretch_ligament(rep *R)
               fx(&R->nr, num(PL, "ligament.k_Nm"), 2), fx(&R->nr, num(PL, "ligament.shape_per_rad"), 2),
               fx(&R->nr, num(PL, "ligament.limit_deg"), 2), fx(&R->nr, num(PL, "ligament.damping_Nms_per_rad"), 2), str(PL, "status"),
               fx(&R->nr, num(PL, "local_minima"), 0), fx(&R->nr, num(PL, "simulations"), 0), fx(&R->nr, num(PL, "wall_seconds"), 2));
+        passive_bound_note(R, PL);
         passive_table(R, PL, 2);
         const double k0 = num(P0, "rms_error_deg.knee_angle"), k1 = num(PL, "rms_error_deg.knee_angle");
         doc_p(d,

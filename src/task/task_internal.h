@@ -73,6 +73,12 @@ struct so_task_result {
     so_traj inv_view;          /* inverse: the swing's arrays with tau */
     so_sim_result sim;         /* forward */
     so_passive_result pas;     /* passive */
+    /* passive: the first search ended on a bound of the initial-velocity
+     * box, and was run again once in a widened box (task_passive.c) */
+    int pas_widened;
+    int pas_first_at[SO_MAX_DOF];       /* at_bound_dof of the first search */
+    double pas_first_u[SO_MAX_DOF];     /* its answer (rad/s) */
+    double pas_lower[SO_MAX_DOF], pas_upper[SO_MAX_DOF]; /* the widened box */
     so_track_result trk;       /* track */
     so_colloc_result col;      /* collocate */
     so_prepare_result prep;    /* prepare */

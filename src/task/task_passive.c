@@ -95,6 +95,33 @@ static int check(so_task_spec *t, const char *file, so_error *err)
     return SO_OK;
 }
 
+/* The widened box of a coordinate whose answer lay on a bound of [lo, hi]:
+ * centred on the data's initial velocity d, half-width twice the larger
+ * distance from d to an end of the old box, so it holds the old box and
+ * is at least twice as wide. */
+static void widen(double d, double *lo, double *hi)
+{
+    double w = 2 * fmax(fabs(*hi - d), fabs(d - *lo));
+    *lo = d - w;
+    *hi = d + w;
+}
+
+/* Names and values of the coordinates of mask (non-zero entries) as
+ * "hip_angle 1000 deg/s, ..." with their box */
+static void bound_list(const so_task_result *r, const int *mask, const double *u, const double *lo,
+                       const double *hi, char *buf, size_t n)
+{
+    const so_model *m = r->spec->m;
+    buf[0] = 0;
+    for (int j = 0; j < r->pas.nfree; j++) {
+        int i = r->pas.free_dof[j];
+        if (!mask[i]) continue;
+        size_t l = strlen(buf);
+        snprintf(buf + l, n - l, "%s%s %.2f deg/s on the %s bound of [%.0f, %.0f]", l ? ", " : "", m->dof_name[i],
+                 u[i] * DEG, mask[i] > 0 ? "upper" : "lower", lo[i] * DEG, hi[i] * DEG);
+    }
+}
+
 static int run(const so_task_spec *t, so_task_result *r, so_error *err)
 {
     so_passive_opts o = t->pas;
@@ -104,6 +131,38 @@ static int run(const so_task_spec *t, so_task_result *r, so_error *err)
     o.cancel_user = t->cancel_user;
     int rc = so_passive(t->m, t->s, &o, &r->pas, err);
     if (rc == SO_EINPUT) return rc;
+    /* Issue 14 item 5: an answer on a bound of the box is the best point in
+     * the box, not the minimum the search is for (the box is a search aid,
+     * not a property of the leg).  Search once more in a widened box. */
+    if ((rc == SO_OK || rc == SO_ENUMERIC) && r->pas.sim.traj.t && !r->pas.interrupted && r->pas.at_bound) {
+        r->pas_widened = 1;
+        memcpy(r->pas_first_at, r->pas.at_bound_dof, sizeof r->pas_first_at);
+        memcpy(r->pas_first_u, r->pas.init_u, sizeof r->pas_first_u);
+        for (int i = 0; i < t->m->ndof; i++) {
+            if (r->pas.at_bound_dof[i]) widen(r->pas.data_u[i], &o.lower[i], &o.upper[i]);
+            r->pas_lower[i] = o.lower[i];
+            r->pas_upper[i] = o.upper[i];
+        }
+        const so_passive_result first = r->pas;
+        so_passive_result_free(&r->pas);
+        memset(&r->pas, 0, sizeof r->pas);
+        so_error_clear(err);
+        rc = so_passive(t->m, t->s, &o, &r->pas, err);
+        if (rc == SO_EINPUT) return rc;
+        /* the counts cover both searches */
+        r->pas.simulations += first.simulations;
+        r->pas.sim_grid += first.sim_grid;
+        r->pas.sim_local += first.sim_local;
+        r->pas.sim_polish += first.sim_polish;
+        r->pas.sim_sens += first.sim_sens;
+        if ((rc == SO_OK || rc == SO_ENUMERIC) && r->pas.sim.traj.t && !r->pas.interrupted && r->pas.at_bound) {
+            char list[400];
+            bound_list(r, r->pas.at_bound_dof, r->pas.init_u, o.lower, o.upper, list, sizeof list);
+            snprintf(r->pas.note, sizeof r->pas.note, "at the bound of the widened box (%.200s)", list);
+            r->pas.converged = 0;
+            rc = so_error_set(err, SO_ENUMERIC, "passive search: %s", r->pas.note);
+        }
+    }
     if (rc && !r->pas.sim.traj.t) {
         r->state = SO_RUN_FAILED;
         return rc;
@@ -270,6 +329,22 @@ static int summary(const so_task_result *r, so_summary *js, so_error *err)
     so_summary_set_number(js, "search.rtol", po->rtol, err);
     so_summary_set_number(js, "search.step_tol_rad_s", res->step_tol, err);
     so_summary_set_number(js, "search.end_weight", po->end_weight, err);
+    if (r->pas_widened) {
+        /* only when it happened (the summaries of searches that end inside
+         * the box are as before) */
+        for (int j = 0; j < res->nfree; j++) {
+            int i = res->free_dof[j];
+            if (!r->pas_first_at[i]) continue;
+            char path[160];
+            snprintf(path, sizeof path, "search.widened.first_answer_deg_s.%s", m->dof_name[i]);
+            so_summary_set_number(js, path, r->pas_first_u[i] * DEG, err);
+            snprintf(path, sizeof path, "search.widened.bounds_deg_s.%s.lower", m->dof_name[i]);
+            so_summary_set_number(js, path, r->pas_lower[i] * DEG, err);
+            snprintf(path, sizeof path, "search.widened.bounds_deg_s.%s.upper", m->dof_name[i]);
+            so_summary_set_number(js, path, r->pas_upper[i] * DEG, err);
+        }
+        so_summary_set_bool(js, "search.widened.at_bound", res->at_bound, err);
+    }
     if (res->note[0]) so_summary_set_string(js, "note", res->note, err);
     if (t->lig.n) {
         const so_ligament *l = &t->lig.lig[0];
@@ -345,6 +420,20 @@ static void report(const so_task_result *r, FILE *f)
         fprintf(f, " deg/s, objective %.4f deg (%d start%s)\n", sqrt(res->minima[q].objective) * DEG,
                 res->minima[q].starts, res->minima[q].starts == 1 ? "" : "s");
     }
+    if (r->pas_widened) {
+        char list[400];
+        bound_list(r, r->pas_first_at, r->pas_first_u, po->lower, po->upper, list, sizeof list);
+        fprintf(f, "  warning: the first search ended on a bound of the box (%s);\n", list);
+        fprintf(f, "    searched again in a box widened around the data's initial velocity:");
+        for (int j = 0, k = 0; j < res->nfree; j++) {
+            int i = res->free_dof[j];
+            if (r->pas_first_at[i])
+                fprintf(f, "%s %s [%.0f, %.0f] deg/s", k++ ? "," : "", m->dof_name[i], r->pas_lower[i] * DEG,
+                        r->pas_upper[i] * DEG);
+        }
+        fprintf(f, "\n    %s\n", res->at_bound ? "the answer is still on a bound of the widened box: not converged"
+                                               : "the answer lies inside the widened box");
+    }
     if (r->state == SO_RUN_OK) {
         if (res->gn_steps)
             fprintf(f, "  converged: Gauss-Newton step %.2g rad/s <= %.2g (NLopt %s, then %d quasi-Newton step%s)\n",
@@ -384,9 +473,21 @@ const so_task_def so_task_passive_def = {
         "best minimum polished at --rtol (then, if NLopt stops short, up to 4\n"
         "quasi-Newton steps on the exact gradient, and 4 more at rtol/10).\n"
         "Converged means the Gauss-Newton step H^-1 g at the result (H from the\n"
-        "sensitivities) is below --step-tol.",
-    .epilogue = "exit status: 0 converged; 1 the search stopped early or a simulation failed\n"
-                "(the best point is still written, labelled not converged); 2 bad input;\n"
+        "sensitivities) is below --step-tol.\n\n"
+        "At a bound: --bounds only confine the search; an answer on a bound is the\n"
+        "best point of the box, not a minimum of the objective.  Then the search runs\n"
+        "once more, each coordinate on a bound in a box centred on the data's initial\n"
+        "velocity with twice the half-width that holds the old box, and the output\n"
+        "gives a warning line (summary: search.widened).  Exit status: 0 if the answer\n"
+        "lies inside the widened box (it is an interior minimum: the result stands,\n"
+        "only the first box was too small); 1 if it is still on a bound (the passive\n"
+        "leg needs an initial velocity beyond twice the box to follow the data: no\n"
+        "minimum was found, which scripts must notice; the best point is written,\n"
+        "labelled not converged).",
+    .epilogue = "exit status: 0 converged (inside the box, or inside the widened box: see above);\n"
+                "1 the search stopped early, a simulation failed or the answer is on a bound of\n"
+                "the widened box (the best point is still written, labelled not converged);\n"
+                "2 bad input;\n"
                 "3 interrupted by SIGINT/SIGTERM: the search stops at its next simulation and\n"
                 "the best point so far is written, labelled interrupted (a second signal stops\n"
                 "at once, writing nothing)\n",

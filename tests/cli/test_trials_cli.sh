@@ -76,4 +76,37 @@ cmp -s inv_d.mot inv_b.mot; ok $? "inverse dynamics with it is byte-identical to
 "$exe" model --segments winter --out w.sd | grep -q "femur 7.500 kg, tibia 3.487 kg"
 ok $? "model --segments winter gives Winter's fractions (0.100 M, 0.0465 M)"
 grep -q "^inbtojoint = 0 -0.24688" w.sd; ok $? "winter: ankle 0.567 L = 0.24688 m below the tibia COM"
+# ---- item 5: a passive answer on a bound of the box ----------------------
+"$exe" passive --plot none --out p0.mot --summary p0.json > p0.txt; ok $? "passive, default box (exit 0)"
+! grep -q "warning" p0.txt && [ "$(json p0.json search.at_bound)" = False ] && ! grep -q widened p0.json
+ok $? "default box: the answer is inside, no warning, no search.widened"
+"$exe" passive --bounds -20,20 --plot none --out p1.mot --summary p1.json > p1.txt; ok $? "passive --bounds -20,20: exit 0 (inside the widened box)"
+grep -q "^  warning: the first search ended on a bound of the box (hip_angle 20.00 deg/s on the upper bound of \[-20, 20\], knee_angle -20.00 deg/s on the lower bound of \[-20, 20\])" p1.txt
+ok $? "the output's warning line names the coordinates and the bounds"
+grep -q "the answer lies inside the widened box" p1.txt; ok $? "and says the widened search ended inside"
+python3 - p0.json p1.json <<'PY'
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:])
+w = b["search"]["widened"]
+ok = b["status"] == "converged" and w["at_bound"] is False
+for q, first in (("hip_angle", 20), ("knee_angle", -20)):
+    d = b["data_initial_velocity_deg_s"][q]
+    h = 2 * max(abs(20 - d), abs(d + 20))       # twice the larger distance to an end
+    box = w["bounds_deg_s"][q]
+    ok &= abs(w["first_answer_deg_s"][q] - first) < 1e-9
+    ok &= abs(box["lower"] - (d - h)) < 1e-9 and abs(box["upper"] - (d + h)) < 1e-9
+    u = b["initial_velocity_deg_s"][q]
+    ok &= box["lower"] < u < box["upper"]
+    # the same interior minimum as the default box: two answers each within
+    # the step test (1e-5 rad/s = 5.7e-4 deg/s) of it
+    ok &= abs(u - a["initial_velocity_deg_s"][q]) < 2e-3
+ok &= b["simulations"] > a["simulations"]          # both searches counted
+sys.exit(0 if ok else 1)
+PY
+ok $? "widened box = data's velocity +- twice the larger distance to an end; same minimum as the default box ($(json p1.json initial_velocity_deg_s.hip_angle) vs $(json p0.json initial_velocity_deg_s.hip_angle) deg/s)"
+"$exe" passive --bounds 120,130 --plot none --out p2.mot --summary p2.json > p2.txt 2> err.txt; r=$?
+[ $r -eq 1 ] && grep -q "at the bound of the widened box (hip_angle 141.02 deg/s on the upper bound of \[113, 141\])" err.txt
+ok $? "passive --bounds 120,130: still on a bound of the widened box: exit 1 ($(tail -1 err.txt))"
+[ "$(json p2.json status)" = not_converged ] && [ -s p2.mot ] && grep -q "still on a bound of the widened box: not converged" p2.txt
+ok $? "its best point is written, labelled not converged"
 done_testing

@@ -334,8 +334,45 @@ int main(void)
         tap_ok(r2 == SO_OK && after && strstr(after, "**NOT CONVERGED**: synthetic note for the test") &&
                    strstr(after, "| passive swing, knee ligament | **not_converged** |"),
                "a not-converged step is flagged in its section and in the steps table");
-        free(before);
         free(after);
+        /* issue 14 item 5: a search whose first answer was on a bound says
+         * so in its section, with the numbers of its summary, and whether
+         * the widened search ended inside its box */
+        snprintf(p, sizeof p, "%s/passive_free_ankle.json", out);
+        for (int still = 0; still < 2; still++) {
+            s = NULL;
+            int okr = !so_summary_read(p, &s, NULL);
+            if (okr) {
+                so_summary_set_number(s, "search.widened.first_answer_deg_s.ankle_angle", 1000, NULL);
+                so_summary_set_number(s, "search.widened.bounds_deg_s.ankle_angle.lower", -2123, NULL);
+                so_summary_set_number(s, "search.widened.bounds_deg_s.ankle_angle.upper", 1877, NULL);
+                if (still)
+                    so_summary_set_string(s, "note", "at the bound of the widened box (ankle_angle 1877.00 deg/s ...)",
+                                          NULL);
+                so_summary_write(s, p, NULL);
+                so_summary_free(s);
+            }
+            so_lab_report(out, &err);
+            snprintf(p, sizeof p, "%s/report.md", out);
+            after = slurp(p, NULL);
+            snprintf(p, sizeof p, "%s/passive_free_ankle.json", out);
+            const char *sec = after ? strstr(after, "7.2 Passive swing with a free ankle") : NULL;
+            const char *end = sec ? strstr(sec, "7.3 Passive knee ligament") : NULL;
+            const char *w = sec ? strstr(sec, "**Warning: the first search ended on a bound** of the [-1000, 1000] "
+                                              "deg/s box (ankle_angle 1000.00 deg/s)")
+                                : NULL;
+            const char *wide = w ? strstr(w, "(ankle_angle [-2123, 1877] deg/s)") : NULL;
+            const char *verdict = w ? strstr(w, still ? "**still on a bound of the widened box**"
+                                                      : "The answer lies inside the widened box")
+                                    : NULL;
+            tap_ok(okr && w && end && w < end && wide && verdict && verdict < end &&
+                       (!before || !strstr(before, "first search ended on a bound")),
+                   "free-ankle section: the first answer on a bound, the widened box, %s (and no such "
+                   "sentence without it)",
+                   still ? "still on its bound" : "inside it");
+            free(after);
+        }
+        free(before);
     }
     rm_tree(dir);
 
