@@ -625,12 +625,25 @@ static int passive_keys(lab *L, const so_task_result *r, so_summary *js, const c
     const char *lj = so_summary_get_string(js, "ligament.joint");
     int l = lj ? so_model_dof(m, lj) : -1;
     if (l >= 0) {
-        double peak = 0, tpk = NAN;
+        double peak = 0, tpk = NAN, upk = 0, qmax = -INFINITY;
         for (int k = 0; k < tr->n; k++) {
             double t = tr->tau[(size_t)k * m->ndof + l];
-            if (fabs(t) > fabs(peak)) peak = t, tpk = tr->t[k];
+            if (fabs(t) > fabs(peak)) peak = t, tpk = tr->t[k], upk = tr->u[(size_t)k * m->ndof + l];
+            qmax = fmax(qmax, tr->q[(size_t)k * m->ndof + l]);
         }
         so_summary_set_number(js, "ligament.peak_time_s", tpk, err);
+        /* Issue 14 item 4: the parts of the peak moment, so the report's
+         * sentences are computed, not asserted.  The moment is the two
+         * exponential stops plus -c u (ligament.h); the damping part is -c u
+         * at the peak sample, the stop part the rest. */
+        double c = NAN, lim = NAN;
+        so_summary_get_number(js, "ligament.damping_Nms_per_rad", &c);
+        so_summary_get_number(js, "ligament.limit_deg", &lim);
+        double damp = -c * upk;
+        so_summary_set_number(js, "ligament.peak_damping_Nm", damp, err);
+        so_summary_set_number(js, "ligament.peak_stop_Nm", peak - damp, err);
+        /* how near the joint comes to the limit: > 0 short of it, < 0 beyond */
+        so_summary_set_number(js, "ligament.closest_to_limit_deg", lim - qmax * DEG, err);
     }
     if (L->hka[1] >= 0) {
         double qmax = -INFINITY, dmax = -INFINITY, q[SO_MAX_DOF];

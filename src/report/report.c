@@ -875,18 +875,36 @@ static void stretch_ligament(rep *R)
         passive_bound_note(R, PL);
         passive_table(R, PL, 2);
         const double k0 = num(P0, "rms_error_deg.knee_angle"), k1 = num(PL, "rms_error_deg.knee_angle");
+        /* issue 14 item 4: who makes the peak, from its parts (lab.c) */
+        const double ps = num(PL, "ligament.peak_stop_Nm"), pd = num(PL, "ligament.peak_damping_Nm");
+        const double gap = num(PL, "ligament.closest_to_limit_deg");
+        const double share = fabs(ps) / (fabs(ps) + fabs(pd)); /* of the stop */
+        const int stop = share > 0.6, damp = share < 0.4;
+        char parts[512];
+        snprintf(parts, sizeof parts,
+                 "%s N m from the exponential stop and %s N m from damping: %s (%s %%); the knee %s %s deg %s the "
+                 "%s deg limit",
+                 fx(&R->nr, ps, 2), fx(&R->nr, pd, 2),
+                 stop ? "mostly the stop" : damp ? "mostly damping" : "stop and damping in comparable parts",
+                 fx(&R->nr, 100 * (damp ? 1 - share : share), 0), gap >= 0 ? "stays" : "goes",
+                 fx(&R->nr, fabs(gap), 2), gap >= 0 ? "short of" : "beyond",
+                 fx(&R->nr, num(PL, "ligament.limit_deg"), 2));
         doc_p(d,
               "What it changes: the knee now extends to at most %s deg (without the ligament %s deg, data %s deg); "
-              "the ligament moment peaks at %s N m at t = %s s (the stiff exponential is what stops the knee). Knee "
-              "RMS error %s deg (without: %s), hip %s deg "
-              "(without: %s): the stop %s.",
+              "the ligament moment peaks at %s N m at t = %s s, %s%s. Knee RMS error %s deg (without: %s), hip %s deg "
+              "(without: %s): the %s %s.",
               fx(&R->nr, num(PL, "max_knee_angle_deg"), 2), fx(&R->nr, num(P0, "max_knee_angle_deg"), 2),
               fx(&R->nr, num(PL, "data_max_knee_angle_deg"), 2), fx(&R->nr, num(PL, "ligament.peak_moment_Nm"), 2),
-              fx(&R->nr, num(PL, "ligament.peak_time_s"), 3), fx(&R->nr, k1, 2), fx(&R->nr, k0, 2), fx(&R->nr, num(PL, "rms_error_deg.hip_angle"), 2),
-              fx(&R->nr, num(P0, "rms_error_deg.hip_angle"), 2),
-              k1 < k0 ? "brings the passive swing closer to the data by keeping the knee out of hyperextension late in "
-                        "swing"
-                      : "does not bring the passive swing closer to the data");
+              fx(&R->nr, num(PL, "ligament.peak_time_s"), 3), parts,
+              stop && gap < 0 ? " (the stiff exponential is what stops the knee)"
+              : damp          ? " (the damping, not the stop, makes the peak)"
+                              : "",
+              fx(&R->nr, k1, 2), fx(&R->nr, k0, 2), fx(&R->nr, num(PL, "rms_error_deg.hip_angle"), 2),
+              fx(&R->nr, num(P0, "rms_error_deg.hip_angle"), 2), stop ? "stop" : "ligament",
+              k1 >= k0 ? "does not bring the passive swing closer to the data"
+              : stop   ? "brings the passive swing closer to the data by keeping the knee out of hyperextension late "
+                         "in swing"
+                       : "brings the passive swing closer to the data, by its damping more than by the stop");
         doc_fig(d, "pass_stretch_angles.png", "Passive swings: plain, free ankle and knee ligament, against the data.");
         doc_fig(d, "stick_passive_ligament.png",
                 "Stick figure, data (black) and passive swing with the knee ligament (vermillion).");

@@ -372,6 +372,86 @@ int main(void)
                    still ? "still on its bound" : "inside it");
             free(after);
         }
+        /* issue 14 item 4: the ligament sentence from the parts of the peak.
+         * First the lab's own numbers, against the motion file: the damping
+         * part is -c u at the row of the peak, the stop part the rest, and
+         * the distance to the limit is limit - the largest knee angle. */
+        snprintf(p, sizeof p, "%s/passive_ligament.json", out);
+        s = NULL;
+        so_motion *lm = read_mot(out, "for_pass_swing_ligament.mot");
+        if (!so_summary_read(p, &s, NULL) && lm) {
+            int cq = so_motion_column(lm, "knee_angle"), cu = so_motion_column(lm, "knee_angle_vel");
+            int ct = so_motion_column(lm, "knee_angle_torque");
+            double peak = 0, upk = 0, qmax = -INFINITY;
+            for (int k = 0; cq >= 0 && cu >= 0 && ct >= 0 && k < lm->nrow; k++) {
+                double t = so_motion_get(lm, k, ct);
+                if (fabs(t) > fabs(peak)) peak = t, upk = so_motion_get(lm, k, cu) * M_PI / 180;
+                qmax = fmax(qmax, so_motion_get(lm, k, cq));
+            }
+            double c = jnum(s, "ligament.damping_Nms_per_rad"), ps = jnum(s, "ligament.peak_stop_Nm"),
+                   pd = jnum(s, "ligament.peak_damping_Nm"), gap = jnum(s, "ligament.closest_to_limit_deg");
+            /* the file's digits: torques and angles to 1e-6 relative */
+            tap_ok(fabs(pd + c * upk) < 1e-5 && fabs(ps + pd - jnum(s, "ligament.peak_moment_Nm")) < 1e-9 &&
+                       fabs(ps + pd - peak) < 1e-4 * fabs(peak) &&
+                       fabs(gap - (jnum(s, "ligament.limit_deg") - qmax)) < 1e-4,
+                   "built-in: peak %.4f N m = stop %.4f + damping %.4f (= -c u, u %.4f rad/s from the file); "
+                   "limit - largest knee angle = %.4f deg",
+                   jnum(s, "ligament.peak_moment_Nm"), ps, pd, upk, gap);
+            snprintf(p, sizeof p, "%s/report.md", out);
+            after = slurp(p, NULL);
+            char want[400];
+            snprintf(want, sizeof want,
+                     "%.2f N m from the exponential stop and %.2f N m from damping: mostly the stop (%.0f %%); the "
+                     "knee goes %.2f deg beyond the 7.45 deg limit (the stiff exponential is what stops the knee)",
+                     ps, pd, 100 * fabs(ps) / (fabs(ps) + fabs(pd)), -gap);
+            tap_ok(after && strstr(after, want) && gap < 0 && fabs(ps) > 10 * fabs(pd),
+                   "built-in: the report says the stop makes the peak, with its parts: '%s'", want);
+            free(after);
+        } else {
+            tap_ok(0, "built-in: passive_ligament.json and its motion file readable");
+        }
+        so_motion_free(lm);
+        so_summary_free(s);
+        /* two constructed cases: damping-dominated (the running trial of
+         * issue 14: -1.10 N m, 10 deg short of the limit) and stop-dominated */
+        static const struct {
+            double peak, stop, damp, gap;
+            const char *want, *never;
+        } lc[2] = {{-1.10, -0.05, -1.05, 10.0,
+                    "peaks at -1.10 N m at t = 0.357 s, -0.05 N m from the exponential stop and -1.05 N m from "
+                    "damping: mostly damping (95 %); the knee stays 10.00 deg short of the 7.45 deg limit (the "
+                    "damping, not the stop, makes the peak)",
+                    "stiff exponential"},
+                   {-50.0, -49.0, -1.0, -2.0,
+                    "peaks at -50.00 N m at t = 0.357 s, -49.00 N m from the exponential stop and -1.00 N m from "
+                    "damping: mostly the stop (98 %); the knee goes 2.00 deg beyond the 7.45 deg limit (the stiff "
+                    "exponential is what stops the knee)",
+                    "mostly damping"}};
+        for (int q = 0; q < 2; q++) {
+            snprintf(p, sizeof p, "%s/passive_ligament.json", out);
+            s = NULL;
+            int okr = !so_summary_read(p, &s, NULL);
+            if (okr) {
+                so_summary_set_number(s, "ligament.peak_moment_Nm", lc[q].peak, NULL);
+                so_summary_set_number(s, "ligament.peak_stop_Nm", lc[q].stop, NULL);
+                so_summary_set_number(s, "ligament.peak_damping_Nm", lc[q].damp, NULL);
+                so_summary_set_number(s, "ligament.closest_to_limit_deg", lc[q].gap, NULL);
+                so_summary_set_number(s, "ligament.peak_time_s", 0.357, NULL);
+                so_summary_write(s, p, NULL);
+                so_summary_free(s);
+            }
+            so_lab_report(out, &err);
+            snprintf(p, sizeof p, "%s/report.md", out);
+            after = slurp(p, NULL);
+            const char *sec = after ? strstr(after, "7.3 Passive knee ligament") : NULL;
+            const char *end = sec ? strstr(sec, "\n#") : NULL;
+            const char *w = sec ? strstr(sec, lc[q].want) : NULL;
+            const char *bad = sec ? strstr(sec, lc[q].never) : NULL;
+            tap_ok(okr && w && (!end || w < end) && (!bad || (end && bad > end)),
+                   "constructed %s case: '%s', never '%s'", q ? "stop-dominated" : "damping-dominated", lc[q].want,
+                   lc[q].never);
+            free(after);
+        }
         free(before);
     }
     rm_tree(dir);
