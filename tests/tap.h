@@ -20,10 +20,15 @@ static inline int tap_ok(int cond, const char *fmt, ...)
     tap_n++;
     if (!cond) tap_failed++;
     printf("%s %d - ", cond ? "ok" : "not ok", tap_n);
+    /* one line: a description that quotes a program's output (which may
+     * hold newlines) would otherwise break the TAP stream */
+    char buf[4096];
     va_start(ap, fmt);
-    vprintf(fmt, ap);
+    vsnprintf(buf, sizeof buf, fmt, ap);
     va_end(ap);
-    printf("\n");
+    for (char *c = buf; *c; c++)
+        if (*c == '\n' || *c == '\r') *c = ' ';
+    printf("%s\n", buf);
     fflush(stdout);
     return cond;
 }
