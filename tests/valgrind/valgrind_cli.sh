@@ -16,6 +16,15 @@ if [ "${SWINGOPT_SANITIZE:-none}" != none ]; then
     skip "built with -Db_sanitize=$SWINGOPT_SANITIZE: valgrind does not run sanitized programs"
     done_testing; exit 0
 fi
+# -Dnative=true may use instructions valgrind cannot emulate (it stops with
+# SIGILL, exit 132, e.g. on AVX-512): then there is nothing valgrind can say
+if [ "${SWINGOPT_NATIVE:-0}" = 1 ]; then
+    (valgrind -q "$exe" inverse --help > /dev/null 2>&1)
+    if [ $? -eq 132 ]; then
+        skip "built with -Dnative=true for an instruction set valgrind does not emulate (SIGILL under valgrind); the portable build runs these checks"
+        done_testing; exit 0
+    fi
+fi
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cd "$tmp"
