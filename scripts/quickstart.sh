@@ -47,14 +47,9 @@ if [ ! -f "$build/build.ninja" ]; then
     meson setup "$build" ${PREFIX:+--prefix "$PREFIX"} ${MESON_ARGS:-} >/dev/null
 fi
 ninja -C "$build" >/dev/null
-# the Python module (issue 16): installed (only it: meson's install tag
-# python-runtime) so that `python3 -c "import swingopt"` works; Debian's
-# python3 finds /usr/local/lib/python3.X/dist-packages
-if [ "$(id -u)" -eq 0 ] && ls "$build"/python/swingopt/_swingopt*.so >/dev/null 2>&1; then
-    meson install -C "$build" --tags python-runtime --quiet >/dev/null
-fi
-
-# swingopt on the PATH: install into the prefix (/usr/local/bin, ...)
+# swingopt on the PATH: install into the prefix (/usr/local/bin, ...);
+# the same install puts the Python module where Debian's python3 finds it
+# (/usr/local/lib/python3.X/dist-packages), so `python3 -c "import swingopt"` works
 so="$build/src/cli/swingopt"
 if [ "${INSTALL:-1}" = 0 ]; then
     :

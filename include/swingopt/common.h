@@ -28,6 +28,11 @@ typedef enum so_status {
                         * permission denied, out of memory, I/O error */
 } so_status;
 
+/* What exit status 4 means, as every command's --help says it. */
+#define SO_EENV_HELP                                                                     \
+    "4 the environment (disk full, read-only file system, permission denied, out of\n" \
+    "memory; nothing is written)\n"
+
 /* The status of a failed system call's errno: SO_EENV for ENOSPC, EROFS,
  * EACCES, EPERM, ENOMEM, EDQUOT, EIO, EFBIG, EMFILE, ENFILE; else SO_EINPUT
  * (e.g. ENOENT, ENOTDIR, EISDIR: a bad path). */

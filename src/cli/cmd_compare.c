@@ -39,8 +39,7 @@ static void help(void)
            "                   t_max_diff, correlation, column_b, unit\n"
            "  --quiet          no table on stdout\n\n"
            "exit status: 0 success, 1 numerical failure, 2 bad input or usage,\n"
-           "4 the environment (disk full, read-only file system, permission denied, out of\n"
-                "memory; nothing is written)\n");
+           SO_EENV_HELP);
 }
 
 static int write_summary(const char *path, const char *fa, const char *fb,

@@ -62,8 +62,7 @@ static void help(void)
         "                     'wrote FILE' lines on stdout\n\n"
         "exit status: 0 every step ok; 1 a step failed or an optimiser did not converge\n"
         "(the report says which; the other steps still run); 2 bad input or usage;\n"
-        "4 the environment (disk full, read-only file system, permission denied, out of\n"
-                "memory; nothing is written)\n");
+        SO_EENV_HELP);
 }
 
 /* "wrote DIR/NAME" on stdout for every file of dir changed since t0 (the

@@ -20,8 +20,7 @@ static void help(void)
         "  --out FILE.csv    the merged result (required; written atomically)\n"
         "  --allow-partial   write it even if points are missing (default: error)\n"
         "exit status: 0 merged; 2 bad input (missing points, different sweeps, ...);\n"
-        "4 the environment (disk full, read-only file system, permission denied, out of\n"
-                "memory; nothing is written)\n");
+        SO_EENV_HELP);
 }
 
 int cmd_merge(int argc, char **argv)

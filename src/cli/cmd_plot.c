@@ -62,8 +62,7 @@ static void help(void)
         "  --width PX        as above (default 1200; the height follows the motion)\n"        "\n"
         "exit status: 0 written, 2 bad input or usage (e.g. a file lacks a needed\n"
         "column; no plot is written then);\n"
-        "4 the environment (disk full, read-only file system, permission denied, out of\n"
-                "memory; nothing is written)\n");
+        SO_EENV_HELP);
 }
 
 /* Split a comma list into at most max items (in place in buf). */

@@ -41,8 +41,7 @@ static void help(void)
         "  --quiet          no report on stdout\n"
         "exit status: 0 ok; 1 numerical failure or not converged (outputs of the best\n"
         "point are still written); 2 bad input; 3 interrupted (the best point so far);\n"
-        "4 the environment (disk full, read-only file system, permission denied, out of\n"
-                "memory; nothing is written)\n");
+        SO_EENV_HELP);
 }
 
 static void list_keys(const char *only)

@@ -74,8 +74,7 @@ static void help(void)
         "and complete, only at the end.\n"
         "exit status: 0 complete (failed points are rows with status failed); 2 bad input;\n"
         "3 interrupted (rerun to resume);\n"
-        "4 the environment (disk full, read-only file system, permission denied, out of\n"
-                "memory; nothing is written)\n");
+        SO_EENV_HELP);
 }
 
 typedef struct prog {

@@ -35,8 +35,7 @@ static const char *synth_help =
     "  --help          this text\n"
     "\n"
     "exit status: 0 success, 1 numerical failure, 2 bad input or usage,\n"
-    "4 the environment (disk full, read-only file system, permission denied, out of\n"
-                "memory; nothing is written)\n";
+    SO_EENV_HELP;
 
 int cmd_synth(int argc, char **argv)
 {

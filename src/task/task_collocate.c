@@ -324,8 +324,7 @@ const so_task_def so_task_collocate_def = {
                 "written, labelled INTERRUPTED (a second signal stops at once); inside a\n"
                 "step that cannot stop (a MUMPS factorisation of a large mesh) the program\n"
                 "ends 0.5 s after the signal and writes nothing\n"
-                "4 the environment (disk full, read-only file system, permission denied, out of\n"
-                "memory; nothing is written)\n",
+                SO_EENV_HELP,
     .default_out = "results/collocate_swing.mot",
     .default_plot = "",
     .defaults = defaults,

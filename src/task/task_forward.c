@@ -222,8 +222,7 @@ const so_task_def so_task_forward_def = {
                    "angle error against the data.",
     .epilogue = "exit status 1 if the integrator fails (the message says when and what was tried),\n"
                 "2 on bad input,\n"
-                "4 the environment (disk full, read-only file system, permission denied, out of\n"
-                "memory; nothing is written)\n",
+                SO_EENV_HELP,
     .default_out = "results/for_swing.mot",
     .default_plot = "",
     .defaults = defaults,

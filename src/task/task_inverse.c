@@ -161,8 +161,7 @@ const so_task_def so_task_inverse_def = {
         "data's q, u and udot.  The pelvis forces are the net external force and moment\n"
         "that the rest of the body (and the ground) must apply to the leg.",
     .epilogue = "exit status: 0 ok; 1 numerical failure; 2 bad input;\n"
-                "4 the environment (disk full, read-only file system, permission denied, out of\n"
-                "memory; nothing is written)\n",
+                SO_EENV_HELP,
     .default_out = "results/inv_swing.mot",
     .default_plot = "",
     .defaults = defaults,

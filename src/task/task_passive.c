@@ -494,8 +494,7 @@ const so_task_def so_task_passive_def = {
                 "3 interrupted by SIGINT/SIGTERM: the search stops at its next simulation and\n"
                 "the best point so far is written, labelled interrupted (a second signal stops\n"
                 "at once, writing nothing)\n"
-                "4 the environment (disk full, read-only file system, permission denied, out of\n"
-                "memory; nothing is written)\n",
+                SO_EENV_HELP,
     .default_out = "results/for_pass_swing.mot",
     .default_plot = "",
     .defaults = defaults,

@@ -345,8 +345,7 @@ const so_task_def so_task_prepare_def = {
         "ankle_angle_r).  When the file uses OpenSim names, its pelvis_rotation (about\n"
         "the vertical axis) is never taken for the planar pelvis rotation.",
     .epilogue = "exit status: 0 success, 1 numerical failure, 2 bad input or usage,\n"
-                "4 the environment (disk full, read-only file system, permission denied, out of\n"
-                "memory; nothing is written)\n",
+                SO_EENV_HELP,
     .default_out = NULL,
     .default_plot = NULL,
     .no_swing = 1,

@@ -266,8 +266,7 @@ const so_task_def so_task_track_def = {
         "With consistent feedforward every tracked coordinate then obeys exactly\n"
         "e'' + Kd e' + Kp e = 0 (decoupled, whatever the inertias).",
     .epilogue = "exit status 1 if the integrator fails, 2 on bad input,\n"
-                "4 the environment (disk full, read-only file system, permission denied, out of\n"
-                "memory; nothing is written)\n",
+                SO_EENV_HELP,
     .default_out = "results/track_swing.mot",
     .default_plot = "",
     .defaults = defaults,
