@@ -16,7 +16,9 @@
  * (relative 1e-6: the ordering changes only rounding).
  *
  * usage: bench_mumps [--reps R (default 3; the two largest meshes run
- *                    once)] [--max-nodes N] [--min-ms T (accepted, unused)] */
+ *                    once)] [--min-nodes N] [--max-nodes N] (the meshes
+ *                    101, 201, ... between them) [--min-ms T (accepted,
+ *                    unused)] */
 #include "swingopt/collocate.h"
 
 #include <math.h>
@@ -53,13 +55,14 @@ static double median(double *x, int n)
 
 int main(int argc, char **argv)
 {
-    int reps = 3, max_nodes = 12801;
+    int reps = 3, min_nodes = 101, max_nodes = 12801;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--reps") && i + 1 < argc) reps = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--max-nodes") && i + 1 < argc) max_nodes = atoi(argv[++i]);
+        else if (!strcmp(argv[i], "--min-nodes") && i + 1 < argc) min_nodes = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--min-ms") && i + 1 < argc) i++;
         else {
-            fprintf(stderr, "usage: bench_mumps [--reps R] [--max-nodes N] [--min-ms T]\n");
+            fprintf(stderr, "usage: bench_mumps [--reps R] [--min-nodes N] [--max-nodes N] [--min-ms T]\n");
             return 2;
         }
     }
@@ -84,6 +87,7 @@ int main(int argc, char **argv)
     printf("  %6s %-7s %9s %7s %9s %6s %14s\n", "N", "order", "CPU s", "/auto", "wall s", "iters", "objective");
     int status = 0;
     for (int N = 101; N <= max_nodes; N = 2 * N - 1) {
+        if (N < min_nodes) continue;
         int R = N >= 6401 ? 1 : reps;
         double wall[NORD][MAXREPS], cpu[NORD][MAXREPS], obj[NORD];
         int iters[NORD], ok[NORD];
