@@ -104,22 +104,35 @@ void so_swing_eval(const so_traj *s, double t, double *q, double *u,
 void so_swing_eval_at(const so_traj *s, int *cursor, double t, double *q, double *u,
                       double *udot);
 
-/* The rows the prescribed motion is interpolated through.  Dense rows
- * printed to finite precision disagree with themselves at the scale of
- * their spacing h: the position difference of two rows is off the one their
- * speeds and accelerations imply by delta (rounding of q and of the
- * times), and the quintic interpolant turns it into an acceleration of
- * about 5.8 delta / h^2 inside the interval, noise that grows as 1 / h^2
- * (10-digit rows a million to 0.41 s: some 1e3 rad/s^2, and the
- * integrator takes hundreds of thousands of steps).  The knots are every
- * stride-th row (and the last), stride the smallest power of two for which
- * that noise is below SO_SWING_KNOT_REL times the swing's largest |udot|
- * (of any coordinate, at least 1e-2) in every interval, while the knots stay 4 or
- * more and each doubling at least halves it (data that are rough, not
- * noisy, keep every row).  *out NULL and *stride 1 when every row is a knot (the usual
- * case: every shipped data set), else a new trajectory of the knot rows
- * (so_traj_delete).  The samples themselves are still every row: this is
- * only the interpolant of the prescribed motion between them. */
+/* The rows the prescribed motion is interpolated through (its knots).
+ * Every knot costs the integrator work: the quintic interpolant is C2, its
+ * third derivative jumps at every knot, and at each jump CVODES fails an
+ * error test and drops its order, so with every row a knot the steps grow
+ * with the rows (the built-in swing at rtol 1e-8: 580 steps at 101 rows,
+ * 1219 at 201) although the motion is the same.  So the knots are every
+ * stride-th row (and the last), stride the largest power of two that keeps
+ * 4 or more knots and for which
+ *   - smooth rows: the quintic through the knots reproduces the rows
+ *     between them (checked a quarter, half and three quarters of the way
+ *     through every interval) within SO_SWING_KNOT_REL of the swing's
+ *     largest |udot|, |u| and span of q (of any coordinate, each at least
+ *     1e-2): the built-in swing keeps every 2nd row (2.2e-6 of max|udot|
+ *     off; every 4th would be 3.3e-5), and denser rows of the same motion
+ *     thin to about as many knots, so the steps follow the dynamics (288 at
+ *     101 rows, 285 at 3201); or
+ *   - noisy rows: dense rows printed to finite precision disagree with
+ *     themselves at the scale of their spacing h (the position difference
+ *     of two rows is off the one their speeds and accelerations imply by
+ *     delta, the rounding of q and of the times), which the quintic turns
+ *     into an acceleration of about 5.8 delta / h^2 inside the interval,
+ *     noise that grows as 1 / h^2 (10-digit rows a million to 0.41 s: some
+ *     1e3 rad/s^2); while that noise is above the tolerance and a doubling
+ *     at least halves it, the stride doubles.
+ * Data that are rough rather than smooth or noisy keep every row.  *out
+ * NULL and *stride 1 when every row is a knot, else a new trajectory of
+ * the knot rows (so_traj_delete).  The samples themselves are still every
+ * row (the passive search's error, the written results): this is only the
+ * interpolant of the prescribed motion between them. */
 #define SO_SWING_KNOT_REL 1e-5
 int so_swing_knots(const so_traj *s, so_traj **out, int *stride, so_error *err);
 /* The rows 0, stride, 2 stride, ... of s and its last row, a last interval

@@ -283,24 +283,17 @@ static int swing_interval(const so_traj *s, int *cursor, double t)
  * bit for bit.  The two forms are the same polynomial; they differ by
  * rounding only. */
 #define SO_SWING_MONOMIAL_H 1e-3
-void so_swing_eval_at(const so_traj *s, int *cursor, double t, double *q, double *u, double *udot)
+/* The quintic through rows lo and hi of s (hi = lo + 1 for the
+ * interpolant of every row; so_swing_knots also asks for rows further
+ * apart) at t, t_lo < t < t_hi. */
+static void hermite_eval(const so_traj *s, int lo, int hi, double t, double *q, double *u, double *udot)
 {
-    int n = s->n, nd = s->ndof;
-    if (n == 1 || t <= s->t[0] || t >= s->t[n - 1]) {
-        int r = (n == 1 || t <= s->t[0]) ? 0 : n - 1;
-        for (int i = 0; i < nd; i++) {
-            if (q) q[i] = s->q[(size_t)r * nd + i];
-            if (u) u[i] = s->u[(size_t)r * nd + i];
-            if (udot) udot[i] = s->udot[(size_t)r * nd + i];
-        }
-        return;
-    }
-    int lo = swing_interval(s, cursor, t);
-    double h = s->t[lo + 1] - s->t[lo];
+    const int nd = s->ndof;
+    double h = s->t[hi] - s->t[lo];
     double x = (t - s->t[lo]) / h, y = 1.0 - x, x2 = x * x;
-    const double *q0 = s->q + (size_t)lo * nd, *q1 = q0 + nd;
-    const double *u0 = s->u + (size_t)lo * nd, *u1 = u0 + nd;
-    const double *a0 = s->udot + (size_t)lo * nd, *a1 = a0 + nd;
+    const double *q0 = s->q + (size_t)lo * nd, *q1 = s->q + (size_t)hi * nd;
+    const double *u0 = s->u + (size_t)lo * nd, *u1 = s->u + (size_t)hi * nd;
+    const double *a0 = s->udot + (size_t)lo * nd, *a1 = s->udot + (size_t)hi * nd;
     if (h >= SO_SWING_MONOMIAL_H) {
         for (int i = 0; i < nd; i++) {
             double p0 = q0[i], p1 = q1[i];
@@ -331,6 +324,22 @@ void so_swing_eval_at(const so_traj *s, int *cursor, double t, double *q, double
         if (u) u[i] = dq / h * D5 + u0[i] * D1 + u1[i] * D4 + h * (a0[i] * D2 + a1[i] * D3);
         if (udot) udot[i] = (dq / h * E5 + u0[i] * E1 + u1[i] * E4) / h + a0[i] * E2 + a1[i] * E3;
     }
+}
+
+void so_swing_eval_at(const so_traj *s, int *cursor, double t, double *q, double *u, double *udot)
+{
+    int n = s->n, nd = s->ndof;
+    if (n == 1 || t <= s->t[0] || t >= s->t[n - 1]) {
+        int r = (n == 1 || t <= s->t[0]) ? 0 : n - 1;
+        for (int i = 0; i < nd; i++) {
+            if (q) q[i] = s->q[(size_t)r * nd + i];
+            if (u) u[i] = s->u[(size_t)r * nd + i];
+            if (udot) udot[i] = s->udot[(size_t)r * nd + i];
+        }
+        return;
+    }
+    int lo = swing_interval(s, cursor, t);
+    hermite_eval(s, lo, lo + 1, t, q, u, udot);
 }
 
 void so_swing_eval(const so_traj *s, double t, double *q, double *u, double *udot)
@@ -366,23 +375,71 @@ static double knots_excess(const so_traj *s, int stride, const double *tol)
     return worst;
 }
 
+/* the next row after a: a + stride, or the last row when that passes it
+ * or leaves less than stride / 2 rows to it */
+static int rows_next(int n, int stride, int a);
+
+/* How far the quintic through the knots at stride `stride` misses the
+ * rows between them, relative to the tolerances: the largest over knot
+ * intervals, coordinates and the rows a quarter, a half and three quarters
+ * of the way through each interval of |q - q_r| / tq, |u - u_r| / tu and
+ * |udot - udot_r| / ta (O(n / stride) evaluations). */
+static double knots_miss(const so_traj *s, int stride, double tq, double tu, double ta)
+{
+    const int n = s->n, nd = s->ndof;
+    double worst = 0;
+    for (int a = 0; a < n - 1;) {
+        int b = rows_next(n, stride, a), last = a;
+        for (int k = 1; k <= 3; k++) {
+            int r = a + (int)((long)(b - a) * k / 4);
+            if (r <= last || r >= b) continue;
+            last = r;
+            double q[SO_MAX_DOF], u[SO_MAX_DOF], ad[SO_MAX_DOF];
+            hermite_eval(s, a, b, s->t[r], q, u, ad);
+            for (int i = 0; i < nd; i++) {
+                size_t ri = (size_t)r * nd + i;
+                double e = fmax(fabs(q[i] - s->q[ri]) / tq, fmax(fabs(u[i] - s->u[ri]) / tu, fabs(ad[i] - s->udot[ri]) / ta));
+                if (e > worst || !(e == e)) worst = e == e ? e : HUGE_VAL;
+            }
+        }
+        a = b;
+    }
+    return worst;
+}
+
 int so_swing_knots(const so_traj *s, so_traj **out, int *stride_out, so_error *err)
 {
     const int n = s->n, nd = s->ndof;
     *out = NULL;
     if (stride_out) *stride_out = 1;
     if (n < 3) return SO_OK;
-    double tol[SO_MAX_DOF], amax = 1e-2;
-    for (size_t r = 0; r < (size_t)n * nd; r++) amax = fmax(amax, fabs(s->udot[r]));
+    double tol[SO_MAX_DOF], amax = 1e-2, umax = 1e-2, qspan = 1e-2;
+    for (size_t r = 0; r < (size_t)n * nd; r++) {
+        amax = fmax(amax, fabs(s->udot[r]));
+        umax = fmax(umax, fabs(s->u[r]));
+    }
+    for (int i = 0; i < nd; i++) {
+        double lo = s->q[i], hi = s->q[i];
+        for (int r = 1; r < n; r++) {
+            lo = fmin(lo, s->q[(size_t)r * nd + i]);
+            hi = fmax(hi, s->q[(size_t)r * nd + i]);
+        }
+        qspan = fmax(qspan, hi - lo);
+    }
     for (int i = 0; i < nd; i++) tol[i] = SO_SWING_KNOT_REL * amax;
-    /* noise falls as 1/stride^2: double while it does (by half at least);
-     * data that are rough rather than noisy (the excess does not fall)
-     * keep every row */
+    /* Double the stride while the knots still reproduce the rows between
+     * them within SO_SWING_KNOT_REL (of the largest |udot|, |u| and span
+     * of q: smooth rows, however dense, thin until the interpolation error
+     * shows), or while they are noisy and a doubling at least halves the
+     * noise (noise falls as 1/stride^2); data that are rough rather than
+     * noisy keep every row. */
     int stride = 1;
     double e = knots_excess(s, 1, tol);
-    for (int st = 2; e > 1.0 && st <= (n - 1) / 4; st *= 2) {
+    for (int st = 2; st <= (n - 1) / 4; st *= 2) {
         double e2 = knots_excess(s, st, tol);
-        if (!(e2 < 0.5 * e)) break;
+        int noisy = e > 1.0 && e2 < 0.5 * e;
+        if (!noisy && !(knots_miss(s, st, SO_SWING_KNOT_REL * qspan, SO_SWING_KNOT_REL * umax, SO_SWING_KNOT_REL * amax) <= 1.0))
+            break;
         stride = st;
         e = e2;
     }

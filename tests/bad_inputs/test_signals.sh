@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Issue 13 item 5: every command stops on SIGINT/SIGTERM.  Each command is
 # started on an input big enough to be still running after DELAY seconds
-# (a 200,000-row motion file, a 12,801-node mesh, a sweep of slow points),
+# (a 200,000-row motion file, a 12,801-node mesh, a sweep of slow points;
+# the passive search on 20,000 rows with a 101 x 101 grid at rtol 1e-9,
+# some 15 s: the search itself no longer grows with the rows),
 # signalled, and then:
 #   - exit status 3;
 #   - no file in its directory that was not there before, other than the
@@ -28,6 +30,8 @@ cat > passive_big.ini <<EOF
 task = passive
 data = $tmp/mid.mot
 [passive]
+grid = 101
+rtol-grid = 1e-9
 out = res.mot
 plot = res.png
 summary = res.json
@@ -93,7 +97,7 @@ run() {
 
 B=$tmp/big.mot M=$tmp/mid.mot
 run passive_read INT 0.3 passive --data "$B" --out res.mot --plot res.png --summary res.json
-run passive INT 3 passive --data "$M" --out res.mot --plot res.png --summary res.json
+run passive INT 3 passive --data "$M" --grid 101 --rtol-grid 1e-9 --out res.mot --plot res.png --summary res.json
 run forward TERM 0.5 forward --data "$B" --rtol 1e-13 --atol 1e-15 --out res.mot --plot none --summary res.json
 run inverse INT 0.3 inverse --data "$B" --out res.mot --plot res.png --summary res.json
 run track INT 3 track --data "$M" --out res.mot --plot res.png --summary res.json

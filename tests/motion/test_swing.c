@@ -268,6 +268,38 @@ static void test_hermite(void)
     so_traj_delete(s);
 }
 
+/* How far the interpolant through the knots k misses every row of s,
+ * relative to so_swing_knots' tolerances (SO_SWING_KNOT_REL times the
+ * largest |udot|, |u| and span of q, each at least 1e-2): the largest of
+ * |q - q_r| / tq, |u - u_r| / tu, |udot - udot_r| / ta over rows and
+ * coordinates. */
+static double knots_miss_every_row(const so_traj *s, const so_traj *k)
+{
+    const int n = s->n, nd = s->ndof;
+    double amax = 1e-2, umax = 1e-2, span = 1e-2, worst = 0;
+    for (int i = 0; i < nd; i++) {
+        double lo = s->q[i], hi = s->q[i];
+        for (int r = 0; r < n; r++) {
+            amax = fmax(amax, fabs(s->udot[(size_t)r * nd + i]));
+            umax = fmax(umax, fabs(s->u[(size_t)r * nd + i]));
+            lo = fmin(lo, s->q[(size_t)r * nd + i]);
+            hi = fmax(hi, s->q[(size_t)r * nd + i]);
+        }
+        span = fmax(span, hi - lo);
+    }
+    for (int r = 0; r < n; r++) {
+        double q[SO_MAX_DOF], u[SO_MAX_DOF], a[SO_MAX_DOF];
+        so_swing_eval(k, s->t[r], q, u, a);
+        for (int i = 0; i < nd; i++) {
+            size_t ri = (size_t)r * nd + i;
+            worst = fmax(worst, fabs(q[i] - s->q[ri]) / (SO_SWING_KNOT_REL * span));
+            worst = fmax(worst, fabs(u[i] - s->u[ri]) / (SO_SWING_KNOT_REL * umax));
+            worst = fmax(worst, fabs(a[i] - s->udot[ri]) / (SO_SWING_KNOT_REL * amax));
+        }
+    }
+    return worst;
+}
+
 /* Issue 17 item 1: rows closer than 1 ms.  1 + sin(t) at h = 1e-4 s:
  * q, u and udot must be continuous at every row to rounding (the monomial
  * coefficients used before jumped by about 30 eps |q| / h^2 = 1.3e-6 rad/s^2
@@ -303,12 +335,22 @@ static void test_dense(const so_model *m)
            "h = 1e-4: C2 at every row to rounding: jumps q %.2g (< 1e-15), u %.2g (< 1e-12), udot %.2g (< 1e-8)",
            jq, ju, ja);
     tap_ok(ea < 1e-6, "h = 1e-4: udot inside the intervals within %.2g of -sin (< 1e-6)", ea);
-    /* consistent rows keep every row as a knot */
+    /* consistent rows of a smooth motion thin until the interpolation
+     * error shows: here to the limit of 4 intervals (stride 1024, H =
+     * 0.1024 s), where the quintic's udot error, 0.375 H^4 / 720 = 5.7e-8,
+     * is still far below SO_SWING_KNOT_REL max|udot| = 4e-6.  The knots
+     * are chosen on three rows per interval; every row is checked here,
+     * against twice the tolerance. */
     so_traj *k = NULL;
     int stride = 0;
     so_error err = {0};
     int rc = so_swing_knots(s, &k, &stride, &err);
-    tap_ok(rc == SO_OK && !k && stride == 1, "consistent rows at h = 1e-4: every row a knot (stride %d)", stride);
+    double miss = k ? knots_miss_every_row(s, k) : HUGE_VAL;
+    tap_ok(rc == SO_OK && k && stride == 1024 && miss <= 2.0,
+           "consistent rows at h = 1e-4: knots every %d rows (1024, the limit of 4 intervals), every row "
+           "reproduced to %.2g of the tolerance (<= 2)", stride, miss);
+    so_traj_delete(k);
+    k = NULL;
     /* the same rows printed to 8 significant digits: the noise (up to
      * 5e-8) amplified by 5.8 / h^2 would be some 30 rad/s^2 inside every
      * interval, against max |udot| = 0.4; the knots thin, here to the
@@ -343,7 +385,14 @@ static void test_dense(const so_model *m)
     stride = 0;
     rc = so_swing_default(m, &d, &err);
     if (!rc) rc = so_swing_knots(d, &k, &stride, &err);
-    tap_ok(rc == SO_OK && !k && stride == 1, "the built-in swing: every row a knot (stride %d)", stride);
+    /* 101 rows 4.1 ms apart: through every other row the quintic misses the
+     * rows between by 2.2e-6 of max|udot| (below SO_SWING_KNOT_REL), through
+     * every fourth by 3.3e-5 (above); measured with tools outside this test
+     * and checked here at every row */
+    miss = k ? knots_miss_every_row(d, k) : HUGE_VAL;
+    tap_ok(rc == SO_OK && k && stride == 2 && miss <= 1.0,
+           "the built-in swing: knots every %d rows (2), every row reproduced to %.2g of the tolerance (<= 1)",
+           stride, miss);
     so_traj_delete(k);
     so_traj_delete(d);
 }

@@ -263,8 +263,10 @@ static so_traj *resampled(int R)
 
 /* Issue 17 item 1: the same swing at 101, 201 and 3201 rows.  Resampled
  * at 100 k + 1 rows from the 101-row quintic interpolant, every case has
- * the same prescribed motion (a quintic Hermite reproduces the quintic of
- * each original interval), so only the objective's quadrature changes:
+ * the same prescribed motion to SO_SWING_KNOT_REL (a quintic Hermite
+ * reproduces the quintic of each original interval, and the knots thin
+ * until it misses the rows by that much), so only the objective's
+ * quadrature changes:
  * f_N = (1/N) sum_k e(t_k)^2, a Riemann sum whose endpoint terms make it
  * differ from the time average by c/N + O(1/N^2).  Hence the answer moves
  * with N as u_N = u_inf + b/N + O(1/N^2) (observed u_101 - u_3201 = -0.56
@@ -277,7 +279,8 @@ static so_traj *resampled(int R)
 static void test_rows(void)
 {
     static const int R[3] = {101, 201, 3201};
-    double u[3][2];
+    double u[3][2], p0[SO_MAX_DOF] = {0};
+    long steps[3] = {0};
     int ok = 1;
     for (int c = 0; c < 3; c++) {
         so_traj *s = resampled(R[c]);
@@ -290,9 +293,31 @@ static void test_rows(void)
         u[c][0] = res.init_u[res.free_dof[0]] * DEG;
         u[c][1] = res.init_u[res.free_dof[1]] * DEG;
         tap_ok(rc == SO_OK, "%d rows: converged (%s), hip %.4f knee %.4f deg/s", R[c], err.msg, u[c][0], u[c][1]);
+        if (c == 0) memcpy(p0, res.init_u, sizeof p0);
+        /* the work of one polish simulation (rtol 1e-8, sensitivities) at
+         * the 101-row answer */
+        double f, g[SO_MAX_DOF], H[SO_MAX_DOF * SO_MAX_DOF];
+        so_sim_result sim;
+        if (so_passive_objective(model, s, &o, p0, &f, g, H, &sim, &err) == SO_OK) {
+            steps[c] = sim.steps;
+            so_sim_result_free(&sim);
+        }
         so_passive_result_free(&res);
         so_traj_delete(s);
     }
+    /* Issue 17 item 1: the integrator takes the steps the dynamics need,
+     * whatever the rows.  The knots of the prescribed motion thin until
+     * their interpolant misses the rows by SO_SWING_KNOT_REL, so 201 and
+     * 3201 rows of the same motion end with about as many knots as 101
+     * (every 2nd of 101, 8.2 ms apart).  Measured 288, 296 and 285 steps.
+     * With every row a knot (the previous so_swing_knots on these rows)
+     * the third derivative of the prescribed motion jumped at every row,
+     * each jump cost CVODES an error-test failure and its order, and one
+     * simulation took 580 steps at 101 rows and 1219 at 201.  Bound: 1.25 x
+     * the 101-row count. */
+    tap_ok(steps[0] > 0 && steps[1] <= 1.25 * steps[0] && steps[2] <= 1.25 * steps[0],
+           "one polish simulation: %ld, %ld and %ld integrator steps at 101, 201 and 3201 rows (each <= 1.25 x "
+           "the first)", steps[0], steps[1], steps[2]);
     if (!ok) return;
     for (int j = 0; j < 2; j++) {
         double lim[2];
