@@ -84,6 +84,12 @@ typedef struct so_sim_opts {
      * that simulates the same swing many times makes it once).  The
      * output times are the swing's rows either way. */
     const so_traj *knots;
+    /* 1: the sensitivities are integrated (so the steps are the same as
+     * with them stored) but not kept: res->nsens 0, dq_dp and du_dp NULL.
+     * For a caller that wants the trajectory of a simulation whose
+     * derivatives it already has (the passive result at a million rows:
+     * 0.22 GB fewer). */
+    int sens_unstored;
 } so_sim_opts;
 
 void so_sim_defaults(so_sim_opts *o);

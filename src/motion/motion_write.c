@@ -11,6 +11,7 @@
 #include "swingopt/motion.h"
 #include "swingopt/swing.h"
 
+#include <stdint.h>
 #include <stdlib.h>
 #include <math.h>
 #include <stdio.h>
@@ -24,92 +25,167 @@ static double out_scale(const so_motion *mo, int c)
 }
 
 /* x as printf's "%.10g" writes it, into b (32 bytes); returns the length.
- * The ten significant digits come from one long double scaling of x by a
- * power of ten (exact for 10^k, k <= 27; relative error 2^-64 of the
- * product, so the digit string is off by at most 1e-9 units of the last
- * digit): when the discarded part lies within 1e-6 of a half, printf
- * itself decides (its rounding of the exact binary value).  The same
- * bytes as printf, about ten times faster: at a million rows printf was
- * most of the writing time. */
+ *
+ * First in double: y = |x| 10^k below (10^k exact for k <= 22) is
+ * rounded once, so its error is below half an ulp of 10^10, 1e-6; when
+ * y's fraction is more than 1e-5 from a half, its nearest integer is the
+ * ten digits.  Otherwise (about one value in 50,000) exact integer
+ * arithmetic decides, so no case is left to printf: with
+ * x = m 2^e (m < 2^53) and k = 9 - X where X = floor(log10 |x|), the ten
+ * significant digits are the integer part of y = |x| 10^k = m 5^k
+ * 2^(e+k), rounded as printf rounds the exact binary value in the default
+ * rounding mode (C11 7.21.6.1p13 leaves the last digit to the current
+ * rounding mode; glibc rounds to nearest, an exact half to even).  For
+ * 1e-15 <= |x| < 1e10, 0 <= k <= 24, m 5^k < 2^53 5^24 < 2^109 fits an
+ * unsigned 128-bit integer, and y's fraction is its low -(e+k) <= 79 bits;
+ * for 1e10 <= |x| < 1e15, y = m / (5^-k 2^(-k-e)) by one 128-bit division.
+ * X is estimated from the binary exponent (floor((e2-1) log10 2), at most
+ * one too small) and corrected from the size of y.  Zero, non-finite and
+ * magnitudes outside [1e-15, 1e15) go to snprintf (only zero in practice,
+ * written here).  At a million rows of 25 columns this is about 20 times
+ * cheaper than snprintf (tests/motion/test_motion_io.c compares it with
+ * printf on random, tie and boundary values). */
+__extension__ typedef unsigned __int128 u128;
+
 static int fmt_g10(char *b, double x)
 {
-    static const long double p10[28] = {1e0L,  1e1L,  1e2L,  1e3L,  1e4L,  1e5L,  1e6L,
-                                        1e7L,  1e8L,  1e9L,  1e10L, 1e11L, 1e12L, 1e13L,
-                                        1e14L, 1e15L, 1e16L, 1e17L, 1e18L, 1e19L, 1e20L,
-                                        1e21L, 1e22L, 1e23L, 1e24L, 1e25L, 1e26L, 1e27L};
+    static const uint64_t p5[25] = {
+        1ULL, 5ULL, 25ULL, 125ULL, 625ULL, 3125ULL, 15625ULL, 78125ULL, 390625ULL, 1953125ULL,
+        9765625ULL, 48828125ULL, 244140625ULL, 1220703125ULL, 6103515625ULL, 30517578125ULL,
+        152587890625ULL, 762939453125ULL, 3814697265625ULL, 19073486328125ULL, 95367431640625ULL,
+        476837158203125ULL, 2384185791015625ULL, 11920928955078125ULL, 59604644775390625ULL};
+    static const double p10[38] = {1e-15, 1e-14, 1e-13, 1e-12, 1e-11, 1e-10, 1e-9, 1e-8, 1e-7, 1e-6,
+                                   1e-5,  1e-4,  1e-3,  1e-2,  1e-1,  1e0,   1e1,  1e2,  1e3,  1e4,
+                                   1e5,   1e6,   1e7,   1e8,   1e9,   1e10,  1e11, 1e12, 1e13, 1e14,
+                                   1e15,  1e16,  1e17,  1e18,  1e19,  1e20,  1e21, 1e22};
+    static const char d2[200 + 1] = "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+                                    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+                                    "8081828384858687888990919293949596979899";
+    if (x == 0.0) {
+        if (signbit(x)) {
+            memcpy(b, "-0", 3);
+            return 2;
+        }
+        memcpy(b, "0", 2);
+        return 1;
+    }
     double ax = fabs(x);
-    if (x == 0.0 || !isfinite(x) || ax < 1e-15 || ax >= 1e15) return snprintf(b, 32, NUM_FMT, x);
-    /* floor(log10(ax)) from the binary exponent (within one; corrected
-     * below by the size of y) */
-    int e2;
-    frexp(ax, &e2);
-    int X = (int)floor((e2 - 1) * 0.30102999566398120);
-    int k = 9 - X;
-    long double y = k >= 0 ? (long double)ax * p10[k] : (long double)ax / p10[-k];
-    while (y >= 1e10L) {             /* X one too small: one digit long */
+    if (!isfinite(x) || ax < 1e-15 || ax >= 1e15) return snprintf(b, 32, NUM_FMT, x);
+    uint64_t bits;
+    memcpy(&bits, &ax, sizeof bits);
+    int ef = (int)(bits >> 52);                     /* normal: 1e-15 > 2^-1022 */
+    uint64_t m = (bits & ((1ULL << 52) - 1)) | (1ULL << 52);
+    int e = ef - 1075;                              /* ax = m 2^e */
+    int X = ((ef - 1023) * 78913) >> 18;            /* floor((e2-1) log10 2), e2-1 = ef-1023 */
+    if (ax >= p10[X + 16]) X++;                     /* mostly exact now; checked below */
+    uint64_t fl;
+    int up;
+    for (;;) {
+        int k = 9 - X;
+        if (k > 24 || k < -5) return snprintf(b, 32, NUM_FMT, x);  /* not reached */
+        if (k <= 22) {
+            /* y in double: 10^k exact, one rounding, |error| < 2^-53 y
+             * < 1.2e-6; trusted where the fraction is 1e-5 from a half */
+            double y = k >= 0 ? ax * p10[k + 15] : ax / p10[k + 15];
+            if (y >= 1e9 && y < 1e10) {
+                uint64_t f = (uint64_t)y;           /* floor: y > 0 */
+                double r = y - (double)f;           /* exact */
+                if (fabs(r - 0.5) > 1e-5) {
+                    fl = f;
+                    up = r > 0.5;
+                    break;
+                }
+            }
+        }
+        if (k >= 0) {
+            u128 A = (u128)m * p5[k];
+            int s = -(e + k);                       /* y = A 2^-s, s <= 80 */
+            if (s <= 0) {
+                fl = (uint64_t)(A << -s);           /* y < 10^11 here: an integer */
+                up = 0;
+            } else {
+                u128 frac = A & (((u128)1 << s) - 1);
+                u128 half = (u128)1 << (s - 1);
+                fl = (uint64_t)(A >> s);
+                up = frac > half || (frac == half && (fl & 1));
+            }
+        } else {
+            uint64_t D = p5[-k] << (-k - e);        /* 4 <= -k-e <= 24: D < 2^37 */
+            fl = m / D;
+            uint64_t r2 = 2 * (m % D);
+            up = r2 > D || (r2 == D && (fl & 1));
+        }
+        if (fl >= 10000000000ULL) X++;             /* estimate one too small */
+        else if (fl < 1000000000ULL) X--;           /* (cannot happen twice) */
+        else break;
+    }
+    uint64_t d = fl + (uint64_t)up;
+    if (d == 10000000000ULL) {                      /* rounded up to 10^10 */
+        d = 1000000000ULL;
         X++;
-        k--;
-        y = k >= 0 ? (long double)ax * p10[k] : (long double)ax / p10[-k];
     }
-    while (y < 1e9L) {               /* X one too large: one digit short */
-        X--;
-        k++;
-        if (k > 27) return snprintf(b, 32, NUM_FMT, x);
-        y = k >= 0 ? (long double)ax * p10[k] : (long double)ax / p10[-k];
-    }
-    long double fl = floorl(y), fr = y - fl;
-    if (fabsl(fr - 0.5L) < 1e-6L) return snprintf(b, 32, NUM_FMT, x);
-    unsigned long long d = (unsigned long long)fl + (fr > 0.5L);
-    if (d < 1000000000ULL) {         /* log10 rounded up: one digit short */
-        return snprintf(b, 32, NUM_FMT, x);
-    }
-    if (d >= 10000000000ULL) {       /* rounded up to 10^10 */
-        d /= 10;
-        X++;
-    }
-    char dig[10];
-    for (int i = 9; i >= 0; i--, d /= 10) dig[i] = (char)('0' + d % 10);
+    /* the ten digits, then copies of fixed size (from a zero-padded
+     * buffer; b has room) instead of loops of variable length */
+    char dig[32];
+    memset(dig + 10, '0', sizeof dig - 10);
+    for (int i = 8; i >= 0; i -= 2, d /= 100) memcpy(dig + i, d2 + 2 * (d % 100), 2);
     int nd = 10;
     while (nd > 1 && dig[nd - 1] == '0') nd--;
-    int n = 0;
-    if (x < 0) b[n++] = '-';
+    char *p = b;
+    if (x < 0) *p++ = '-';
+    int n;
     if (X < -4 || X >= 10) {
-        b[n++] = dig[0];
-        if (nd > 1) {
-            b[n++] = '.';
-            for (int i = 1; i < nd; i++) b[n++] = dig[i];
-        }
+        p[0] = dig[0];
+        p[1] = '.';
+        memcpy(p + 2, dig + 1, 9);
+        n = nd > 1 ? nd + 1 : 1;
         int ex = X < 0 ? -X : X;
-        b[n++] = 'e';
-        b[n++] = X < 0 ? '-' : '+';
-        if (ex >= 10) b[n++] = (char)('0' + ex / 10);
-        else b[n++] = '0';
-        b[n++] = (char)('0' + ex % 10);
+        p[n++] = 'e';
+        p[n++] = X < 0 ? '-' : '+';
+        p[n++] = (char)('0' + ex / 10);
+        p[n++] = (char)('0' + ex % 10);
     } else if (X >= 0) {
-        for (int i = 0; i <= X; i++) b[n++] = i < nd ? dig[i] : '0';
-        if (nd > X + 1) {
-            b[n++] = '.';
-            for (int i = X + 1; i < nd; i++) b[n++] = dig[i];
-        }
+        memcpy(p, dig, 10);
+        p[X + 1] = '.';
+        memcpy(p + X + 2, dig + X + 1, 10);
+        n = nd > X + 1 ? nd + 1 : X + 1;
     } else {
-        b[n++] = '0';
-        b[n++] = '.';
-        for (int i = 0; i < -X - 1; i++) b[n++] = '0';
-        for (int i = 0; i < nd; i++) b[n++] = dig[i];
+        memcpy(p, "0.000", 5);
+        memcpy(p + 1 - X, dig, 10);     /* after -X-1 zeros */
+        n = 1 - X + nd;
     }
+    n += (int)(p - b);
     b[n] = '\0';
     return n;
 }
 
+/* The rows, formatted into a 64 KiB buffer handed to fwrite whole (stdio
+ * passes a block of its buffer's size or more straight to write(2), so
+ * the bytes are copied once); each column's scale to degrees is looked up
+ * once, not per value (the same product, so the same bits). */
 static void write_rows(FILE *fp, const so_motion *mo, int to_degrees)
 {
-    char line[4096];            /* a row, flushed when it could overflow */
+    enum { BUF = 1 << 16 };
+    char *line = malloc(BUF);
+    double *scale = malloc((size_t)mo->ncol * sizeof *scale);
+    char small[4096];
+    size_t cap = BUF;
+    if (!line || !scale) {      /* keep going with a small buffer */
+        free(line);
+        line = small;
+        cap = sizeof small;
+    }
     size_t len = 0;
+    for (int c = 0; c < mo->ncol; c++) {
+        double s = to_degrees ? out_scale(mo, c) : 1.0;
+        if (scale) scale[c] = s;
+    }
     for (int r = 0; r < mo->nrow; r++) {
+        const double *row = mo->v + (size_t)r * (size_t)mo->ncol;
         for (int c = 0; c < mo->ncol; c++) {
-            double x = so_motion_get(mo, r, c) * (to_degrees ? out_scale(mo, c) : 1.0);
+            double x = row[c] * (scale ? scale[c] : (to_degrees ? out_scale(mo, c) : 1.0));
             if (x == 0.0) x = 0.0; /* no "-0" */
-            if (len > sizeof line - 40) {
+            if (len > cap - 40) {
                 fwrite(line, 1, len, fp);
                 len = 0;
             }
@@ -119,6 +195,8 @@ static void write_rows(FILE *fp, const so_motion *mo, int to_degrees)
         line[len++] = '\n';
     }
     fwrite(line, 1, len, fp);
+    if (line != small) free(line);
+    free(scale);
 }
 
 static int check_table(const char *path, const so_motion *mo, so_error *err)

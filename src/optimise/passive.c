@@ -183,7 +183,8 @@ static void objective_sample(int k, int N, int row, double t, const double *y, c
     }
 }
 
-/* One simulation at p.  Returns 0, or the so_simulate error (w->err). */
+/* One simulation at p.  Returns 0, or the so_simulate error (w->err).
+ * With keep and f NULL, only the trajectory is wanted: no objective. */
 static int evaluate(worker *w, const double *p, double rtol, int sens, double *f, double *g, double *H,
                     so_sim_result *keep)
 {
@@ -196,6 +197,7 @@ static int evaluate(worker *w, const double *p, double rtol, int sens, double *f
         so.init_u[c->fd[j]] = p[j];
     }
     so.nsens = sens ? c->nf : 0;
+    so.sens_unstored = keep && !f;     /* finish: the trajectory only */
     so_sim_result r;
     w->sims++;
     if (sens) w->sens_sims++;
@@ -218,6 +220,10 @@ static int evaluate(worker *w, const double *p, double rtol, int sens, double *f
         return rc;
     }
     if (keep) {
+        if (!f) {               /* the trajectory only (finish) */
+            *keep = r;
+            return 0;
+        }
         objective_of(c, &r, f, sens ? g : NULL, sens ? H : NULL);
         *keep = r;
     } else {
@@ -1345,10 +1351,11 @@ static int finish(const pctx *c, worker *pw, int lfailed, const so_error *lerr, 
         res->sim = pw->best_sim;
         memset(&pw->best_sim, 0, sizeof pw->best_sim);
     } else {
-        double f, g[NF_MAX], H[NF_MAX * NF_MAX];
+        /* its objective was found with it: not summed again (a pass
+         * over every row, 0.2 s at a million) */
         worker tw;
         worker_init(&tw, c, pw->best_rtol, 0);
-        if (evaluate(&tw, pw->best_p, pw->best_rtol, pw->best_sens, &f, g, H, &res->sim))
+        if (evaluate(&tw, pw->best_p, pw->best_rtol, pw->best_sens, NULL, NULL, NULL, &res->sim))
             memset(&res->sim, 0, sizeof res->sim);
     }
     worker_free(pw);

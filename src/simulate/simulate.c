@@ -380,8 +380,9 @@ int so_simulate(const so_model *m, const so_traj *swing, const so_sim_opts *o,
     res->traj.ndof = n;
     so_traj_label(&res->traj, m);
     snprintf(res->traj.source, sizeof res->traj.source, "simulation");
-    res->nsens = o->nsens;
-    if (o->nsens && !o->sample) {
+    const int store_sens = o->nsens && !o->sample && !o->sens_unstored;
+    res->nsens = o->sens_unstored && !o->sample ? 0 : o->nsens;
+    if (store_sens) {
         res->dq_dp = calloc((size_t)nout * o->nsens * n, sizeof(double));
         res->du_dp = calloc((size_t)nout * o->nsens * n, sizeof(double));
     }
@@ -399,7 +400,7 @@ int so_simulate(const so_model *m, const so_traj *swing, const so_sim_opts *o,
     SUNLinearSolver LS = NULL;
     int rc = SO_OK;
     if (traj_rc || !c.d || !c.dc ||
-        (o->nsens && !o->sample && (!res->dq_dp || !res->du_dp))) {
+        (store_sens && (!res->dq_dp || !res->du_dp))) {
         rc = so_error_set(err, SO_EENV, "out of memory");
         goto done;
     }
@@ -625,8 +626,9 @@ void so_sim_error(const so_model *m, const so_traj *swing, const so_sim_result *
     for (int i = 0; i < n; i++) rms[i] = max[i] = 0.0;
     double q[SO_MAX_DOF];
     const so_traj *tr = &r->traj;
+    int cursor = 0;             /* times ascend: the interval walks, no bisection per row */
     for (int k = 0; k < tr->n; k++) {
-        so_swing_eval(swing, tr->t[k], q, NULL, NULL);
+        so_swing_eval_at(swing, &cursor, tr->t[k], q, NULL, NULL);
         for (int i = 0; i < n; i++) {
             double e = fabs(tr->q[(size_t)k * n + i] - q[i]);
             rms[i] += e * e;

@@ -116,6 +116,35 @@ static void test_sensitivity(void)
     /* dq/du0 = t + O(t^2): at the first output (t = 0.02 s) within 10 % */
     TAP_NEAR(r.dq_dp[(1 * 2 + 0) * 6 + 3], r.traj.t[1], 0.1 * r.traj.t[1],
              "dq_hip/du_hip(0) ~ t at the first output");
+    /* sens_unstored: the same integration (sensitivities in the error
+     * test), so the same trajectory to the bit, without dq_dp, du_dp */
+    {
+        so_sim_opts o3 = o;
+        o3.sens_unstored = 1;
+        so_sim_result r3;
+        rc = so_simulate(m, NULL, &o3, &r3, &err);
+        size_t nq = (size_t)r.traj.n * 6;
+        int same = rc == 0 && r3.traj.n == r.traj.n && r3.steps == r.steps &&
+                   !memcmp(r3.traj.t, r.traj.t, (size_t)r.traj.n * sizeof(double)) &&
+                   !memcmp(r3.traj.q, r.traj.q, nq * sizeof(double)) &&
+                   !memcmp(r3.traj.u, r.traj.u, nq * sizeof(double)) &&
+                   !memcmp(r3.traj.udot, r.traj.udot, nq * sizeof(double)) &&
+                   !memcmp(r3.traj.tau, r.traj.tau, nq * sizeof(double));
+        tap_ok(same && r3.nsens == 0 && !r3.dq_dp && !r3.du_dp,
+               "sensitivities integrated but not stored: the same %d outputs bit for bit (%ld steps), "
+               "no dq_dp/du_dp (rc %d)", r3.traj.n, (long)r3.steps, rc);
+        /* and without sensitivities at all the steps differ (else the
+         * test above would not tell the two apart) */
+        so_sim_opts o4 = o;
+        o4.nsens = 0;
+        so_sim_result r4;
+        rc = so_simulate(m, NULL, &o4, &r4, &err);
+        tap_ok(rc == 0 && (r4.steps != r.steps || memcmp(r4.traj.q, r.traj.q, nq * sizeof(double))),
+               "without sensitivities the integration differs (%ld vs %ld steps)", (long)r4.steps,
+               (long)r.steps);
+        if (!rc) so_sim_result_free(&r4);
+        so_sim_result_free(&r3);
+    }
     so_sim_result_free(&r);
     so_model_free(m);
 }

@@ -279,6 +279,89 @@ static void test_round_trips(void)
     so_motion_free(a);
 }
 
+/* --- the writer's numbers, byte for byte against printf ---------------- */
+
+static unsigned long long xs_state = 88172645463325252ULL;
+static unsigned long long xs_next(void)
+{
+    xs_state ^= xs_state << 13;
+    xs_state ^= xs_state >> 7;
+    xs_state ^= xs_state << 17;
+    return xs_state;
+}
+
+/* The writers format numbers themselves (src/motion/motion_write.c,
+ * fmt_g10), not with printf: every value must come out as printf's
+ * "%.10g" would write it.  Values: magnitudes uniform in log over
+ * [1e-17, 1e17] (both signs; outside [1e-15, 1e15) the writer hands over
+ * to printf), random bit patterns (every finite exponent), exact ties at
+ * the tenth digit (q + 1/2) 10^e and (q + 1/2) 2^-s, where the last digit
+ * is rounded to even, each with its two neighbours, and the edges of the
+ * writer's cases (10^k, 9.9999999995 10^k, ...). */
+static void test_writer_digits(void)
+{
+    enum { NBASE = 60000, NROW = 3 * NBASE + 64 };
+    static const char *const labels[1] = {"time"};
+    so_motion *mo = so_motion_create(NROW, 1, labels);
+    int r = 0;
+    for (int i = 0; i < NBASE; i++) {
+        unsigned long long b = xs_next();
+        double x;
+        switch (i % 4) {
+        case 0:
+            x = pow(10.0, -17.0 + 34.0 * (double)(b >> 11) / 9007199254740992.0);
+            if (b & 1) x = -x;
+            break;
+        case 1:
+            memcpy(&x, &b, sizeof x);
+            if (!isfinite(x)) x = 1.0;
+            break;
+        case 2:
+            x = ((double)(xs_next() % 100000000000ULL) + 0.5) * pow(10.0, (double)((int)(b % 40) - 20));
+            break;
+        default:
+            x = ldexp((double)(xs_next() % 20000000000ULL) + 0.5, -(int)(b % 60));
+            break;
+        }
+        so_motion_set(mo, r++, 0, x);
+        so_motion_set(mo, r++, 0, nextafter(x, 0.0));
+        so_motion_set(mo, r++, 0, nextafter(x, INFINITY));
+    }
+    static const double edge[] = {1234567890.5, 1234567891.5, 0.5, 2.5, 9999999999.5, 9999999998.5,
+                                  12345678905.0, 12345678915.0, 1e15, 9.9999999995e14, 1e-15,
+                                  9.99999999995e-5, 9.9999999995e-5, 1e-4, 1e10, 1e9, 0.1, 1.0 / 3,
+                                  0.0, 5e-324, 1e300, 1.5e-15, 123456789012345678.0};
+    for (size_t i = 0; i < sizeof edge / sizeof *edge && r + 2 < NROW; i++) {
+        so_motion_set(mo, r++, 0, edge[i]);
+        so_motion_set(mo, r++, 0, -nextafter(edge[i], 1e308));
+    }
+    mo->nrow = r;
+    char p[512];
+    snprintf(p, sizeof p, "%s/digits.dat", tmpdir);
+    so_error err = {0};
+    int rc = so_motion_write_dat(p, mo, &err);
+    tap_ok(rc == SO_OK, "%d values written (rc %d: %s)", r, rc, err.msg);
+    FILE *fp = fopen(p, "r");
+    int differ = 0, lines = 0;
+    char line[128], want[64], first[400] = "";
+    while (fp && fgets(line, sizeof line, fp)) {
+        line[strcspn(line, "\n")] = '\0';
+        if (lines < r) {
+            double x = so_motion_get(mo, lines, 0);
+            snprintf(want, sizeof want, "%.10g", x == 0.0 ? 0.0 : x);
+            if (strcmp(line, want)) {
+                if (!differ++)
+                    snprintf(first, sizeof first, " (first: %.17g written '%s', printf '%s')", x, line, want);
+            }
+        }
+        lines++;
+    }
+    if (fp) fclose(fp);
+    tap_ok(lines == r && differ == 0, "every value written as printf's %%.10g: %d lines of %d, %d differ%s",
+           lines, r, differ, first);
+    so_motion_free(mo);
+}
+
 /* --- validation -------------------------------------------------------- */
 
 static void bad(const char *what, const char *text, const char *where, const char *word)
@@ -433,6 +516,7 @@ int main(void)
     test_opensim();
     test_dat();
     test_round_trips();
+    test_writer_digits();
     test_bad_files();
     test_angle_labels();
     test_tolerated();
