@@ -101,15 +101,12 @@ ok $? "the rerun converges and replaces the interrupted result"
 # ---- a long collocation interrupted ----------------------------------------
 # the limited-memory Hessian needs thousands of iterations on this problem
 # (tens of ms each): 300 iterations take ~25 s, the signal comes after 4 s
-# In the sanitizer build this one run is made without LeakSanitizer: its
-# tracer crashes (signal 11, exit 134) at exit when the figure has just been
-# drawn and pango's font-map thread is still starting (reproduced 2 of 4
-# runs under load with the figure, 0 of 4 with --plot none; not our code).
-# ASan and UBSan stay on, and every other sanitizer test checks leaks.
+# In the sanitizer build this run once crashed LeakSanitizer's tracer at
+# exit (signal 11, exit 134) after the figure was drawn: GCC 12's guess at a
+# dlopen-ed library's TLS bounds (google/sanitizers#1322); tests/meson.build
+# sets intercept_tls_get_addr=0 for every test, and leak checking is on here.
 rm -f col.mot col.json
-no_lsan=()
-case "${SWINGOPT_SANITIZE:-none}" in none | '') ;; *) no_lsan=(env "ASAN_OPTIONS=${ASAN_OPTIONS:-}:detect_leaks=0") ;; esac
-timeout --preserve-status -s INT 4 "${no_lsan[@]}" "$exe" collocate --hessian lbfgs --max-iter 300 --nodes 201 \
+timeout --preserve-status -s INT 4 "$exe" collocate --hessian lbfgs --max-iter 300 --nodes 201 \
     --plot col.png --out col.mot --summary col.json > out.txt 2> err.txt; r=$?
 [ $r -eq 3 ]; ok $? "SIGINT during collocation: exit 3 (got $r)"
 head -1 col.mot | grep -q 'INTERRUPTED_best_iterate$' && whole col.mot && [ -s col.png ] &&

@@ -31,7 +31,7 @@ cxx_prog = find_program('g++', 'c++', required : false)
 if cxx_prog.found()
   hdr_env = environment()
   hdr_env.set('SANITIZE_FLAGS', san_flags)
-  hdr_env.set('LSAN_OPTIONS', 'suppressions=' + meson.project_source_root() / 'tests/sanitize/lsan.supp' + ':print_suppressions=0')
+  hdr_env.set('LSAN_OPTIONS', lsan_options)
   test('headers_cxx', find_program('bash'),
        args : [files('headers_cxx.sh'), cxx_prog.full_path(), cc.cmd_array()[0],
                meson.project_source_root() / 'include', meson.project_build_root()],
