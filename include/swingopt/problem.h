@@ -64,6 +64,14 @@ typedef struct so_problem so_problem;
  * missing model or data file, ...). */
 int so_problem_read(const char *path, const char *const *overrides, int n,
                     so_problem **out, so_error *err);
+/* so_problem_read with the outputs of a command line (swingopt run's
+ * --out, --summary, --plot: outputs[0..2], each NULL when not given; NULL:
+ * none).  They are planned with the file's outputs before the model or
+ * the data are parsed, so an output that is also an input is refused
+ * first (SO_EINPUT naming both).  They are not set on the spec: the caller
+ * sets them (so_task_set on so_problem_spec_mut) with its own messages. */
+int so_problem_read_outputs(const char *path, const char *const *overrides, int n,
+                            const char *const outputs[3], so_problem **out, so_error *err);
 void so_problem_free(so_problem *p);
 
 so_task so_problem_task(const so_problem *p);

@@ -101,6 +101,25 @@ typedef struct cli_keyvals {
  * "yes" (usage error when more than 32). */
 int cli_keyval_option(const char *cmd, cli_keyvals *kv, const struct option *o, const char *value);
 
+/* Options given twice: one that takes a value used to replace the first
+ * value silently (--out a --out b wrote b).  A cli_seen remembers the
+ * first value of every option; cli_once refuses a second one (usage error,
+ * exit 2, naming both values) before anything is read or computed.  id is
+ * anything unique to the option (its getopt code), name its long name
+ * without "--".  Switches without a value may repeat (they mean the same
+ * thing once); so may the options a command lets repeat (run --set). */
+typedef struct cli_seen {
+    int n;
+    int id[128];
+    const char *value[128];
+} cli_seen;
+int cli_once(const char *cmd, cli_seen *seen, int id, const char *name, const char *value);
+/* cli_once for getopt_long's code c and its optarg: the option of opts
+ * whose val is c; nothing for a switch, an unknown code or one in
+ * repeatable (NULL: none). */
+int cli_once_getopt(const char *cmd, cli_seen *seen, const struct option *opts,
+                    const char *repeatable, int c, const char *arg);
+
 /* Parse "NAME=VALUE,..." speeds (deg/s for rotations, m/s for
  * translations) into SI values; set[i] = 1 for every coordinate named. */
 int cli_parse_speed_list(const char *cmd, const char *opt, const so_model *m, const char *list,

@@ -54,7 +54,9 @@ static int parse(so_task task, int argc, char **argv, cli_inputs *in, given *g, 
     optind = 1;
     opterr = 0;
     int c, rc;
+    cli_seen seen = {0}; /* an option given twice is refused */
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        if ((rc = cli_once_getopt(cmd, &seen, opts, NULL, c, optarg))) return rc;
         if (c >= O_TABLE) {
             const char *key = to[c - O_TABLE].key;
             if (to[c - O_TABLE].arg && !optarg[0] &&

@@ -160,3 +160,24 @@ int cli_keyval_option(const char *cmd, cli_keyvals *kv, const struct option *o, 
     return SO_OK;
 }
 
+
+int cli_once(const char *cmd, cli_seen *seen, int id, const char *name, const char *value)
+{
+    for (int i = 0; i < seen->n; i++)
+        if (seen->id[i] == id)
+            return cli_usage(cmd, "--%s given twice ('%s' and '%s'): give it once", name,
+                             seen->value[i], value);
+    if (seen->n == (int)(sizeof seen->id / sizeof seen->id[0])) return cli_usage(cmd, "too many options");
+    seen->id[seen->n] = id;
+    seen->value[seen->n++] = value;
+    return SO_OK;
+}
+
+int cli_once_getopt(const char *cmd, cli_seen *seen, const struct option *opts,
+                    const char *repeatable, int c, const char *arg)
+{
+    if (c <= 0 || (repeatable && c < 256 && strchr(repeatable, c))) return SO_OK;
+    for (const struct option *o = opts; o->name; o++)
+        if (o->val == c) return o->has_arg == no_argument ? SO_OK : cli_once(cmd, seen, c, o->name, arg);
+    return SO_OK;
+}

@@ -89,9 +89,11 @@ int cmd_compare(int argc, char **argv)
     const char *cmd = "compare", *plot = NULL, *summary = NULL;
     so_compare_opts o = {0};
     int c, rc;
+    cli_seen seen = {0}; /* an option given twice is refused */
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        if (cli_once_getopt(cmd, &seen, opts, NULL, c, optarg)) return SO_EINPUT;
         switch (c) {
         case 'c': o.columns = optarg; break;
         case 'f':

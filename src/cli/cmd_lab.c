@@ -106,6 +106,9 @@ int cmd_lab(int argc, char **argv)
     /* prepare's options (issue 14 item 3): any key of the prepare task's
      * table but its files, taken out of argv and given to that task */
     int kept = 1;
+    cli_seen seen = {0}; /* an option given twice is refused */
+    const so_task_option *prep_table;
+    (void)so_task_options(SO_TASK_PREPARE, &prep_table);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         char key[64];
@@ -122,6 +125,7 @@ int cmd_lab(int argc, char **argv)
         if (!po || !po->arg) { argv[kept++] = argv[i]; continue; }
         const char *v = eq ? eq + 1 : i + 1 < argc ? argv[++i] : NULL;
         if (!v) return cli_usage(CMD, "--%s needs a value (%s)", key, po->arg);
+        if (cli_once(CMD, &seen, 256 + (int)(po - prep_table), po->key, v)) return SO_EINPUT;
         if (o.nprepare == SO_LAB_MAX_PREPARE) return cli_usage(CMD, "too many prepare options");
         o.prepare_key[o.nprepare] = po->key;
         o.prepare_value[o.nprepare++] = v;
@@ -138,6 +142,7 @@ int cmd_lab(int argc, char **argv)
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        if (cli_once_getopt(CMD, &seen, opts, NULL, c, optarg)) return SO_EINPUT;
         switch (c) {
         case 'd': o.data = optarg; break;
         case 'k': o.kinematics = optarg; break;

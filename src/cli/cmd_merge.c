@@ -31,9 +31,11 @@ int cmd_merge(int argc, char **argv)
         {0, 0, 0, 0}};
     const char *out = NULL;
     int partial = 0, c;
+    cli_seen seen = {0}; /* an option given twice is refused */
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, "ho:", opts, NULL)) != -1) {
+        if (cli_once_getopt(CMD, &seen, opts, NULL, c, optarg)) return SO_EINPUT;
         switch (c) {
         case 'o': out = optarg; break;
         case 'a': partial = 1; break;

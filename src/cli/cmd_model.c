@@ -79,9 +79,11 @@ int cmd_model(int argc, char **argv)
     so_segments segments = SO_SEGMENTS_LAB;
     const char *out = "results/leg_model_scaled.sd";
     int c, rc;
+    cli_seen seen = {0}; /* an option given twice is refused */
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        if (cli_once_getopt("model", &seen, opts, NULL, c, optarg)) return SO_EINPUT;
         switch (c) {
         case 'm': if ((rc = cli_parse_double("model", "--mass", optarg, &mass))) return rc; break;
         case 'H': if ((rc = cli_parse_double("model", "--height", optarg, &height))) return rc; break;

@@ -144,6 +144,7 @@ typedef struct plot_args {
     const char *out, *kind_s, *title, *labels_s, *coords_s, *model_path;
     int width, height, stick, frames;
     double font_scale, belt;
+    cli_seen seen; /* an option given twice is refused */
 } plot_args;
 
 /* an integer option and its range */
@@ -168,6 +169,10 @@ static int parse_option(const char *cmd, int argc, char **argv, int *i, plot_arg
     if (eq) val = eq + 1;
     else if (*i + 1 < argc) val = argv[++*i];
     else return cli_usage(cmd, "%s needs a value", name);
+    static const char *const names[] = {"--out", "--kind", "--title", "--labels", "--coords", "--model",
+                                        "--belt-speed", "--frames", "--width", "--height", "--font-scale"};
+    for (int k = 0; k < (int)(sizeof names / sizeof names[0]); k++)
+        if (!strcmp(name, names[k]) && cli_once(cmd, &A->seen, k, name + 2, val)) return SO_EINPUT;
     if (!strcmp(name, "--out")) A->out = val;
     else if (!strcmp(name, "--kind")) A->kind_s = val;
     else if (!strcmp(name, "--title")) A->title = val;

@@ -60,9 +60,11 @@ int cmd_run(int argc, char **argv)
     const char *sets[MAX_SET];
     int nset = 0, keys = 0, c;
     const char *out = NULL, *summary = NULL, *plot = NULL;
+    cli_seen seen = {0}; /* an option given twice is refused */
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        if (cli_once_getopt(CMD, &seen, opts, "S", c, optarg)) return SO_EINPUT;
         switch (c) {
         case 'S':
             if (nset == MAX_SET) return cli_usage(CMD, "at most %d --set", MAX_SET);
@@ -90,13 +92,16 @@ int cmd_run(int argc, char **argv)
     const char *file = argv[optind];
     so_error err = {0};
     so_problem *p = NULL;
-    int rc = so_problem_read(file, sets, nset, &p, &err);
+    /* the flags' outputs are planned with the file's, before its model and
+     * data are parsed (a broken m.sd that --out names is refused as the
+     * output it is) */
+    const char *keys_given[3] = {"out", "summary", "plot"}, *values[3] = {out, summary, plot};
+    int rc = so_problem_read_outputs(file, sets, nset, values, &p, &err);
     if (rc) return cli_fail(CMD, &err);
     /* the flags override the file's outputs (so_task_set checks them; the
      * rest of the spec was checked by so_problem_read); nothing is written
      * unless the file or a flag names it */
     so_task_spec *t = so_problem_spec_mut(p);
-    const char *keys_given[3] = {"out", "summary", "plot"}, *values[3] = {out, summary, plot};
     for (int i = 0; !rc && i < 3; i++)
         if (values[i] && so_task_set(t, keys_given[i], values[i], NULL, 0, &err)) rc = cli_option_error(CMD, &err);
     if (!rc) rc = cli_task_execute(CMD, t);

@@ -195,9 +195,11 @@ int cmd_sweep(int argc, char **argv)
     so.jobs = ncpu > 0 ? (int)ncpu : 1;
     const char *plot = NULL;
     int no_plot = 0, plot_only = 0, dry = 0, c, rc;
+    cli_seen seen = {0}; /* an option given twice is refused */
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, "hj:", opts, NULL)) != -1) {
+        if (cli_once_getopt(CMD, &seen, opts, NULL, c, optarg)) return SO_EINPUT;
         switch (c) {
         case 'j':
             if ((rc = cli_parse_int(CMD, "--jobs", optarg, &so.jobs))) return rc;

@@ -45,6 +45,7 @@ int cmd_synth(int argc, char **argv)
     const char *dat = NULL;
     const char *model_path = NULL;
     int no_dat = 0;
+    cli_seen seen = {0}; /* an option given twice is refused */
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -58,6 +59,7 @@ int cmd_synth(int argc, char **argv)
                    || !strcmp(a, "--model")) {
             if (i + 1 >= argc) return cli_usage(cmd, "%s needs a value", a);
             const char *v = argv[++i];
+            if (cli_once(cmd, &seen, a[2], a + 2, v)) return SO_EINPUT; /* r, o, d, m */
             if (!strcmp(a, "--rows")) {
                 int rc = cli_parse_int(cmd, a, v, &rows);
                 if (rc) return rc;

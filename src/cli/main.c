@@ -76,6 +76,7 @@ static int global_options(const char *cmd, int *argc, char **argv)
 {
     static const char *const names[2] = {"max-input-mib", "consistency-tol"};
     int k = 1;
+    cli_seen seen = {0}; /* given twice: refused, as every option with a value */
     for (int i = 1; i < *argc; i++) {
         if (!strcmp(argv[i], "--")) {
             while (i < *argc) argv[k++] = argv[i++];
@@ -94,6 +95,7 @@ static int global_options(const char *cmd, int *argc, char **argv)
             continue;
         }
         if (!v) return cli_usage(cmd, "--%s needs a value", names[which]);
+        if (cli_once(cmd, &seen, which, names[which], v)) return SO_EINPUT;
         so_error err = {0};
         double x = 0;
         if (so_opt_double(v, names[which], NULL, 0, &x, &err)) return cli_usage(cmd, "--%s", err.msg);

@@ -302,10 +302,15 @@ static int problem_task(const so_ptext *t, const so_vars *v, so_problem *p, char
     return SO_OK;
 }
 
-/* The outputs the task section names against the files the problem reads,
- * before the model or the data are parsed (the same check so_task_run
- * makes; the values are checked by problem_task). */
-static int plan_early(const so_ptext *t, const so_vars *v, so_task task, so_error *err)
+/* The outputs the task section names, and those of the command line
+ * (outputs: out, summary, plot, each NULL when not given; they win over
+ * the section's), against the files the problem reads, before the model
+ * or the data are parsed (the same check so_task_run makes; the values are
+ * checked by problem_task and by the caller). */
+static const char *const output_keys[3] = {"out", "summary", "plot"};
+
+static int plan_early(const so_ptext *t, const so_vars *v, so_task task, const char *const *outputs,
+                      so_error *err)
 {
     so_task_spec *pl = so_task_create_plan(task, err);
     if (!pl) return err && err->code ? err->code : SO_EENV;
@@ -314,6 +319,8 @@ static int plan_early(const so_ptext *t, const so_vars *v, so_task task, so_erro
     for (int i = 0; i < t->n; i++)
         if (!strcmp(t->e[i].section, so_task_name(task)) && !value_of(&t->e[i], v, val, NULL))
             (void)so_task_set(pl, t->e[i].key, val, NULL, 0, NULL);
+    for (int i = 0; outputs && i < 3; i++)
+        if (outputs[i]) (void)so_task_set(pl, output_keys[i], outputs[i], NULL, 0, NULL);
     for (int i = 0; !rc && i < t->nfiles && i < 4; i++) rc = so_task_add_input(pl, t->files[i], "the problem file", err);
     static const char *const keys[2] = {"model", "data"};
     for (int i = 0; !rc && i < 2; i++) {
@@ -326,8 +333,8 @@ static int plan_early(const so_ptext *t, const so_vars *v, so_task task, so_erro
     return rc;
 }
 
-int so_problem_build(const so_ptext *t, const so_vars *v, so_resources *res, int task_override,
-                     so_problem **out, so_error *err)
+static int problem_build(const so_ptext *t, const so_vars *v, so_resources *res, int task_override,
+                         const char *const *outputs, so_problem **out, so_error *err)
 {
     *out = NULL;
     int rc;
@@ -336,7 +343,7 @@ int so_problem_build(const so_ptext *t, const so_vars *v, so_resources *res, int
     so_task task;
     const so_entry *te;
     if ((rc = task_kind(t, task_override, pfile, &task, &te, err))) return rc;
-    if ((rc = plan_early(t, v, task, err))) return rc;
+    if ((rc = plan_early(t, v, task, outputs, err))) return rc;
     so_problem *p = calloc(1, sizeof *p);
     if (!p) return so_error_set(err, SO_EENV, "out of memory");
     p->task = task;
@@ -354,8 +361,14 @@ fail:
     return rc ? rc : SO_EINPUT;
 }
 
-int so_problem_read(const char *path, const char *const *overrides, int n, so_problem **out,
-                    so_error *err)
+int so_problem_build(const so_ptext *t, const so_vars *v, so_resources *res, int task_override,
+                     so_problem **out, so_error *err)
+{
+    return problem_build(t, v, res, task_override, NULL, out, err);
+}
+
+int so_problem_read_outputs(const char *path, const char *const *overrides, int n,
+                            const char *const outputs[3], so_problem **out, so_error *err)
 {
     *out = NULL;
     so_ptext t = {0};
@@ -375,7 +388,7 @@ int so_problem_read(const char *path, const char *const *overrides, int n, so_pr
         if (!res) rc = so_error_set(err, SO_EENV, "out of memory");
     }
     so_problem *p = NULL;
-    if (!rc) rc = so_problem_build(&t, NULL, res, -1, &p, err);
+    if (!rc) rc = problem_build(&t, NULL, res, -1, outputs, &p, err);
     if (rc) {
         so_resources_free(res);
     } else {
@@ -384,6 +397,12 @@ int so_problem_read(const char *path, const char *const *overrides, int n, so_pr
     }
     so_ptext_free(&t);
     return rc;
+}
+
+int so_problem_read(const char *path, const char *const *overrides, int n, so_problem **out,
+                    so_error *err)
+{
+    return so_problem_read_outputs(path, overrides, n, NULL, out, err);
 }
 
 void so_problem_free(so_problem *p)

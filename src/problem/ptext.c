@@ -214,6 +214,12 @@ int so_ptext_override(so_ptext *t, const char *a, so_error *err)
     for (size_t n = strlen(e.value); n && e.value[n - 1] == ' '; n--) e.value[n - 1] = '\0';
     e.file = keep_name(t, "--set");
     e.line = 0;
+    /* an override replaces the file's entry; a second override of the same
+     * entry would replace the first silently */
+    const so_entry *old = so_ptext_find(t, e.section, e.key);
+    if (old && old->line == 0 && old->file == e.file)
+        return so_error_set(err, SO_EINPUT, "--set %s.%s given twice ('%s' and '%s'): give it once",
+                            e.section, e.key, old->value, e.value);
     return add_entry(t, &e, err);
 }
 

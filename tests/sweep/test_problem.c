@@ -164,6 +164,31 @@ static void test_problem_errors(void)
     f = write_file("both.ini", "[problem]\ntask = inverse\nmodel = x.sd\n[model]\nmass = 80\n");
     rc = so_problem_read(f, NULL, 0, &p, &err);
     tap_ok(rc == SO_EINPUT, "model file and scaled subject together: error (%s)", err.msg);
+
+    /* polish13: the command line's outputs are planned before the model is
+     * parsed; a second --set of one entry is refused */
+    char broken[512];
+    snprintf(broken, sizeof broken, "%s", write_file("broken.sd", "garbage line\n"));
+    f = write_file("broken_model.ini", "[problem]\ntask = inverse\nmodel = broken.sd\n");
+    rc = so_problem_read(f, NULL, 0, &p, &err);
+    tap_ok(rc == SO_EINPUT && strstr(err.msg, "broken.sd:1:") && !p,
+           "a broken model without outputs: its parse error (%s)", err.msg);
+    const char *outs[3] = {NULL, NULL, NULL};
+    for (int k = 0; k < 3; k++) {
+        outs[k] = broken;
+        so_error_clear(&err);
+        rc = so_problem_read_outputs(f, NULL, 0, outs, &p, &err);
+        char want[600];
+        snprintf(want, sizeof want, "--%s %s is the same file as model", k == 0 ? "out" : k == 1 ? "summary" : "plot", broken);
+        tap_ok(rc == SO_EINPUT && strstr(err.msg, want) && !p,
+               "output %d of the command line names the broken model: the clash, not the parse error (%s)", k, err.msg);
+        outs[k] = NULL;
+    }
+    const char *twice[2] = {"inverse.out=a.mot", "inverse.out=b.mot"};
+    f = write_file("set_twice.ini", "[problem]\ntask = inverse\n");
+    rc = so_problem_read(f, twice, 2, &p, &err);
+    tap_ok(rc == SO_EINPUT && strstr(err.msg, "--set inverse.out given twice ('a.mot' and 'b.mot')") && !p,
+           "--set of one entry twice: refused, naming both values (%s)", err.msg);
 }
 
 /* The forward task maps its keys onto so_sim_opts exactly as the command
