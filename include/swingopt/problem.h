@@ -18,7 +18,10 @@
  *
  * The task section holds the options of `swingopt TASK` under the names of
  * its flags without the leading "--" (so_task_options lists them; switches
- * take yes/no).  A few keys exist only in problem files (cli = 0 in the
+ * take yes/no).  Sections of other tasks are allowed (one file may hold the
+ * settings of several tasks; their keys are checked, not used); any other
+ * section than problem, model, a task, sweep and plot is SO_EINPUT at its
+ * header's line, empty or not.  A few keys exist only in problem files (cli = 0 in the
  * table; e.g. ligament constants).  Relative paths are relative to the
  * current directory, as for the command-line flags.  Lines are at most 200
  * characters (inih's limit); ';' starts a comment anywhere, '#' at the start

@@ -151,15 +151,24 @@ static int model_spec(const so_ptext *t, const so_vars *v, so_model_spec *s, con
     return SO_OK;
 }
 
-/* Every section is known, and so is every key of [problem] and of the task sections. */
+#define KNOWN_SECTIONS "problem, model, a task: inverse, forward, passive, track, collocate, prepare; or sweep, plot"
+
+/* Every section is known, empty or not (named at its header's line: a
+ * misspelt [pasive] would otherwise leave its keys unused, or go unseen
+ * when empty), and so is every key of [problem] and of the task sections.
+ * A section of another task than the problem's is allowed: one file may
+ * hold the settings of several tasks. */
 static int check_keys(const so_ptext *t, so_error *err)
 {
+    for (int i = 0; i < t->nsec; i++)
+        if (!known_section(t->sec[i].name))
+            return so_error_at(err, SO_EINPUT, t->sec[i].file, t->sec[i].line,
+                               "unknown section [%s] (" KNOWN_SECTIONS ")", t->sec[i].name);
     for (int i = 0; i < t->n; i++) {
         const so_entry *e = &t->e[i];
-        if (!known_section(e->section))
+        if (!known_section(e->section)) /* --set SECTION.KEY=VALUE */
             return so_error_at(err, SO_EINPUT, e->file, e->line,
-                               "unknown section [%s] (problem, model, a task: inverse, forward, "
-                               "passive, track, collocate, prepare; or sweep, plot)", e->section);
+                               "unknown section [%s] (" KNOWN_SECTIONS ")", e->section);
         if (!strcmp(e->section, "problem")) {
             int ok = 0;
             for (size_t k = 0; k < sizeof problem_keys / sizeof *problem_keys; k++)
@@ -375,12 +384,15 @@ int so_problem_read_outputs(const char *path, const char *const *overrides, int 
     int rc = so_ptext_read_file(&t, path, err);
     for (int i = 0; !rc && i < n; i++) rc = so_ptext_override(&t, overrides[i], err);
     if (!rc) {
-        for (int i = 0; i < t.n; i++)
-            if (!strcmp(t.e[i].section, "sweep")) {
+        /* the headers: an empty [sweep] too; then --set sweep.K=V */
+        for (int i = 0; !rc && i < t.nsec; i++)
+            if (!strcmp(t.sec[i].name, "sweep"))
+                rc = so_error_at(err, SO_EINPUT, t.sec[i].file, t.sec[i].line,
+                                 "this is a sweep file ([sweep] section): run it with swingopt sweep");
+        for (int i = 0; !rc && i < t.n; i++)
+            if (!strcmp(t.e[i].section, "sweep"))
                 rc = so_error_at(err, SO_EINPUT, t.e[i].file, t.e[i].line,
                                  "this is a sweep file ([sweep] section): run it with swingopt sweep");
-                break;
-            }
     }
     so_resources *res = NULL;
     if (!rc) {

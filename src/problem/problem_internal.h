@@ -28,11 +28,21 @@ typedef struct so_entry {
     int line;
 } so_entry;
 
+/* A [section] header as written, with its place (an empty section has no
+ * entry, so its header is all there is of it). */
+typedef struct so_section {
+    char name[64];         /* longer names are cut (no known section is) */
+    const char *file;      /* owned by the so_ptext */
+    int line;
+} so_section;
+
 typedef struct so_ptext {
     so_entry *e;
     int n, cap;
     char *files[16];
     int nfiles;
+    so_section *sec;       /* every header of every file read, in order */
+    int nsec, capsec;
 } so_ptext;
 
 /* Read a file (parse text) and merge its entries into t: an entry with the

@@ -18,6 +18,8 @@ typedef struct reader_state {
     int too_long;          /* line number of an over-long line, or 0 */
     int maxlen;            /* longest line inih takes */
     int bad_byte;          /* line number of a NUL or control byte, or 0 */
+    so_section *sec;       /* the [section] headers seen, as inih will read them */
+    int nsec, capsec, nomem;
 } reader_state;
 
 typedef struct parse_state {
@@ -34,6 +36,38 @@ typedef struct parse_state {
  * files), handed over with a '\n'.  A line that does not fit (no line end,
  * not at the end) is an error, since inih would read its rest as a new
  * line. */
+/* A line that inih reads as a section header: '[' after blanks, the name
+ * up to the first ']' (no inline comment before it).  An indented header
+ * after a key would be inih's continuation of that key's value, which the
+ * handler refuses ("given twice"), so it needs no case here. */
+static void note_section(reader_state *r, const char *line)
+{
+    const char *s = line;
+    if (r->line == 1 && !strncmp(s, "\xef\xbb\xbf", 3)) s += 3; /* inih skips a byte-order mark */
+    while (*s == ' ' || *s == '\t') s++;
+    if (*s != '[') return;
+    const char *end = s + 1;
+    for (; *end && *end != ']'; end++)
+        if (*end == ';' && (end[-1] == ' ' || end[-1] == '\t')) return; /* inih: not a header */
+    if (*end != ']') return;
+    if (r->nsec == r->capsec) {
+        int nc = r->capsec ? 2 * r->capsec : 8;
+        so_section *ns = realloc(r->sec, (size_t)nc * sizeof *ns);
+        if (!ns) {
+            r->nomem = 1;
+            return;
+        }
+        r->sec = ns;
+        r->capsec = nc;
+    }
+    so_section *h = &r->sec[r->nsec++];
+    memset(h, 0, sizeof *h);
+    size_t n = (size_t)(end - s - 1);
+    if (n >= sizeof h->name) n = sizeof h->name - 1;
+    memcpy(h->name, s + 1, n);
+    h->line = r->line;
+}
+
 static char *reader(char *str, int num, void *stream)
 {
     reader_state *r = stream;
@@ -62,6 +96,7 @@ static char *reader(char *str, int num, void *stream)
         r->too_long = r->line;
         return NULL;
     }
+    note_section(r, str);
     return str;
 }
 
@@ -164,8 +199,24 @@ static int parse_common(so_ptext *t, reader_state rd, const char *name, so_error
                          "not an INI line (expected [section], key = value or a comment)");
     } else if (r < 0) {
         rc = so_error_set(err, SO_EINPUT, "%s: cannot read", ps.file);
+    } else if (ps.rd.nomem) {
+        rc = so_error_set(err, SO_EENV, "out of memory");
     }
     for (int i = 0; !rc && i < ps.n; i++) rc = add_entry(t, &ps.fresh[i], err);
+    if (!rc && ps.rd.nsec) { /* the headers, for so_ptext's check of sections */
+        so_section *ns = realloc(t->sec, (size_t)(t->nsec + ps.rd.nsec) * sizeof *ns);
+        if (!ns) {
+            rc = so_error_set(err, SO_EENV, "out of memory");
+        } else {
+            t->sec = ns;
+            for (int i = 0; i < ps.rd.nsec; i++) {
+                ps.rd.sec[i].file = ps.file;
+                t->sec[t->nsec++] = ps.rd.sec[i];
+            }
+            t->capsec = t->nsec;
+        }
+    }
+    free(ps.rd.sec);
     free(ps.fresh);
     return rc;
 }
@@ -241,6 +292,7 @@ void so_ptext_remove_section(so_ptext *t, const char *section)
 void so_ptext_free(so_ptext *t)
 {
     free(t->e);
+    free(t->sec);
     for (int i = 0; i < t->nfiles; i++) free(t->files[i]);
     memset(t, 0, sizeof *t);
 }
