@@ -97,11 +97,10 @@ static void progress_line(const char *line, int final, void *user)
 }
 
 /* --dry-run: the points (of this shard) with their parameter values, as CSV on stdout. */
-static void print_points(so_sweep *s, const so_sweep_opts *so, const char *file)
+static void print_points(so_sweep *s, const so_sweep_opts *so, const char *file, const char *out)
 {
     int np = so_sweep_points(s), npar = so_sweep_nparams(s);
-    printf("%s: %d points, task %s, out %s\n", file, np, so_task_name(so_sweep_task(s)),
-           so_sweep_default_out(s));
+    printf("%s: %d points, task %s, out %s\n", file, np, so_task_name(so_sweep_task(s)), out);
     const char *vals[32];
     printf("index");
     for (int k = 0; k < npar; k++) printf(",%s", so_sweep_param_name(s, k));
@@ -255,17 +254,17 @@ int cmd_sweep(int argc, char **argv)
     so_error err = {0};
     so_sweep *s = NULL;
     if ((rc = so_sweep_read(argv[optind], &s, &err))) return cli_fail(CMD, &err);
-    if (dry) {
-        print_points(s, &so, argv[optind]);
-        so_sweep_free(s);
-        return 0;
-    }
     char outbuf[4096];
     const char *out = so.out;
     if (!out) {
         default_out(s, &so, outbuf, sizeof outbuf);
         out = outbuf;
         so.out = out;
+    }
+    if (dry) { /* the file the run would write: --out, or the shard's default */
+        print_points(s, &so, argv[optind], out);
+        so_sweep_free(s);
+        return 0;
     }
     /* the outputs planned before anything runs: the CSV and the figure
      * must not be an input nor one file */

@@ -39,6 +39,13 @@ EOF
 [ $r -eq 0 ] && [ "$(sed -n 2p dry.txt)" = "index,hip,knee" ] && [ "$(sed -n 3p dry.txt)" = "0,100,-450" ] \
     && [ "$(tail -1 dry.txt)" = "23,350,-150" ] && [ "$(wc -l < dry.txt)" -eq 26 ]
 ok $? "--dry-run lists 24 points, the first parameter varying slowest"
+# it names the file the run would write (it named the default whatever
+# --out or --shard said)
+[ "$(head -1 dry.txt)" = "small.ini: 24 points, task forward, out results/small.csv" ] &&
+    [ "$("$exe" sweep small.ini --dry-run --out x/o.csv | head -1)" = "small.ini: 24 points, task forward, out x/o.csv" ] &&
+    [ "$("$exe" sweep small.ini --dry-run --shard 2/3 | head -1)" = "small.ini: 24 points, task forward, out results/small.shard2of3.csv" ] &&
+    [ ! -e x ] && [ ! -e results ]
+ok $? "--dry-run names the output of --out and of a shard, and writes nothing"
 
 "$exe" sweep small.ini --jobs 1 --out j1.csv --quiet > /dev/null; r1=$?
 "$exe" sweep small.ini --jobs 2 --out j2.csv --quiet > /dev/null; r2=$?
