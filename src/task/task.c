@@ -233,6 +233,7 @@ int so_task_set(so_task_spec *t, const char *key, const char *value, const char 
     char *slot = output_slot(t, key);
     if (slot) {
         if (!strcmp(key, "plot")) t->plot_none = !strcmp(value, "none");
+        if (!strcmp(key, "out")) t->out_none = !strcmp(value, "none");
         if (!strcmp(value, "none")) slot[0] = '\0';
         else {
             int rc = so__task_path(slot, key, value, file, line, err);
@@ -286,7 +287,7 @@ static void default_path(const so_task_spec *t, const char *def, char *buf, size
 
 void so_task_default_outputs(so_task_spec *t)
 {
-    if (!t->out[0] && t->def->default_out) default_path(t, t->def->default_out, t->out, sizeof t->out);
+    if (!t->out[0] && !t->out_none && t->def->default_out) default_path(t, t->def->default_out, t->out, sizeof t->out);
     if (!t->plot[0] && !t->plot_none && t->def->plot && t->def->default_plot && t->def->default_plot[0]) {
         default_path(t, t->def->default_plot, t->plot, sizeof t->plot);
     } else if (!t->plot[0] && !t->plot_none && t->def->plot && t->def->default_plot && t->out[0]) {

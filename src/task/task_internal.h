@@ -61,6 +61,7 @@ struct so_task_spec {
     char out[SO_TASK_PATH_MAX], summary[SO_TASK_PATH_MAX], plot[SO_TASK_PATH_MAX];
     char plot2[SO_TASK_PATH_MAX]; /* the def's second figure (plot2_key) */
     int plot_none;             /* plot = none given */
+    int out_none;              /* out = none given: no trajectory file, not the default */
     int out_optional;          /* so_task_set_out_optional */
     int plan_only;             /* so_task_create_plan: paths only */
     /* stem of the data file (so_task_set_data_file; "" for the built-in

@@ -35,6 +35,14 @@ for c in inverse forward track passive collocate; do
     [ -s $d/x.png ] && [ "$(images $d)" = "$d/x.png" ]
     ok $? "$c without --plot: its figure beside --out ($(images $d | tr '\n' ' '))"
 done
+# --out none: no result file at all (it wrote the default results/... file,
+# exit 0); the summary, when asked for, is still written (polish13)
+for c in inverse forward track passive collocate; do
+    d=outnone_$c; mkdir -p $d
+    (cd $d && "$exe" $c ${fast[$c]} --quiet --out none --summary s.json > /dev/null 2>&1); r=$?
+    [ $r -le 1 ] && [ "$(cd $d && find . -type f)" = "./s.json" ] && [ ! -e $d/results ]
+    ok $? "$c --out none: no trajectory, no figure, no default file; the summary only (exit $r; $(cd $d && find . -type f | tr '\n' ' '))"
+done
 # track's second figure only when asked for
 [ ! -e default_track/x_torques.png ]; ok $? "track: no torque figure unless --plot-torques"
 
