@@ -82,6 +82,14 @@ int so_entry_resolve_path(so_entry *e, const char *dir)
         return SO_OK;
     char out[SO_VALUE_MAX];
     join_normal(dir, e->value, out, sizeof out);
+    /* a directory's name ("d/", "d/.", "..") stays one: normalised to "p/d"
+     * it named a file, and out = d/ wrote the file p/d */
+    const char *base = strrchr(e->value, '/');
+    base = base ? base + 1 : e->value;
+    size_t lo = strlen(out);
+    if ((!*base || !strcmp(base, ".") || !strcmp(base, "..")) && lo && out[lo - 1] != '/' &&
+        lo + 1 < sizeof out)
+        out[lo] = '/', out[lo + 1] = '\0';
     if (strlen(out) + 1 >= sizeof e->value) return SO_EINPUT;
     snprintf(e->value, sizeof e->value, "%s", out);
     return SO_OK;

@@ -207,6 +207,12 @@ int so_outplan_check(const so_outplan *p, so_error *err)
         const entry *o = &p->e[i];
         if (!o->output) continue;
         if (o->isdir) return so_error_set(err, SO_EINPUT, "%s %s: is a directory, not a file", o->what, o->path);
+        /* "out/", "x/." name a directory even before it exists: refused
+         * here, not after the computation (and after creating it) */
+        const char *base = strrchr(o->path, '/');
+        base = base ? base + 1 : o->path;
+        if (!*base || !strcmp(base, ".") || !strcmp(base, ".."))
+            return so_error_set(err, SO_EINPUT, "%s %s: names a directory, not a file", o->what, o->path);
         if (o->bad_parent)
             return so_error_set(err, SO_EINPUT, "%s %s: cannot be created: a file is in the way of its directory",
                                 o->what, o->path);

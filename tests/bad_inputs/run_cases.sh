@@ -138,7 +138,8 @@ while IFS= read -r line || [ -n "$line" ]; do
         esac
     done
     for f in "${outs[@]}"; do
-        case "$f" in none|in/*|gen/*|/*) continue ;; esac
+        # a name that is a directory's ("d/", "d/."): nothing to pre-create
+        case "$f" in none|in/*|gen/*|/*|*/|*/.) continue ;; esac
         case "$f" in */*) [ -d "$dir/${f%/*}" ] || mkdir -p "$dir/${f%/*}" ;; esac
         printf 'known content of %s before case %s\n' "$f" "$id" > "$dir/$f"
     done
