@@ -55,6 +55,8 @@ int so_opt_dofs(const so_model *m, const char *v, const char *key, const char *f
         trim(tok);
         int k = find_dof(m, tok);
         if (k < 0) return unknown_dof(m, tok, key, file, line, err);
+        if (mask[k]) /* harmless, but likely a typo for another joint */
+            return so_error_at(err, SO_EINPUT, file, line, "%s: %s named twice", key, m->dof_name[k]);
         mask[k] = 1;
     }
     return SO_OK;
@@ -67,6 +69,8 @@ int so_opt_dof_values(const so_model *m, const char *v, const char *key, const c
     if (strlen(v) >= sizeof buf) return so_error_at(err, SO_EINPUT, file, line, "%s: list too long", key);
     snprintf(buf, sizeof buf, "%s", v);
     char *save = NULL;
+    /* a coordinate named twice ("hip=1,hip=2") kept the last value silently */
+    const char *first[SO_MAX_DOF] = {0};
     for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
         char *eq = strchr(tok, '=');
         if (!eq) return so_error_at(err, SO_EINPUT, file, line, "%s: '%s' is not NAME=VALUE", key, tok);
@@ -76,6 +80,10 @@ int so_opt_dof_values(const so_model *m, const char *v, const char *key, const c
         trim(num);
         int k = find_dof(m, tok);
         if (k < 0) return unknown_dof(m, tok, key, file, line, err);
+        if (first[k])
+            return so_error_at(err, SO_EINPUT, file, line, "%s: %s given twice ('%s' and '%s')", key,
+                               m->dof_name[k], first[k], num);
+        first[k] = num;
         double x;
         int rc = so_opt_double(num, key, file, line, &x, err);
         if (rc) return rc;
