@@ -18,7 +18,10 @@
  *
  * The task section holds the options of `swingopt TASK` under the names of
  * its flags without the leading "--" (so_task_options lists them; switches
- * take yes/no).  A few keys exist only in problem files (cli = 0 in the
+ * take yes/no).  Sections of other tasks are allowed (one file may hold the
+ * settings of several tasks; their keys are checked, not used); any other
+ * section than problem, model, a task, sweep and plot is SO_EINPUT at its
+ * header's line, empty or not.  A few keys exist only in problem files (cli = 0 in the
  * table; e.g. ligament constants).  Relative paths are relative to the
  * current directory, as for the command-line flags.  Lines are at most 200
  * characters (inih's limit); ';' starts a comment anywhere, '#' at the start
@@ -64,6 +67,14 @@ typedef struct so_problem so_problem;
  * missing model or data file, ...). */
 int so_problem_read(const char *path, const char *const *overrides, int n,
                     so_problem **out, so_error *err);
+/* so_problem_read with the outputs of a command line (swingopt run's
+ * --out, --summary, --plot: outputs[0..2], each NULL when not given; NULL:
+ * none).  They are planned with the file's outputs before the model or
+ * the data are parsed, so an output that is also an input is refused
+ * first (SO_EINPUT naming both).  They are not set on the spec: the caller
+ * sets them (so_task_set on so_problem_spec_mut) with its own messages. */
+int so_problem_read_outputs(const char *path, const char *const *overrides, int n,
+                            const char *const outputs[3], so_problem **out, so_error *err);
 void so_problem_free(so_problem *p);
 
 so_task so_problem_task(const so_problem *p);
