@@ -6,8 +6,10 @@
  * coordinates are driven by the chosen generalized forces plus an optional
  * extra torque (ligament, feedback).  Forward sensitivities with respect to
  * the initial speeds of chosen coordinates are integrated alongside when
- * asked, with the sensitivity right-hand side computed by complex-step
- * differentiation of the dynamics (exact to rounding). */
+ * asked.  The sensitivity right-hand side and the Newton matrix are exact
+ * to rounding: for planar models (model.h: planar) from a real tangent of
+ * the dynamics, all directions in one pass; for the others by complex-step
+ * differentiation (swingopt/dynamics_cs.h). */
 #ifndef SWINGOPT_SIMULATE_H
 #define SWINGOPT_SIMULATE_H
 

@@ -37,7 +37,9 @@ struct so_data_cs {
 
 so_data_cs *so_data_cs_create(const so_model *m)
 {
-    so_data_cs *d = calloc(1, sizeof *d);
+    /* malloc, not calloc, as so_data_create: every algorithm writes the
+     * scratch it reads (156 kB) */
+    so_data_cs *d = malloc(sizeof *d);
     if (d) d->ndof = m->ndof;
     return d;
 }

@@ -35,7 +35,7 @@ int so_solve_mixed(const so_model *m, so_data *d, const int *prescribed, double 
 void so_pl_transforms(const so_model *m, so_data *d, const double *q);
 void so_pl_rnea(const so_model *m, so_data *d, const double *u, const double *udot,
                 int gravity_on, double *tau);
-void so_pl_crba(const so_model *m, so_data *d, double *M);
+void so_pl_crba(const so_model *m, so_data *d, const int *rows, double *M);
 int so_pl_aba(const so_model *m, so_data *d, const double *u, const int *prescribed,
               double *udot, double *tau);
 

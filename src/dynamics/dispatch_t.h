@@ -14,7 +14,7 @@ static inline void dyn_rnea(const so_model *m, SO_DATA *d, const SO_T *u, const 
 
 static inline void dyn_crba(const so_model *m, SO_DATA *d, SO_T *M)
 {
-    if (m->planar) so_pl_crba(m, d, M);
+    if (m->planar) so_pl_crba(m, d, NULL, M);
     else so_crba(m, d, M);
 }
 

@@ -7,7 +7,12 @@
 
 so_data *so_data_create(const so_model *m)
 {
-    so_data *d = calloc(1, sizeof *d);
+    /* malloc, not calloc: every algorithm writes the scratch it reads
+     * (the transforms, then its passes in order), and clearing these 78 kB
+     * once per simulation was 2.6 % of the instructions of the passive
+     * search (tests/valgrind's memcheck runs would see a read before a
+     * write) */
+    so_data *d = malloc(sizeof *d);
     if (d) d->ndof = m->ndof;
     return d;
 }

@@ -8,46 +8,7 @@
  * out-of-plane constraint forces, which no coordinate feels.
  * Template: SO_T, SO_RE, SO_SIN, SO_COS, SO_DATA, SO_TLINK as in the other *_t.h files. */
 
-static inline void pl_link_inertia(const so_model *m, int i, so_prbi *I)
-{
-    I->m = m->link_mass[i];
-    I->cx = m->link_com[i][0];
-    I->cy = m->link_com[i][1];
-    I->Ic = m->link_icom[i][8];
-}
-
-/* parent -> child motion transform */
-static inline void pl_xm(SO_T c, SO_T s, SO_T rx, SO_T ry, const SO_T m[3], SO_T out[3])
-{
-    SO_T wx = m[1] - ry * m[0], wy = m[2] + rx * m[0];
-    out[0] = m[0];
-    out[1] = c * wx + s * wy;
-    out[2] = -s * wx + c * wy;
-}
-
-/* child -> parent force transform */
-static inline void pl_xft(SO_T c, SO_T s, SO_T rx, SO_T ry, const SO_T f[3], SO_T out[3])
-{
-    SO_T fx = c * f[1] - s * f[2], fy = s * f[1] + c * f[2];
-    out[0] = f[0] + rx * fy - ry * fx;
-    out[1] = fx;
-    out[2] = fy;
-}
-
-static inline void pl_imul(const so_prbi *I, const SO_T v[3], SO_T f[3])
-{
-    SO_T hx = I->m * (v[1] - v[0] * I->cy), hy = I->m * (v[2] + v[0] * I->cx);
-    f[0] = I->Ic * v[0] + I->cx * hy - I->cy * hx;
-    f[1] = hx;
-    f[2] = hy;
-}
-
-static inline void pl_subspace(const so_model *m, int i, SO_T S[3])
-{
-    const double *ax = m->dof_axis[i];
-    if (m->dof_kind[i] == SO_AXIS_ROT) { S[0] = ax[2]; S[1] = 0.0; S[2] = 0.0; }
-    else { S[0] = 0.0; S[1] = ax[0]; S[2] = ax[1]; }
-}
+#include "dynamics/planar_helpers_t.h"
 
 SO_TLINK void so_pl_transforms(const so_model *m, SO_DATA *d, const SO_T *q)
 {
@@ -120,15 +81,24 @@ SO_TLINK void so_pl_rnea(const so_model *m, SO_DATA *d, const SO_T *u, const SO_
     }
 }
 
-SO_TLINK void so_pl_crba(const so_model *m, SO_DATA *d, SO_T *M)
+/* CRBA (Featherstone 2008, Table 6.2).  rows NULL: all of M; else only the
+ * entries M_ij with rows[i] and rows[j] (the others stay 0), from the
+ * composite inertias of the links at or below such a coordinate: the
+ * same operations on those entries, skipping the rest (the tangent's
+ * M_FF, dynamics/tangent.c). */
+SO_TLINK void so_pl_crba(const so_model *m, SO_DATA *d, const int *rows, SO_T *M)
 {
     const int n = m->ndof;
     so_prbi *Ic = d->pIc;
+    int below[SO_MAX_DOF]; /* a wanted row at or above link i */
     for (int k = 0; k < n * n; k++) M[k] = 0.0;
-    for (int i = 0; i < n; i++) pl_link_inertia(m, i, &Ic[i]);
+    for (int i = 0; i < n; i++) {
+        pl_link_inertia(m, i, &Ic[i]);
+        below[i] = !rows || rows[i] || (m->dof_parent[i] >= 0 && below[m->dof_parent[i]]);
+    }
     for (int i = n - 1; i >= 0; i--) {
         int par = m->dof_parent[i];
-        if (par < 0 || !(SO_RE(Ic[i].m) > 0.0)) continue;
+        if (par < 0 || !below[par] || !(SO_RE(Ic[i].m) > 0.0)) continue;
         /* child inertia in parent coordinates, added to the parent's */
         SO_T c = d->pc[i], s = d->ps[i];
         SO_T cx = c * Ic[i].cx - s * Ic[i].cy + d->pr[i][0];
@@ -143,16 +113,19 @@ SO_TLINK void so_pl_crba(const so_model *m, SO_DATA *d, SO_T *M)
         P->cy = gy;
     }
     for (int i = n - 1; i >= 0; i--) {
+        if (rows && !rows[i]) continue;
         SO_T S[3], F[3];
         pl_subspace(m, i, S);
         pl_imul(&Ic[i], S, F);
         M[i * n + i] = S[0] * F[0] + S[1] * F[1] + S[2] * F[2];
         int j = i;
-        while (m->dof_parent[j] >= 0) {
+        /* up the path to the root, while a wanted row remains above */
+        while (m->dof_parent[j] >= 0 && below[m->dof_parent[j]]) {
             SO_T Fp[3];
             pl_xft(d->pc[j], d->ps[j], d->pr[j][0], d->pr[j][1], F, Fp);
             F[0] = Fp[0]; F[1] = Fp[1]; F[2] = Fp[2];
             j = m->dof_parent[j];
+            if (rows && !rows[j]) continue;
             pl_subspace(m, j, S);
             M[i * n + j] = M[j * n + i] = S[0] * F[0] + S[1] * F[1] + S[2] * F[2];
         }

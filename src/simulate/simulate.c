@@ -3,6 +3,8 @@
 #include "swingopt/simulate.h"
 #include "swingopt/dynamics.h"
 #include "swingopt/dynamics_cs.h"
+#include "dynamics/tangent.h"
+#include "simulate/sim_internal.h"
 
 #include <complex.h>
 #include <math.h>
@@ -83,12 +85,10 @@ static void assemble(sim_ctx *c, double t, const double *y, double *q, double *u
     }
 }
 
-static int rhs(realtype t, N_Vector yv, N_Vector ydv, void *user)
+/* the right-hand side y' = (u_F, udot_F) at (t, y) into yd */
+static int rhs_eval(sim_ctx *c, double t, const double *y, double *yd)
 {
-    sim_ctx *c = user;
     const so_model *m = c->m;
-    const double *y = N_VGetArrayPointer(yv);
-    double *yd = N_VGetArrayPointer(ydv);
     double q[SO_MAX_DOF], u[SO_MAX_DOF], a[SO_MAX_DOF], tau[SO_MAX_DOF];
     c->nrhs++;
     assemble(c, t, y, q, u, a);
@@ -106,61 +106,124 @@ static int rhs(realtype t, N_Vector yv, N_Vector ydv, void *user)
     return 0;
 }
 
-/* Directional derivative J v of the right-hand side by complex step. */
-static int rhs_dir(sim_ctx *c, double t, const double *y, const double *v, double *out)
+static int rhs(realtype t, N_Vector yv, N_Vector ydv, void *user)
+{
+    return rhs_eval(user, t, N_VGetArrayPointer(yv), N_VGetArrayPointer(ydv));
+}
+
+/* One direction (dq, du) of the free accelerations by complex step
+ * (swingopt/dynamics_cs.h): q, u, the prescribed accelerations in a and
+ * the torques tau at (t, y) given, J0 and J1 the extra's d tau / dq and
+ * d tau / du (NULL: none).  da gets every coordinate's derivative. */
+static int rhs_dir_cs(sim_ctx *c, const double *q, const double *u, const double *a, const double *tau,
+                      const double *J0, const double *J1, const double *dq, const double *du, double *da)
 {
     const so_model *m = c->m;
+    const int n = m->ndof;
     const double h = 1e-30;
-    double q[SO_MAX_DOF], u[SO_MAX_DOF], a[SO_MAX_DOF], tau[SO_MAX_DOF];
-    assemble(c, t, y, q, u, a);
-    drive_torque(c, t, tau);
     double complex qc[SO_MAX_DOF], uc[SO_MAX_DOF], ac[SO_MAX_DOF], tc[SO_MAX_DOF];
-    double dq[SO_MAX_DOF] = {0}, du[SO_MAX_DOF] = {0};
-    for (int k = 0; k < c->nf; k++) {
-        dq[c->fi[k]] = v[k];
-        du[c->fi[k]] = v[c->nf + k];
-    }
-    if (c->o->extra) {
-        double J[2][SO_MAX_DOF * SO_MAX_DOF];
-        memset(J, 0, sizeof J);
-        double tx[SO_MAX_DOF];
-        memcpy(tx, tau, sizeof tx);
-        if (c->o->extra(t, q, u, tx, J[0], J[1], c->o->extra_user)) return -1;
-        for (int i = 0; i < m->ndof; i++) {
-            double s = 0;
-            for (int j = 0; j < m->ndof; j++) s += J[0][i * m->ndof + j] * dq[j] + J[1][i * m->ndof + j] * du[j];
-            tc[i] = tx[i] + h * s * _Complex_I;
-        }
-    } else {
-        for (int i = 0; i < m->ndof; i++) tc[i] = tau[i];
-    }
-    for (int i = 0; i < m->ndof; i++) {
+    for (int i = 0; i < n; i++) {
+        double s = 0;
+        if (J0)
+            for (int j = 0; j < n; j++) s += J0[i * n + j] * dq[j] + J1[i * n + j] * du[j];
+        tc[i] = tau[i] + h * s * _Complex_I;
         qc[i] = q[i] + h * dq[i] * _Complex_I;
         uc[i] = u[i] + h * du[i] * _Complex_I;
         ac[i] = a[i];
     }
     if (so_mixed_cs(m, c->dc, qc, uc, c->pres, ac, tc)) return 1;
-    for (int k = 0; k < c->nf; k++) {
-        out[k] = v[c->nf + k];
-        out[c->nf + k] = cimag(ac[c->fi[k]]) / h;
-    }
+    for (int i = 0; i < n; i++) da[i] = cimag(ac[i]) / h;
     return 0;
 }
 
+/* Directional derivatives J v_k of the right-hand side for K <= SIM_DIRS
+ * directions v[k] (2 nf entries each, laid out as the state) into out[k]:
+ * the Newton matrix's columns and the sensitivities' right-hand side.
+ * With y' = (u_F, udot_F(q, u)), J v = (v_u, dudot_F), dudot_F along
+ * (dq, du) = v and dtau = J0 dq + J1 du from the extra torque.  Planar
+ * models take the real tangent (dynamics/tangent.h), all directions in one
+ * pass; with c->dc (3-D models, or asked for) one complex-step evaluation
+ * per direction.  yd, when not NULL, is the right-hand side at (t, y):
+ * CVODES passes f(t, y) to both callers (CVODES guide, CVLsJacFn's fy and
+ * CVSensRhsFn's ydot), and its free accelerations complete the full
+ * acceleration the tangent is taken at; without it so_mixed computes them. */
+#define SIM_DIRS 8
+_Static_assert(SIM_DIRS >= SO_SIM_MAX_SENS, "sens_rhs passes every sensitivity in one call");
+static int rhs_dirs(sim_ctx *c, double t, const double *y, const double *yd, int K, const double *const *v,
+                    double *const *out)
+{
+    const so_model *m = c->m;
+    const int n = m->ndof, nf = c->nf;
+    double q[SO_MAX_DOF], u[SO_MAX_DOF], a[SO_MAX_DOF], tau[SO_MAX_DOF];
+    assemble(c, t, y, q, u, a);
+    drive_torque(c, t, tau);
+    double J[2][SO_MAX_DOF * SO_MAX_DOF];
+    const double *J0 = NULL, *J1 = NULL;
+    if (c->o->extra) {
+        memset(J[0], 0, (size_t)n * n * sizeof J[0][0]);
+        memset(J[1], 0, (size_t)n * n * sizeof J[1][0]);
+        if (c->o->extra(t, q, u, tau, J[0], J[1], c->o->extra_user)) return -1;
+        J0 = J[0];
+        J1 = J[1];
+    }
+    double dq[SIM_DIRS * SO_MAX_DOF], du[SIM_DIRS * SO_MAX_DOF], da[SIM_DIRS * SO_MAX_DOF];
+    for (int k = 0; k < K; k++) {
+        double *dqk = dq + k * n, *duk = du + k * n;
+        for (int i = 0; i < n; i++) dqk[i] = duk[i] = 0.0;
+        for (int f = 0; f < nf; f++) {
+            dqk[c->fi[f]] = v[k][f];
+            duk[c->fi[f]] = v[k][nf + f];
+        }
+    }
+    if (c->dc) {
+        for (int k = 0; k < K; k++)
+            if (rhs_dir_cs(c, q, u, a, tau, J0, J1, dq + k * n, du + k * n, da + k * n)) return 1;
+    } else {
+        if (yd) {
+            for (int f = 0; f < nf; f++) a[c->fi[f]] = yd[nf + f];
+        } else {
+            double tx[SO_MAX_DOF];
+            memcpy(tx, tau, sizeof tx);
+            if (so_mixed(m, c->d, q, u, c->pres, a, tx)) return 1;
+        }
+        double dtau[SIM_DIRS * SO_MAX_DOF];
+        for (int k = 0; J0 && k < K; k++)
+            for (int f = 0; f < nf; f++) {
+                const int i = c->fi[f];
+                double s = 0;
+                for (int j = 0; j < n; j++) s += J0[i * n + j] * dq[k * n + j] + J1[i * n + j] * du[k * n + j];
+                dtau[k * n + i] = s;
+            }
+        if (so_mixed_tangent(m, c->d, q, u, c->pres, a, K, dq, du, J0 ? dtau : NULL, da)) return 1;
+    }
+    for (int k = 0; k < K; k++)
+        for (int f = 0; f < nf; f++) {
+            out[k][f] = v[k][nf + f];
+            out[k][nf + f] = da[k * n + c->fi[f]];
+        }
+    return 0;
+}
+
+/* the Newton matrix df/dy, its columns SIM_DIRS at a time */
 static int jac(realtype t, N_Vector yv, N_Vector fy, SUNMatrix J, void *user, N_Vector t1,
                N_Vector t2, N_Vector t3)
 {
-    (void)fy; (void)t1; (void)t2; (void)t3;
+    (void)t1; (void)t2; (void)t3;
     sim_ctx *c = user;
-    const double *y = N_VGetArrayPointer(yv);
-    int n = 2 * c->nf;
-    double v[2 * SO_MAX_DOF], col[2 * SO_MAX_DOF];
-    for (int j = 0; j < n; j++) {
-        for (int k = 0; k < n; k++) v[k] = (k == j);
-        int rc = rhs_dir(c, t, y, v, col);
+    const double *y = N_VGetArrayPointer(yv), *f = N_VGetArrayPointer(fy);
+    const int ny = 2 * c->nf;
+    double e[SIM_DIRS][2 * SO_MAX_DOF];
+    const double *v[SIM_DIRS];
+    double *col[SIM_DIRS];
+    for (int j0 = 0; j0 < ny; j0 += SIM_DIRS) {
+        const int K = ny - j0 < SIM_DIRS ? ny - j0 : SIM_DIRS;
+        for (int k = 0; k < K; k++) {
+            for (int r = 0; r < ny; r++) e[k][r] = r == j0 + k;
+            v[k] = e[k];
+            col[k] = SUNDenseMatrix_Column(J, j0 + k);
+        }
+        int rc = rhs_dirs(c, t, y, f, K, v, col);
         if (rc) return rc;
-        double *Jc = SUNDenseMatrix_Column(J, j);
-        for (int k = 0; k < n; k++) Jc[k] = col[k];
     }
     return 0;
 }
@@ -168,14 +231,14 @@ static int jac(realtype t, N_Vector yv, N_Vector fy, SUNMatrix J, void *user, N_
 static int sens_rhs(int Ns, realtype t, N_Vector yv, N_Vector ydot, N_Vector *yS, N_Vector *ySdot,
                     void *user, N_Vector tmp1, N_Vector tmp2)
 {
-    (void)ydot; (void)tmp1; (void)tmp2;
-    sim_ctx *c = user;
-    const double *y = N_VGetArrayPointer(yv);
+    (void)tmp1; (void)tmp2;
+    const double *v[SO_SIM_MAX_SENS];
+    double *out[SO_SIM_MAX_SENS];
     for (int j = 0; j < Ns; j++) {
-        int rc = rhs_dir(c, t, y, N_VGetArrayPointer(yS[j]), N_VGetArrayPointer(ySdot[j]));
-        if (rc) return rc;
+        v[j] = N_VGetArrayPointer(yS[j]);
+        out[j] = N_VGetArrayPointer(ySdot[j]);
     }
-    return 0;
+    return rhs_dirs(user, t, N_VGetArrayPointer(yv), N_VGetArrayPointer(ydot), Ns, v, out);
 }
 
 static void err_handler(int code, const char *module, const char *function, char *msg, void *user)
@@ -390,7 +453,8 @@ int so_simulate(const so_model *m, const so_traj *swing, const so_sim_opts *o,
     if (swing && !o->knots && (rc0 = so_swing_knots(swing, &own_knots, NULL, err))) return rc0;
     if (own_knots) c.interp = own_knots;
     c.d = so_data_create(m);
-    c.dc = so_data_cs_create(m);
+    /* complex-step scratch only for the 3-D algorithms (rhs_dirs) */
+    c.dc = m->planar ? NULL : so_data_cs_create(m);
     SUNContext sunctx = NULL;
     void *cv = NULL;
     N_Vector y = NULL, *yS = NULL, ydense = NULL, *ySdense = NULL;
@@ -398,7 +462,7 @@ int so_simulate(const so_model *m, const so_traj *swing, const so_sim_opts *o,
     SUNMatrix A = NULL;
     SUNLinearSolver LS = NULL;
     int rc = SO_OK;
-    if (traj_rc || !c.d || !c.dc ||
+    if (traj_rc || !c.d || (!m->planar && !c.dc) ||
         (o->nsens && !o->sample && (!res->dq_dp || !res->du_dp))) {
         rc = so_error_set(err, SO_EENV, "out of memory");
         goto done;
@@ -615,6 +679,35 @@ done:
     so_traj_delete(own_knots);
     res->wall_seconds = so_wall_seconds() - wall0;
     if (rc && rc != SO_EINTERRUPT) so_sim_result_free(res);
+    return rc;
+}
+
+int so_sim_rhs_dirs(const so_model *m, const so_traj *swing, const so_sim_opts *o, int complex_step,
+                    double t, const double *y, int K, const double *const *v, double *const *out,
+                    so_error *err)
+{
+    if (K < 1 || K > SIM_DIRS) return so_error_set(err, SO_EINPUT, "1..%d directions (got %d)", SIM_DIRS, K);
+    sim_ctx c;
+    memset(&c, 0, sizeof c);
+    c.m = m;
+    c.swing = swing;
+    c.o = o;
+    int sens_state[SO_SIM_MAX_SENS];
+    int rc = sim_check(m, swing, o, &c, sens_state, err);
+    if (rc) return rc;
+    so_traj *own_knots = NULL;
+    c.interp = o->knots ? o->knots : swing;
+    if (swing && !o->knots && (rc = so_swing_knots(swing, &own_knots, NULL, err))) return rc;
+    if (own_knots) c.interp = own_knots;
+    c.d = so_data_create(m);
+    c.dc = complex_step || !m->planar ? so_data_cs_create(m) : NULL;
+    double yd[2 * SO_MAX_DOF];
+    if (!c.d || ((complex_step || !m->planar) && !c.dc)) rc = so_error_set(err, SO_EENV, "out of memory");
+    else if (rhs_eval(&c, t, y, yd) || rhs_dirs(&c, t, y, yd, K, v, out))
+        rc = so_error_set(err, SO_ENUMERIC, "the right-hand side failed at t = %g", t);
+    so_data_free(c.d);
+    so_data_cs_free(c.dc);
+    so_traj_delete(own_knots);
     return rc;
 }
 

@@ -1,4 +1,4 @@
-foreach t : ['test_dynamics', 'test_sd_parse', 'test_simulate', 'test_joints3d', 'test_osim']
+foreach t : ['test_dynamics', 'test_sd_parse', 'test_simulate', 'test_joints3d', 'test_osim', 'test_tangent']
   test(t, executable(t, t + '.c', dependencies : swingopt_dep),
        env : test_env, protocol : 'tap', suite : 'core')
 endforeach

@@ -64,10 +64,15 @@ static void test_energy(void)
     so_model_free(m);
 }
 
-static void test_sensitivity(void)
+/* planar = 0: the same leg through the 3-D algorithms, whose
+ * sensitivities and Newton matrix come from complex step (the planar
+ * model's from the real tangent, dynamics/tangent.h) */
+static void test_sensitivity(int planar)
 {
     so_error err = {0};
     so_model *m = so_model_default(&err);
+    if (!planar) m->planar = m->planar_root = 0;
+    const char *how = planar ? "planar, real tangent" : "3-D, complex step";
     /* pelvis fixed in space (all free but simulated as a fixed-base leg
      * through large initial state only): here everything free, p = initial
      * hip and knee speed */
@@ -86,7 +91,7 @@ static void test_sensitivity(void)
     o.sens_dof[1] = 4;
     so_sim_result r;
     int rc = so_simulate(m, NULL, &o, &r, &err);
-    if (!tap_ok(rc == 0, "simulation with sensitivities (%s)", rc ? err.msg : "ok")) return;
+    if (!tap_ok(rc == 0, "simulation with sensitivities, %s (%s)", how, rc ? err.msg : "ok")) return;
     double emax = 0, smax = 0;
     for (int j = 0; j < 2; j++) {
         double h = 1e-5, up[6], um[6];
@@ -111,8 +116,8 @@ static void test_sensitivity(void)
         so_sim_result_free(&rp);
         so_sim_result_free(&rm);
     }
-    tap_ok(emax < 1e-6 * fmax(1, smax), "CVODES sensitivities dq/du0 vs central differences: max diff %.3g (scale %.3g)",
-           emax, smax);
+    tap_ok(emax < 1e-6 * fmax(1, smax),
+           "CVODES sensitivities dq/du0 vs central differences, %s: max diff %.3g (scale %.3g)", how, emax, smax);
     /* dq/du0 = t + O(t^2): at the first output (t = 0.02 s) within 10 % */
     TAP_NEAR(r.dq_dp[(1 * 2 + 0) * 6 + 3], r.traj.t[1], 0.1 * r.traj.t[1],
              "dq_hip/du_hip(0) ~ t at the first output");
@@ -243,7 +248,8 @@ int main(void)
 {
     test_tolerance_adjust();
     test_energy();
-    test_sensitivity();
+    test_sensitivity(1);
+    test_sensitivity(0);
     test_dense_output();
     return tap_done();
 }

@@ -53,6 +53,15 @@ vg 0 "prepare with explicit events" prepare --quiet --kinematics "$src/data/gait
 vg 0 "plot angles of two files" plot --quiet inv.mot con.mot --out angles.png
 vg 0 "track" track --quiet --out track.mot
 vg 0 "passive, one local search, PNG plot preloaded in a thread" passive --quiet --global none --maxeval 6 --plot pas.png --out pas.mot --summary pas.json
+# tangent (issue 17 item 4): the sensitivities' real tangent with the
+# ligament's partials, and the complex-step path of a 3-D model (a moving
+# knee centre), both on malloc'ed (not cleared) dynamics scratch
+vg 0 "passive with the knee ligament, one local search" passive --quiet --ligament knee --global none \
+    --plot none --out lig.mot
+vg 0 "model of a 3-D leg with a moving knee centre" model --osim "$src/tests/core/files/leg3d_patella.osim" \
+    --out l3.sd
+vg 0 "passive on that 3-D model (complex step), one local search" passive --quiet --model l3.sd \
+    --global none --plot none --out l3.mot
 # bad input: the error paths must free what they allocated too
 printf 'gravity = 0 -9.81 0\nbody = a inb = ground joint = pin\nmass = -1\n' > bad.sd
 vg 2 "bad model file (exit 2)" inverse --model bad.sd --out bad.mot
