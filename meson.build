@@ -35,7 +35,10 @@ nlopt_dep = dependency('nlopt')
 ipopt_dep = dependency('ipopt')
 cjson_dep = dependency('libcjson')
 plplot_dep = dependency('plplot')
+# libpng: the tests decode the PNGs with it; the library writes them with
+# zlib alone (src/report/png_write.c)
 png_dep = dependency('libpng')
+zlib_dep = dependency('zlib')
 cairo_dep = dependency('cairo')
 inih_dep = dependency('inih')
 xml_dep = dependency('libxml-2.0')
@@ -56,7 +59,7 @@ lazy_deps = [ipopt_dep.partial_dependency(compile_args : true, includes : true),
 
 so_sources = []
 so_deps = [m_dep, thread_dep, sundials_deps, nlopt_dep, cjson_dep,
-           lazy_deps, png_dep, inih_dep]
+           lazy_deps, zlib_dep, inih_dep]
 
 subdir('src')
 

@@ -294,6 +294,7 @@ int so_plot_begin(so_plot_ctx *c, const char *path, int width, int height,
     }
 
     stream_open(c, dev, png, width, height, font_scale);
+    so_profile_mark("plot: page and stream");
     return SO_OK;
 }
 
@@ -317,9 +318,11 @@ int so_plot_end(so_plot_ctx *c, int ok, so_error *err)
     char captured[512];
     release_stderr(c, captured, sizeof captured);
     int rc = SO_OK;
+    so_profile_mark("plot: drawn");
     if (ok && c->page) {
         cairo_surface_flush(c->surface);
         rc = so_png_write_xrgb32(c->tmp, c->path, c->page, c->page_w, c->page_h, c->page_stride, err);
+        so_profile_mark("plot: PNG encoded");
     }
     page_close(c);
     if (ok && !rc) {

@@ -4,41 +4,47 @@
  * uses libpng's defaults, which try all five row filters on every row and
  * deflate at level 6.  On a 1000 x 1200 plot that costs ~30 ms, more than
  * the whole passive search.  A plot is mostly flat colour, where the
- * filters gain little: no filter and deflate level 3 take ~7 ms, and the
- * file is ~10 % larger (the passive overlay: 106 kB with cairo's
- * settings, 116 kB with these). */
+ * filters gain little: no filter and deflate level 3 (the passive overlay:
+ * 106 kB with cairo's settings, 116 kB with these).
+ *
+ * Even so, deflate is two thirds of a figure's cost (102 M of 146 M
+ * instructions for the passive overlay), and every zlib setting costs about
+ * the same here (levels 1 to 3, the Sub and Up filters, Z_RLE, Z_FILTERED:
+ * 18-22 ms each on this machine; what they share is the per-byte work:
+ * reading the window, Adler-32, Huffman-coding the output).  So the page is
+ * compressed in two halves at once, as pigz does (M. Adler, pigz.c):
+ * the top half as a raw deflate stream ended by a sync flush (an empty
+ * stored block, so it ends on a byte boundary and is not the final block),
+ * the bottom half primed with the 32 kB of rows before it as its
+ * dictionary (so it finds the same matches across the seam) and finished;
+ * the two, between the zlib header and the Adler-32 of all rows (combined
+ * with adler32_combine), are one valid zlib stream (RFC 1950, RFC 1951
+ * 3.2.3 and 3.2.4: blocks may be of any type in any order, only the last
+ * has BFINAL set).  The split is fixed by the page's size, never by the
+ * number of cores, so the file's bytes do not depend on the machine; the
+ * decoded pixels are those of a single stream.  The file (signature, IHDR,
+ * one IDAT, IEND: PNG specification, 2nd ed., W3C 2003, sections 5 and
+ * 11.2) is written here, so the program no longer links libpng. */
 #include "png_write.h"
 
 #include <errno.h>
-#include <png.h>
-#include <setjmp.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <zlib.h>
 
-typedef struct {
-    char msg[256];
-} png_err;
+#define PNG_LEVEL 3
+#define WINDOW 32768u
+/* pages of less raw data than this are compressed as one part */
+#define SPLIT_MIN ((size_t)1 << 18)
 
-static void on_error(png_structp p, png_const_charp what)
+/* One row of native-endian 0xXXRRGGBB words as filter byte 0 (None) and the
+ * bytes R G B. */
+static void raw_row(const unsigned char *src, int w, unsigned char *dst)
 {
-    png_err *e = png_get_error_ptr(p);
-    snprintf(e->msg, sizeof e->msg, "%s", what ? what : "libpng error");
-    png_longjmp(p, 1);
-}
-
-static void on_warning(png_structp p, png_const_charp what)
-{
-    (void)p;
-    (void)what;
-}
-
-/* One row of native-endian 0xXXRRGGBB words as the bytes R G B.  (libpng's
- * own png_set_bgr and png_set_filler give the same bytes but cost about 20 M
- * instructions on a 1000 x 1200 page, a sixth of the encoding; this loop a
- * few M.) */
-static void rgb_row(const unsigned char *src, int w, unsigned char *dst)
-{
+    dst[0] = 0;
+    dst++;
     for (int x = 0; x < w; x++) {
         uint32_t px;
         memcpy(&px, src + 4 * (size_t)x, 4);
@@ -48,23 +54,119 @@ static void rgb_row(const unsigned char *src, int w, unsigned char *dst)
     }
 }
 
-/* Everything libpng may longjmp out of, so no local is live across it. */
-static int encode(png_structp p, png_infop info, FILE *f, const unsigned char *page, int w, int h,
-                  int stride, unsigned char *row)
+/* Rows [r0, r1) of the page as one piece of the zlib stream's body. */
+typedef struct part {
+    const unsigned char *page;
+    int w, stride, r0, r1, last;
+    unsigned char *out; /* the deflate data */
+    size_t nout;
+    uLong adler;        /* of the part's rows alone */
+    size_t nraw;
+    int zerr;           /* 0, or the zlib code that failed */
+} part;
+
+static void *compress_part(void *arg)
 {
-    if (setjmp(png_jmpbuf(p))) return -1;
-    png_init_io(p, f);
-    png_set_IHDR(p, info, (png_uint_32)w, (png_uint_32)h, 8, PNG_COLOR_TYPE_RGB,
-                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-    png_set_filter(p, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
-    png_set_compression_level(p, 3);
-    png_write_info(p, info);
-    for (int y = 0; y < h; y++) {
-        rgb_row(page + (size_t)y * (size_t)stride, w, row);
-        png_write_row(p, row);
+    part *p = arg;
+    const size_t rowlen = 3 * (size_t)p->w + 1;
+    /* the rows before r0 that fill the dictionary */
+    const int rd = (int)((WINDOW + rowlen - 1) / rowlen);
+    const int d0 = p->r0 > rd ? p->r0 - rd : 0;
+    unsigned char *raw = malloc(rowlen * (size_t)(p->r1 - d0));
+    z_stream z;
+    memset(&z, 0, sizeof z);
+    p->zerr = raw ? deflateInit2(&z, PNG_LEVEL, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) : Z_MEM_ERROR;
+    if (p->zerr) {
+        free(raw);
+        return NULL;
     }
-    png_write_end(p, info);
-    return 0;
+    for (int r = d0; r < p->r1; r++) raw_row(p->page + (size_t)r * (size_t)p->stride, p->w, raw + rowlen * (size_t)(r - d0));
+    const unsigned char *body = raw + rowlen * (size_t)(p->r0 - d0);
+    p->nraw = rowlen * (size_t)(p->r1 - p->r0);
+    if (p->r0 > d0) {
+        const size_t nd = (size_t)(body - raw), take = nd < WINDOW ? nd : WINDOW;
+        p->zerr = deflateSetDictionary(&z, body - take, (uInt)take);
+    }
+    /* deflateBound holds for Z_FINISH; a sync flush adds its 5 bytes */
+    const size_t cap = p->zerr ? 0 : deflateBound(&z, (uLong)p->nraw) + 16;
+    p->out = cap ? malloc(cap) : NULL;
+    if (!p->zerr && !p->out) p->zerr = Z_MEM_ERROR;
+    if (!p->zerr) {
+        z.next_in = (unsigned char *)body;
+        z.avail_in = (uInt)p->nraw;
+        z.next_out = p->out;
+        z.avail_out = (uInt)cap;
+        const int flush = p->last ? Z_FINISH : Z_SYNC_FLUSH;
+        const int zr = deflate(&z, flush);
+        if (!(p->last ? zr == Z_STREAM_END : zr == Z_OK && z.avail_in == 0)) p->zerr = zr ? zr : Z_BUF_ERROR;
+        p->nout = cap - z.avail_out;
+        p->adler = adler32(adler32(0L, Z_NULL, 0), body, (uInt)p->nraw);
+    }
+    deflateEnd(&z);
+    free(raw);
+    return NULL;
+}
+
+static void put32(unsigned char *b, uint32_t v)
+{
+    b[0] = (unsigned char)(v >> 24);
+    b[1] = (unsigned char)(v >> 16);
+    b[2] = (unsigned char)(v >> 8);
+    b[3] = (unsigned char)v;
+}
+
+/* A chunk: length, type, data (the n bytes of d, then those of d2), CRC
+ * over type and data. */
+static int put_chunk(FILE *f, const char *type, const unsigned char *d, size_t n,
+                     const unsigned char *d2, size_t n2)
+{
+    unsigned char len[4], crc[4];
+    put32(len, (uint32_t)(n + n2));
+    uLong c = crc32(0L, Z_NULL, 0);
+    c = crc32(c, (const unsigned char *)type, 4);
+    if (n) c = crc32(c, d, (uInt)n);
+    if (n2) c = crc32(c, d2, (uInt)n2);
+    put32(crc, (uint32_t)c);
+    return fwrite(len, 1, 4, f) == 4 && fwrite(type, 1, 4, f) == 4 && (!n || fwrite(d, 1, n, f) == n) &&
+           (!n2 || fwrite(d2, 1, n2, f) == n2) && fwrite(crc, 1, 4, f) == 4;
+}
+
+/* The zlib stream's parts concatenated: the two-byte header (RFC 1950:
+ * deflate, 32 kB window, the FLEVEL zlib writes for levels 2 to 5), the
+ * parts, the big-endian Adler-32 of all rows. */
+static unsigned char *zlib_stream(part *p, int np, size_t *n)
+{
+    size_t total = 2 + 4;
+    for (int k = 0; k < np; k++) total += p[k].nout;
+    unsigned char *s = malloc(total);
+    if (!s) return NULL;
+    s[0] = 0x78;
+    s[1] = 0x5e;
+    size_t at = 2;
+    uLong a = p[0].adler;
+    for (int k = 0; k < np; k++) {
+        memcpy(s + at, p[k].out, p[k].nout);
+        at += p[k].nout;
+        if (k) a = adler32_combine(a, p[k].adler, (z_off_t)p[k].nraw);
+    }
+    put32(s + at, (uint32_t)a);
+    *n = total;
+    return s;
+}
+
+static int write_file(FILE *f, int w, int h, const unsigned char *z, size_t nz)
+{
+    static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    unsigned char ihdr[13];
+    put32(ihdr, (uint32_t)w);
+    put32(ihdr + 4, (uint32_t)h);
+    ihdr[8] = 8;  /* bits per sample */
+    ihdr[9] = 2;  /* colour type: RGB */
+    ihdr[10] = 0; /* deflate */
+    ihdr[11] = 0; /* adaptive filtering (every row: None) */
+    ihdr[12] = 0; /* not interlaced */
+    return fwrite(sig, 1, 8, f) == 8 && put_chunk(f, "IHDR", ihdr, 13, NULL, 0) &&
+           put_chunk(f, "IDAT", z, nz, NULL, 0) && put_chunk(f, "IEND", NULL, 0, NULL, 0);
 }
 
 int so_png_write_xrgb32(const char *file, const char *name, const unsigned char *page,
@@ -74,35 +176,50 @@ int so_png_write_xrgb32(const char *file, const char *name, const unsigned char 
     if (w <= 0 || h <= 0 || stride < 4 * w || !page)
         return so_error_set(err, SO_EINPUT, "%s: no image to write (%dx%d pixels, %d bytes per row)",
                             name, w, h, stride);
-    unsigned char *row = malloc(3 * (size_t)w);
-    if (!row) return so_error_set(err, SO_EENV, "%s: out of memory for the PNG writer", name);
+    /* PNG allows 2^31 - 1 pixels a side; zlib's counters here 4 GB */
+    if ((3 * (size_t)w + 1) * (size_t)h > 0xffff0000u)
+        return so_error_set(err, SO_EINPUT, "%s: %dx%d pixels is too large for the PNG writer", name, w, h);
+    const int np = (3 * (size_t)w + 1) * (size_t)h >= SPLIT_MIN && h >= 2 ? 2 : 1;
+    part p[2];
+    memset(p, 0, sizeof p);
+    for (int k = 0; k < np; k++) {
+        p[k].page = page;
+        p[k].w = w;
+        p[k].stride = stride;
+        p[k].r0 = k * (h / np);
+        p[k].r1 = k == np - 1 ? h : (k + 1) * (h / np);
+        p[k].last = k == np - 1;
+    }
+    /* the top half in a thread, the bottom one here; one after the other
+     * when no thread can be had (the same bytes) */
+    pthread_t th;
+    const int threaded = np == 2 && pthread_create(&th, NULL, compress_part, &p[0]) == 0;
+    if (np == 2 && !threaded) compress_part(&p[0]);
+    compress_part(&p[np - 1]);
+    if (threaded) pthread_join(th, NULL);
+
+    int rc = SO_OK;
+    size_t nz = 0;
+    unsigned char *z = NULL;
+    for (int k = 0; k < np && !rc; k++)
+        if (p[k].zerr)
+            rc = p[k].zerr == Z_MEM_ERROR ? so_error_set(err, SO_EENV, "%s: out of memory for the PNG writer", name)
+                                          : so_error_set(err, SO_EINPUT, "%s: writing PNG failed: zlib error %d",
+                                                         name, p[k].zerr);
+    if (!rc && !(z = zlib_stream(p, np, &nz)))
+        rc = so_error_set(err, SO_EENV, "%s: out of memory for the PNG writer", name);
+    for (int k = 0; k < np; k++) free(p[k].out);
+    if (rc) return rc;
+
     FILE *f = fopen(file, "wb");
     if (!f) {
         int x = errno;
-        free(row);
+        free(z);
         return so_error_set(err, so_errno_status(x), "%s: cannot write: %s", name, strerror(x));
     }
-    png_err e = {{0}};
-    png_structp p = png_create_write_struct(PNG_LIBPNG_VER_STRING, &e, on_error, on_warning);
-    png_infop info = p ? png_create_info_struct(p) : NULL;
-    if (!p || !info) {
-        png_destroy_write_struct(p ? &p : NULL, NULL);
-        fclose(f);
-        free(row);
-        return so_error_set(err, SO_EINPUT, "%s: out of memory for the PNG writer", name);
-    }
     errno = 0;
-    int bad = encode(p, info, f, page, w, h, stride, row);
-    int werr = errno;
-    png_destroy_write_struct(&p, &info);
-    free(row);
-    if (bad) {
-        fclose(f);
-        if (so_errno_status(werr) == SO_EENV) /* libpng says "Write Error": the reason is errno's */
-            return so_error_set(err, SO_EENV, "%s: cannot write: %s", name, strerror(werr));
-        return so_error_set(err, SO_EINPUT, "%s: writing PNG failed: %s", name, e.msg);
-    }
-    int x = ferror(f) ? (errno ? errno : EIO) : 0;
+    int x = write_file(f, w, h, z, nz) ? 0 : (errno ? errno : EIO);
+    free(z);
     if (fflush(f) != 0 && !x) x = errno;
     if (fclose(f) != 0 && !x) x = errno;
     if (x) return so_error_set(err, so_errno_status(x), "%s: cannot write: %s", name, strerror(x));

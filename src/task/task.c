@@ -551,6 +551,28 @@ static int write_out(const so_task_result *r, const char *path, const char *comp
     return rc;
 }
 
+/* The output file and the summary, written while the figures are drawn
+ * (issue 17 item 4: they need no PLplot and cost the figure's wall time
+ * otherwise: a few ms of formatting and each file's fsync).  tmp and stmp
+ * are their staged names (NULL: none); the summary is not written once the
+ * output failed, as when they ran one after the other. */
+typedef struct side_writes {
+    const so_task_result *r;
+    const char *tmp, *ctmp, *stmp;
+    int rc_out, rc_sum;
+    so_error e_out, e_sum;
+} side_writes;
+
+static void *write_side(void *arg)
+{
+    side_writes *w = arg;
+    if (w->tmp) w->rc_out = write_out(w->r, w->tmp, w->ctmp, &w->e_out);
+    so_profile_mark("write: output");
+    if (!w->rc_out && w->stmp) w->rc_sum = write_summary(w->r, w->stmp, &w->e_sum);
+    so_profile_mark("write: summary");
+    return NULL;
+}
+
 int so_task_write(const so_task_result *r, so_error *err)
 {
     const so_task_spec *t = r->spec;
@@ -564,25 +586,36 @@ int so_task_write(const so_task_result *r, so_error *err)
     if (t->cancel) so_outplan_set_cancel(plan, t->cancel, t->cancel_user);
     int rc = so_task_plan(t, plan, err);
     if (!rc) rc = so_outplan_check(plan, err);
-    const char *tmp;
-    if (!rc && ok && t->out[0]) {
+    /* every staged name first (the plan is not shared between threads),
+     * in the order the files were written before they overlapped */
+    side_writes w = {.r = r};
+    const char *ptmp = NULL, *p2tmp = NULL;
+    const int out = ok && t->out[0], fig = ok && t->plot[0] && t->def->plot,
+              fig2 = ok && t->plot2[0] && t->def->plot2, sum = t->summary[0] != 0;
+    if (!rc && out) {
         char comp[SO_TASK_PATH_MAX];
         int has_comp = so_task_companion(t, comp, sizeof comp) == 0;
-        const char *ctmp = NULL;
-        if (!(tmp = so_outplan_stage(plan, t->out, err)) || (has_comp && !(ctmp = so_outplan_stage(plan, comp, err))))
-            rc = err && err->code ? err->code : SO_EINPUT;
-        else
-            rc = write_out(r, tmp, ctmp, err);
-        so_profile_mark("write: output");
+        if (!(w.tmp = so_outplan_stage(plan, t->out, err)) || (has_comp && !(w.ctmp = so_outplan_stage(plan, comp, err))))
+            rc = err->code ? err->code : SO_EINPUT;
     }
-    if (!rc && ok && t->plot[0] && t->def->plot)
-        rc = (tmp = so_outplan_stage(plan, t->plot, err)) ? t->def->plot(r, tmp, err) : err->code;
-    if (!rc && ok && t->plot2[0] && t->def->plot2)
-        rc = (tmp = so_outplan_stage(plan, t->plot2, err)) ? t->def->plot2(r, tmp, err) : err->code;
-    so_profile_mark("write: plot");
-    if (!rc && t->summary[0])
-        rc = (tmp = so_outplan_stage(plan, t->summary, err)) ? write_summary(r, tmp, err) : err->code;
-    so_profile_mark("write: summary");
+    if (!rc && fig && !(ptmp = so_outplan_stage(plan, t->plot, err))) rc = err->code;
+    if (!rc && fig2 && !(p2tmp = so_outplan_stage(plan, t->plot2, err))) rc = err->code;
+    if (!rc && sum && !(w.stmp = so_outplan_stage(plan, t->summary, err))) rc = err->code;
+    if (!rc) {
+        /* with a figure to draw, the other files in a thread beside it */
+        pthread_t th;
+        const int side = (fig || fig2) && pthread_create(&th, NULL, write_side, &w) == 0;
+        if (!side) write_side(&w);
+        so_error e_fig = {0};
+        int rc_fig = SO_OK;
+        if (fig && (!w.rc_out || side)) rc_fig = t->def->plot(r, ptmp, &e_fig);
+        if (!rc_fig && fig2 && (!w.rc_out || side)) rc_fig = t->def->plot2(r, p2tmp, &e_fig);
+        so_profile_mark("write: plot");
+        if (side) pthread_join(th, NULL);
+        /* the first failure in the files' order: output, figures, summary */
+        rc = w.rc_out ? w.rc_out : rc_fig ? rc_fig : w.rc_sum;
+        if (rc) *err = w.rc_out ? w.e_out : rc_fig ? e_fig : w.e_sum;
+    }
     if (rc) so_outplan_explain(plan, err);
     if (!rc) rc = so_outplan_commit(plan, err);
     so_profile_mark("write: commit");

@@ -9,7 +9,7 @@
 #   - outputs get mode 0666 less the umask (mkstemps gives 0600);
 #   - a FIFO output is written in place (not renamed over);
 #   - --out /dev/full: exit 4, "No space left on device", /dev/full stays a
-#     device;
+#     device; with a figure and a summary written beside it, neither;
 #   - a small tmpfs (mounted in a private mount namespace; skipped with a
 #     message when mounting is not allowed) filled up: exit 4 and every
 #     pre-existing output unchanged, no temporary file; read-only: exit 4.
@@ -88,7 +88,16 @@ if [ -c /dev/full ]; then
     "$exe" model --out /dev/full 2> err.txt
     rc=$?
     [ $rc -eq 4 ] && grep -q 'No space left on device' err.txt; ok $? "model --out /dev/full: exit $rc (want 4)"
+    # plotfast (issue 17 item 4): the output and the summary are written in
+    # a thread while the figure is drawn; the output's failure still stops
+    # everything: its message, and neither the figure nor the summary
+    mkdir -p wfull
+    "$exe" passive --quiet --out /dev/full --summary wfull/s.json --plot wfull/p.png 2> err.txt
+    rc=$?
+    [ $rc -eq 4 ] && grep -q '/dev/full.*No space left on device' err.txt && [ -z "$(ls -A wfull)" ]
+    ok $? "passive --out /dev/full with a figure and a summary: exit $rc (want 4), no other output, $(head -1 err.txt)"
 else
+    skip "/dev/full is not a character device here"
     skip "/dev/full is not a character device here"
     skip "/dev/full is not a character device here"
     skip "/dev/full is not a character device here"

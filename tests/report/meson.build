@@ -1,5 +1,5 @@
 # report tests: summary JSON, plots, the plot command
-report_png_dep = png_dep  # required by the library too
+report_png_dep = png_dep  # the decoder the tests check the writer with
 report_args = report_png_dep.found() ? ['-DHAVE_LIBPNG'] : []
 report_inc = include_directories('..')
 
@@ -17,5 +17,5 @@ test('report_cli_plot',
   env : test_env, protocol : 'tap', timeout : 120, suite : 'report')
 test('report_png_write',
   executable('test_report_png_write', 'test_png_write.c', c_args : ['-DHAVE_LIBPNG'],
-    include_directories : report_inc, dependencies : [swingopt_dep, report_png_dep]),
+    include_directories : report_inc, dependencies : [swingopt_dep, report_png_dep, zlib_dep]),
   env : test_env, protocol : 'tap', timeout : 60, suite : 'report')

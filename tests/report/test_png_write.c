@@ -1,8 +1,9 @@
 /* The PNG writer behind every PNG plot (src/report/png_write.c) and the
  * plot start-up preload: exact pixel round trips through libpng's own
  * decoder (odd sizes, padded rows, the ignored top byte), errors without
- * output, and a preload that leaves the next plot byte for byte as it
- * would have been. */
+ * output, a preload that leaves the next plot byte for byte as it
+ * would have been, and the two halves compressed at once forming one zlib
+ * stream no larger than a single one. */
 #include "../tap.h"
 #include "report_util.h"
 
@@ -12,6 +13,7 @@
 
 #include <png.h>
 #include <pthread.h>
+#include <zlib.h>
 
 /* Round trip of a w x h page with stride - 4w bytes of padding per row. */
 static void round_trip(const char *dir, int w, int h, int pad, unsigned seed)
@@ -84,6 +86,72 @@ static void *preload(void *arg)
     return NULL;
 }
 
+/* The page is compressed in two halves at once (png_write.c), the bottom
+ * one primed with the 32 kB before it.  A page whose rows repeat every 8
+ * rows of noise (19 kB, inside the 32 kB window) shows whether the
+ * priming works: a single zlib stream
+ * codes the 8 noisy rows once and matches the rest; a bottom half without
+ * the dictionary would code them again (twice the size).  The file must
+ * hold one IDAT that inflates, as one stream, to exactly the filtered rows. */
+static void halves(const char *dir)
+{
+    const int w = 800, h = 600, stride = 4 * w;
+    const size_t rowlen = 3 * (size_t)w + 1;
+    unsigned char *page = malloc((size_t)stride * h), *raw = malloc(rowlen * h);
+    unsigned char *one = malloc(compressBound((uLong)(rowlen * h))), *back = malloc(rowlen * h + 1);
+    if (!page || !raw || !one || !back) {
+        tap_ok(0, "malloc");
+        free(page); free(raw); free(one); free(back);
+        return;
+    }
+    unsigned x = 7u;
+    for (int r = 0; r < 8; r++)
+        for (int i = 0; i < stride; i++) {
+            x = x * 1664525u + 1013904223u;
+            page[(size_t)r * stride + i] = (unsigned char)(x >> 24);
+        }
+    for (int r = 8; r < h; r++) memcpy(page + (size_t)r * stride, page + (size_t)(r % 8) * stride, (size_t)stride);
+    for (int r = 0; r < h; r++) {
+        unsigned char *d = raw + rowlen * r;
+        d[0] = 0;
+        for (int c = 0; c < w; c++) {
+            uint32_t word;
+            memcpy(&word, page + (size_t)r * stride + 4 * (size_t)c, 4);
+            d[1 + 3 * c] = (unsigned char)(word >> 16);
+            d[2 + 3 * c] = (unsigned char)(word >> 8);
+            d[3 + 3 * c] = (unsigned char)word;
+        }
+    }
+    uLongf n1 = compressBound((uLong)(rowlen * h));
+    int zr = compress2(one, &n1, raw, (uLong)(rowlen * h), 3);
+    char path[512];
+    snprintf(path, sizeof path, "%s/halves.png", dir);
+    so_error err = {0};
+    int rc = so_png_write_xrgb32(path, NULL, page, w, h, stride, &err);
+    long n = 0;
+    unsigned char *f = (unsigned char *)slurp(path, &n);
+    /* signature, IHDR (8 + 13 + 4), then the IDAT, then IEND */
+    long idat = -1, at = 8 + 25, chunks = 0;
+    int inflated = 0;
+    uLongf nb = rowlen * h + 1;
+    if (f && n > at + 12 && !memcmp(f + at + 4, "IDAT", 4)) {
+        idat = (long)be32(f + at);
+        for (long q = 8; q + 12 <= n; q += 12 + (long)be32(f + q)) chunks++;
+        if (at + 12 + idat <= n)
+            inflated = uncompress(back, &nb, f + at + 8, (uLong)idat) == Z_OK && nb == rowlen * h &&
+                       !memcmp(back, raw, nb);
+    }
+    tap_ok(rc == SO_OK && zr == Z_OK && chunks == 3 && inflated && idat > 0 && idat <= (long)(1.02 * n1) + 64,
+           "%dx%d page of 8 repeating noisy rows: one IDAT of %ld bytes (a single zlib stream: %lu), "
+           "%ld chunks, inflates to the %zu filtered row bytes: %s (rc %d '%s')",
+           w, h, idat, (unsigned long)n1, chunks, rowlen * h, inflated ? "yes" : "no", rc, err.msg);
+    free(f);
+    free(page);
+    free(raw);
+    free(one);
+    free(back);
+}
+
 int main(void)
 {
     char dir[256];
@@ -95,6 +163,7 @@ int main(void)
     round_trip(dir, 1, 1, 0, 1u);
     round_trip(dir, 37, 23, 12, 2u);
     round_trip(dir, 640, 480, 0, 3u);
+    halves(dir);
 
     /* errors: no file, the name given for messages in the message */
     unsigned char px[16] = {0};
