@@ -22,7 +22,7 @@ build=${BUILD_DIR:-build}
 
 packages=(gcc pkg-config meson ninja-build python3
           libsundials-dev libnlopt-dev coinor-libipopt-dev libcjson-dev
-          libplplot-dev plplot-driver-cairo libcairo2-dev libpng-dev
+          libplplot-dev plplot-driver-cairo libcairo2-dev libpng-dev zlib1g-dev
           libinih-dev libxml2-dev
           python3-dev python3-numpy python3-pytest)   # the Python module (issue 16)
 if [ "$mode" = test ]; then
