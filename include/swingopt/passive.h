@@ -36,7 +36,7 @@
  *      the test, up to 4 more at rtol/10.  Not after MAXEVAL: a search that
  *      ran out of budget is reported as not converged.
  * With more than 1024 samples, stages 1 and 2 sum f over every k-th sample
- * and the last (at most 1024), each weighted by the samples it stands for
+ * and the last (at most 256), each weighted by the samples it stands for
  * (the trapezoid rule of the sum above); the polish and the result use
  * every sample, so the answer is the minimum of f itself (all_rows: every
  * sample in every stage).

@@ -738,8 +738,14 @@ void so_passive_resolve_defaults(so_passive_opts *o)
  * steps).  The polish, the result and its objective are
  * on every row, so the answer is the full objective's optimum; the cost of
  * the grid and local stages no longer grows with the rows.
- * so_passive_opts.all_rows switches it off. */
-#define PASSIVE_SUB_ROWS 1024
+ * so_passive_opts.all_rows switches it off.  Why 256 (1024 until session
+ * 6): over a 0.41 s swing that is a row every 1.6 ms, denser than the
+ * built-in 101 rows (4.1 ms) on which these stages find the basin and the
+ * polish the answer; at 3201 rows (every 13th row) the subsampled and
+ * every-row searches end 3.1e-6 rad/s apart, below the step test, and the
+ * search at 3201 rows took 1.25x its time at 101 rows instead of 1.53x
+ * (bench_passive_rows, same run). */
+#define PASSIVE_SUB_ROWS 256
 
 static int setup(const so_model *m, const so_traj *s, const so_passive_opts *o, pctx *c, so_error *err)
 {

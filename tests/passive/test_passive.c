@@ -332,8 +332,8 @@ static void test_rows(void)
     }
 }
 
-/* Issue 17 item 1: above 1024 rows the grid and local stages sum the
- * error over a subsample (every 4th row of 3201: 801 rows), the polish
+/* Issue 17 item 1: above 256 rows the grid and local stages sum the
+ * error over a subsample (every 13th row of 3201 and the last: 247 rows), the polish
  * over every row.  Against a search on every row in every stage
  * (all_rows), the answer is the same minimum of the same full objective:
  * each polish stops when its Gauss-Newton step, the distance to that
@@ -345,7 +345,7 @@ static void test_rows(void)
  * (about 1e-7 of f, observed 2e-8: two simulations at points 5e-6
  * rad/s apart; f being flat at the minimum, the distance itself changes
  * it by ~H dp^2 / f ~ 1e-9): tolerance 1e-6 relative.  And the subsample
- * was used (801 rows) or not (3201). */
+ * was used (247 rows) or not (3201). */
 static void test_subsample(void)
 {
     so_traj *s = resampled(3201);
@@ -370,8 +370,8 @@ static void test_subsample(void)
         double rel = fabs(res[0].objective - res[1].objective) / res[1].objective;
         tap_ok(rel < 1e-6, "the same objective on every row: %.10g vs %.10g rad^2 (rel %.2g < 1e-6)",
                res[0].objective, res[1].objective, rel);
-        tap_ok(res[0].search_rows == 801 && res[1].search_rows == 3201,
-               "the grid and local stages summed over %d rows (every 4th and the last), with all_rows over %d",
+        tap_ok(res[0].search_rows == 247 && res[1].search_rows == 3201,
+               "the grid and local stages summed over %d rows (every 13th and the last), with all_rows over %d",
                res[0].search_rows, res[1].search_rows);
     }
     so_passive_result_free(&res[0]);
