@@ -347,6 +347,14 @@ void so_swing_eval(const so_traj *s, double t, double *q, double *u, double *udo
     so_swing_eval_at(s, NULL, t, q, u, udot);
 }
 
+/* the next row after a: a + stride, or the last row when that passes it
+ * or leaves less than stride / 2 rows to it */
+static int rows_next(int n, int stride, int a)
+{
+    int b = a + stride;
+    return (b > n - 1 || n - 1 - b < stride / 2) ? n - 1 : b;
+}
+
 /* How far the rows at stride `stride` (and the last row) disagree with
  * themselves, relative to the tolerance tol[i] of each coordinate: the
  * largest over knot intervals of 5.78 |delta| / h^2 / tol[i], with
@@ -360,8 +368,7 @@ static double knots_excess(const so_traj *s, int stride, const double *tol)
     const int n = s->n, nd = s->ndof;
     double worst = 0;
     for (int a = 0; a < n - 1;) {
-        int b = a + stride;
-        if (b > n - 1 || n - 1 - b < stride / 2) b = n - 1;
+        int b = rows_next(n, stride, a);
         double h = s->t[b] - s->t[a];
         for (int i = 0; i < nd; i++) {
             size_t ia = (size_t)a * nd + i, ib = (size_t)b * nd + i;
@@ -374,10 +381,6 @@ static double knots_excess(const so_traj *s, int stride, const double *tol)
     }
     return worst;
 }
-
-/* the next row after a: a + stride, or the last row when that passes it
- * or leaves less than stride / 2 rows to it */
-static int rows_next(int n, int stride, int a);
 
 /* How far the quintic through the knots at stride `stride` misses the
  * rows between them, relative to the tolerances: the largest over knot
@@ -449,13 +452,6 @@ int so_swing_knots(const so_traj *s, so_traj **out, int *stride_out, so_error *e
     return rc;
 }
 
-/* the next row after a: a + stride, or the last row when that passes it
- * or leaves less than stride / 2 rows to it */
-static int rows_next(int n, int stride, int a)
-{
-    int b = a + stride;
-    return (b > n - 1 || n - 1 - b < stride / 2) ? n - 1 : b;
-}
 
 int so_swing_rows_count(int n, int stride)
 {

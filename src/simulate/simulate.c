@@ -113,19 +113,17 @@ static int rhs(realtype t, N_Vector yv, N_Vector ydv, void *user)
 
 /* One direction (dq, du) of the free accelerations by complex step
  * (swingopt/dynamics_cs.h): q, u, the prescribed accelerations in a and
- * the torques tau at (t, y) given, J0 and J1 the extra's d tau / dq and
- * d tau / du (NULL: none).  da gets every coordinate's derivative. */
+ * the torques tau at (t, y) given, dtau the torques' derivative along the
+ * direction (NULL: none).  da gets every coordinate's derivative. */
 static int rhs_dir_cs(sim_ctx *c, const double *q, const double *u, const double *a, const double *tau,
-                      const double *J0, const double *J1, const double *dq, const double *du, double *da)
+                      const double *dtau, const double *dq, const double *du, double *da)
 {
     const so_model *m = c->m;
     const int n = m->ndof;
     const double h = 1e-30;
     double complex qc[SO_MAX_DOF], uc[SO_MAX_DOF], ac[SO_MAX_DOF], tc[SO_MAX_DOF];
     for (int i = 0; i < n; i++) {
-        double s = 0;
-        if (J0)
-            for (int j = 0; j < n; j++) s += J0[i * n + j] * dq[j] + J1[i * n + j] * du[j];
+        double s = dtau ? dtau[i] : 0.0;
         tc[i] = tau[i] + h * s * _Complex_I;
         qc[i] = q[i] + h * dq[i] * _Complex_I;
         uc[i] = u[i] + h * du[i] * _Complex_I;
@@ -175,9 +173,18 @@ static int rhs_dirs(sim_ctx *c, double t, const double *y, const double *yd, int
             duk[c->fi[f]] = v[k][nf + f];
         }
     }
+    /* the extra torque's derivative along each direction, J0 dq + J1 du */
+    double dtau[SIM_DIRS * SO_MAX_DOF];
+    for (int k = 0; J0 && k < K; k++)
+        for (int i = 0; i < n; i++) {
+            double s = 0;
+            for (int j = 0; j < n; j++) s += J0[i * n + j] * dq[k * n + j] + J1[i * n + j] * du[k * n + j];
+            dtau[k * n + i] = s;
+        }
     if (c->dc) {
         for (int k = 0; k < K; k++)
-            if (rhs_dir_cs(c, q, u, a, tau, J0, J1, dq + k * n, du + k * n, da + k * n)) return 1;
+            if (rhs_dir_cs(c, q, u, a, tau, J0 ? dtau + k * n : NULL, dq + k * n, du + k * n, da + k * n))
+                return 1;
     } else {
         if (yd) {
             for (int f = 0; f < nf; f++) a[c->fi[f]] = yd[nf + f];
@@ -186,14 +193,6 @@ static int rhs_dirs(sim_ctx *c, double t, const double *y, const double *yd, int
             memcpy(tx, tau, sizeof tx);
             if (so_mixed(m, c->d, q, u, c->pres, a, tx)) return 1;
         }
-        double dtau[SIM_DIRS * SO_MAX_DOF];
-        for (int k = 0; J0 && k < K; k++)
-            for (int f = 0; f < nf; f++) {
-                const int i = c->fi[f];
-                double s = 0;
-                for (int j = 0; j < n; j++) s += J0[i * n + j] * dq[k * n + j] + J1[i * n + j] * du[k * n + j];
-                dtau[k * n + i] = s;
-            }
         if (so_mixed_tangent(m, c->d, q, u, c->pres, a, K, dq, du, J0 ? dtau : NULL, da)) return 1;
     }
     for (int k = 0; k < K; k++)
@@ -329,6 +328,19 @@ static int sim_check(const so_model *m, const so_traj *swing, const so_sim_opts 
     return SO_OK;
 }
 
+/* The prescribed motion's interpolant into c->interp: o->knots, else the
+ * swing's knots made here (*own, for so_traj_delete; NULL when every row
+ * is a knot) or the swing itself. */
+static int sim_interp(sim_ctx *c, const so_traj *swing, const so_sim_opts *o, so_traj **own, so_error *err)
+{
+    *own = NULL;
+    c->interp = o->knots ? o->knots : swing;
+    if (!swing || o->knots) return SO_OK;
+    int rc = so_swing_knots(swing, own, NULL, err);
+    if (!rc && *own) c->interp = *own;
+    return rc;
+}
+
 /* The output times: the swing's samples inside [t0, t1] (default: its
  * range), or nout even steps without a swing. */
 static int sim_output_times(const so_traj *swing, const so_sim_opts *o, double *t0p, double *t1p,
@@ -450,9 +462,10 @@ int so_simulate(const so_model *m, const so_traj *swing, const so_sim_opts *o,
         res->du_dp = calloc((size_t)nout * o->nsens * n, sizeof(double));
     }
     so_traj *own_knots = NULL;
-    c.interp = o->knots ? o->knots : swing;
-    if (swing && !o->knots && (rc0 = so_swing_knots(swing, &own_knots, NULL, err))) return rc0;
-    if (own_knots) c.interp = own_knots;
+    if ((rc0 = sim_interp(&c, swing, o, &own_knots, err))) {
+        so_sim_result_free(res);
+        return rc0;
+    }
     c.d = so_data_create(m);
     /* complex-step scratch only for the 3-D algorithms (rhs_dirs) */
     c.dc = m->planar ? NULL : so_data_cs_create(m);
@@ -697,9 +710,7 @@ int so_sim_rhs_dirs(const so_model *m, const so_traj *swing, const so_sim_opts *
     int rc = sim_check(m, swing, o, &c, sens_state, err);
     if (rc) return rc;
     so_traj *own_knots = NULL;
-    c.interp = o->knots ? o->knots : swing;
-    if (swing && !o->knots && (rc = so_swing_knots(swing, &own_knots, NULL, err))) return rc;
-    if (own_knots) c.interp = own_knots;
+    if ((rc = sim_interp(&c, swing, o, &own_knots, err))) return rc;
     c.d = so_data_create(m);
     c.dc = complex_step || !m->planar ? so_data_cs_create(m) : NULL;
     double yd[2 * SO_MAX_DOF];
