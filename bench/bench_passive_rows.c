@@ -78,6 +78,21 @@ static double slope(const double *x, const double *y, int n)
     return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
+/* mo (NULL: it could not be made) to a new file named from the template
+ * path (mkstemps, suffix ".mot"); 0, or -1 with the reason on stderr */
+static int write_temp(const so_motion *mo, char *path)
+{
+    so_error err = {0};
+    int fd = mkstemps(path, 4);
+    if (!mo || fd < 0) return -1;
+    close(fd);
+    if (so_motion_write_simm(path, mo, &err)) {
+        fprintf(stderr, "bench_passive_rows: %s\n", err.msg);
+        return -1;
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     int reps = 5, max_rows = 10000, big = 0, threads = 0, all_rows = 0;
@@ -162,13 +177,7 @@ int main(int argc, char **argv)
         so_traj *b = resample(m, s, big);
         so_motion *mo = b ? so_traj_motion(m, b, "big", SO_TRAJ_VEL | SO_TRAJ_ACC) : NULL;
         char path[] = "/tmp/bench-rows-XXXXXX.mot";
-        int fd = mkstemps(path, 4);
-        if (!mo || fd < 0) return 1;
-        close(fd);
-        if (so_motion_write_simm(path, mo, &err)) {
-            fprintf(stderr, "bench_passive_rows: %s\n", err.msg);
-            return 1;
-        }
+        if (write_temp(mo, path)) return 1;
         so_motion_free(mo);
         so_traj_delete(b);
         /* each stage of `swingopt passive --data FILE --out FILE`, CPU
@@ -196,13 +205,7 @@ int main(int argc, char **argv)
         c[st] = cpu(), w[st++] = now();
         so_motion *mr = so_traj_motion(m, &res.sim.traj, "out", SO_TRAJ_ALL);
         char opath[] = "/tmp/bench-rows-out-XXXXXX.mot";
-        int ofd = mkstemps(opath, 4);
-        if (!mr || ofd < 0) return 1;
-        close(ofd);
-        if (so_motion_write_simm(opath, mr, &err)) {
-            fprintf(stderr, "bench_passive_rows: %s\n", err.msg);
-            return 1;
-        }
+        if (write_temp(mr, opath)) return 1;
         c[st] = cpu(), w[st++] = now();
         static const char *const what[] = {"read (so_motion_read)", "map and check (so_swing_from_motion)",
                                            "knots (so_swing_knots, again inside the search)",
