@@ -92,6 +92,15 @@ typedef struct so_sim_opts {
      * derivatives it already has (the passive result at a million rows:
      * 0.22 GB fewer). */
     int sens_unstored;
+    /* 1: the sensitivities are left out of CVODES's error test
+     * (CVodeSetSensErrCon false, CVODES's own default): the steps are
+     * chosen for the state alone, so the sensitivities are accurate to
+     * about the state's tolerance but not controlled.  0 (the default
+     * here): every step also passes the sensitivities' error test, as
+     * the gradients of a converged answer need.  The passive search's
+     * local stage uses 1 (about a fifth fewer steps); its polish, which
+     * decides convergence, uses 0. */
+    int sens_errcon_off;
 } so_sim_opts;
 
 void so_sim_defaults(so_sim_opts *o);

@@ -82,6 +82,7 @@ typedef struct worker {
     int grad_alg;                /* the algorithm uses gradients */
     double step_stop;            /* stop when the Gauss-Newton step is below */
     int stopped_by_step;
+    int sens_loose;              /* sensitivities outside the error test (so_sim_opts.sens_errcon_off) */
     double step;                 /* Gauss-Newton step at the result (rad/s) */
 } worker;
 
@@ -198,6 +199,7 @@ static int evaluate(worker *w, const double *p, double rtol, int sens, double *f
     }
     so.nsens = sens ? c->nf : 0;
     so.sens_unstored = keep && !f;     /* finish: the trajectory only */
+    so.sens_errcon_off = w->sens_loose;
     so_sim_result r;
     w->sims++;
     if (sens) w->sens_sims++;
@@ -1240,6 +1242,13 @@ static int local_stage(const pctx *c, int nt, double (*starts)[NF_MAX + 1], int 
     for (int k = 0; k < nstart; k++) {
         worker_init(&jobs[k].w, c, o->rtol_coarse, 0);
         jobs[k].w.rows = c->search_rows;
+        /* the local searches only bring the polish into the basin's
+         * minimum (within --step-tol at --rtol-coarse); the polish, with
+         * the sensitivities in the error test, decides convergence.  So
+         * here the steps follow the state alone: 83-91 instead of 103-119
+         * steps per simulation on the built-in swing, 21 % fewer
+         * instructions in this stage */
+        jobs[k].w.sens_loose = 1;
         memcpy(jobs[k].start, &starts[k][1], (size_t)nf * sizeof(double));
         jobs[k].step_stop = o->xtol_coarse;
         jobs[k].xtol = 0.1 * o->xtol_coarse;
