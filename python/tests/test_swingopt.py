@@ -290,7 +290,9 @@ def test_gil_released(leg, swing):
 
     def work():
         state["in"] = True
-        return swingopt.passive(leg, swing, threads=1)
+        # a 15 x 15 grid: about 0.2 s even in a fast build, so the main
+        # thread has time to tick (the default search can end within 50 ms)
+        return swingopt.passive(leg, swing, threads=1, grid=15)
     with concurrent.futures.ThreadPoolExecutor(1) as ex:
         fut = ex.submit(work)
         ticks = 0
