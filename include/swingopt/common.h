@@ -69,6 +69,13 @@ void so_profile_mark(const char *stage);
  * their next step (they keep their best point and say so). */
 typedef int (*so_cancel_fn)(void *user);
 
+/* Called (once per run) when a computation that has kept several cores
+ * busy goes on in one thread (the passive search before its polish), so
+ * that the caller can start side work then without slowing the
+ * computation (the command line loads the plotter then: issue 17 item 4).
+ * From the computing thread. */
+typedef void (*so_serial_fn)(void *user);
+
 /* Atomic output: so_file_open creates a temporary file beside path (an
  * unpredictable name ".so-XXXXXX-NAME" made by mkstemps, so never a planted
  * symlink; mode 0666 less the umask) and so_file_commit renames it into

@@ -141,6 +141,10 @@ typedef struct so_passive_opts {
      * best point found and returns SO_EINTERRUPT.  NULL: never. */
     so_cancel_fn cancel;
     void *cancel_user;
+    /* Called before the polish when the grid or the local searches ran in
+     * more than one thread (common.h); NULL: never. */
+    so_serial_fn serial;
+    void *serial_user;
 } so_passive_opts;
 
 /* The options whose default depends on others: grid and min_starts on the

@@ -165,6 +165,12 @@ int so_task_check_outputs(const so_task_spec *t, so_error *err);
 /* Polled by the solvers; a non-zero return stops the run at its next step
  * and keeps the best point so far (state SO_RUN_INTERRUPTED). */
 void so_task_set_cancel(so_task_spec *t, so_cancel_fn cancel, void *user);
+/* so_task_run's side-work hook (common.h so_serial_fn; NULL: none), and
+ * how many threads the run keeps busy from its start (1 for every task but
+ * a passive search with its grid on several threads): with more than one,
+ * a caller that has side work to do waits for the hook. */
+void so_task_set_serial(so_task_spec *t, so_serial_fn serial, void *user);
+int so_task_busy_threads(const so_task_spec *t);
 /* Progress lines of long runs (NULL: none). */
 void so_task_set_progress(so_task_spec *t, void (*progress)(const char *line, void *user),
                           void *user);

@@ -22,6 +22,19 @@ static void *preload_plot(void *arg)
     return NULL;
 }
 
+/* The plotter's start-up thread, started when a core is free: at once for
+ * a run on one thread, else when the run goes on in one (so_serial_fn). */
+typedef struct preloader {
+    pthread_t th;
+    int started;
+} preloader;
+
+static void preload_start(void *user)
+{
+    preloader *p = user;
+    if (!p->started) p->started = pthread_create(&p->th, NULL, preload_plot, NULL) == 0;
+}
+
 static void progress_line(const char *line, void *user)
 {
     fprintf(stderr, "swingopt %s: %s\n", (const char *)user, line);
@@ -152,9 +165,15 @@ int cli_task_execute(const char *cmd, so_task_spec *t)
     cli_interrupt_install(NULL);
 
     /* The plotter's start-up (~20 ms: the cairo driver, fonts) runs on the
-     * side while the task runs. */
-    pthread_t preload;
-    int preloading = so_task_output(t, "plot") && pthread_create(&preload, NULL, preload_plot, NULL) == 0;
+     * side while the task runs: when the task runs on one thread, from its
+     * start; else (the passive search's grid and local searches on two)
+     * from when it goes on in one, so that it does not take a core from
+     * the search (issue 17 item 4: the whole process). */
+    preloader preload = {0};
+    if (so_task_output(t, "plot")) {
+        if (so_task_busy_threads(t) > 1) so_task_set_serial(t, preload_start, &preload);
+        else preload_start(&preload);
+    }
     so_error err = {0};
     so_task_result *r = NULL;
     /* The run writes nothing: a task that has not polled the cancel test
@@ -165,7 +184,7 @@ int cli_task_execute(const char *cmd, so_task_spec *t)
     int rc, run_rc = so_task_run(t, &r, &err);
     so_profile_mark("task: run");
     cli_interrupt_arm(0);
-    if (preloading) pthread_join(preload, NULL);
+    if (preload.started) pthread_join(preload.th, NULL);
     so_profile_mark("task: plot preload joined");
     so_error run_err = err;
     if (!r || so_task_state(r) == SO_RUN_FAILED) {

@@ -1492,7 +1492,9 @@ static int passive_run(pctx *cp, const so_passive_opts *o, so_passive_result *re
     }
     free(starts);
 
-    /* 4. polish the best at the fine tolerance, 5. the result */
+    /* 4. polish the best at the fine tolerance, 5. the result; from here
+     * on one thread computes */
+    if (o->serial && nt > 1 && o->global == SO_PASSIVE_GLOBAL_GRID) o->serial(o->serial_user);
     double wall_polish = so_wall_seconds();
     worker pw;
     worker_init(&pw, &c, o->rtol, c.s->n <= PASSIVE_STORE_ROWS);

@@ -324,6 +324,17 @@ void so_task_set_cancel(so_task_spec *t, so_cancel_fn cancel, void *user)
     t->cancel_user = user;
 }
 
+void so_task_set_serial(so_task_spec *t, so_serial_fn serial, void *user)
+{
+    t->serial = serial;
+    t->serial_user = user;
+}
+
+int so_task_busy_threads(const so_task_spec *t)
+{
+    return t->def->busy_threads ? t->def->busy_threads(t) : 1;
+}
+
 void so_task_set_progress(so_task_spec *t, void (*progress)(const char *line, void *user), void *user)
 {
     t->progress = progress;

@@ -78,6 +78,8 @@ struct so_task_spec {
     void *cancel_user;
     void (*progress)(const char *line, void *user);
     void *progress_user;
+    so_serial_fn serial;
+    void *serial_user;
 };
 
 struct so_task_result {
@@ -127,6 +129,8 @@ struct so_task_def {
     int (*check)(so_task_spec *t, const char *file, so_error *err);
     /* fill r (state, note, the solver's result); return as so_task_run */
     int (*run)(const so_task_spec *t, so_task_result *r, so_error *err);
+    /* threads run keeps busy from its start (NULL: 1; so_task_busy_threads) */
+    int (*busy_threads)(const so_task_spec *t);
     void (*free_result)(so_task_result *r);
     int (*summary)(const so_task_result *r, so_summary *js, so_error *err);
     void (*report)(const so_task_result *r, FILE *f);

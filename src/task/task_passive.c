@@ -123,6 +123,13 @@ static void bound_list(const so_task_result *r, const int *mask, const double *u
     }
 }
 
+/* the grid and the local searches run on --threads threads; the polish
+ * on one (so_passive_opts.serial) */
+static int busy_threads(const so_task_spec *t)
+{
+    return t->pas.global == SO_PASSIVE_GLOBAL_GRID && t->pas.threads > 1 ? t->pas.threads : 1;
+}
+
 static int run(const so_task_spec *t, so_task_result *r, so_error *err)
 {
     so_passive_opts o = t->pas;
@@ -130,6 +137,8 @@ static int run(const so_task_spec *t, so_task_result *r, so_error *err)
     o.progress_user = t->progress_user;
     o.cancel = t->cancel;
     o.cancel_user = t->cancel_user;
+    o.serial = t->serial;
+    o.serial_user = t->serial_user;
     int rc = so_passive(t->m, t->s, &o, &r->pas, err);
     if (rc == SO_EINPUT) return rc;
     /* Issue 14 item 5: an answer on a bound of the box is the best point in
@@ -507,6 +516,7 @@ const so_task_def so_task_passive_def = {
     .set = set,
     .check = check,
     .run = run,
+    .busy_threads = busy_threads,
     .free_result = free_result,
     .summary = summary,
     .report = report,
