@@ -14,11 +14,12 @@ static const so_task_option opts[] = {
      "mesh nodes, N - 1 equal intervals (default 101); Hermite-\n"
      "Simpson adds the N - 1 midpoints as collocation points;\n"
      "3..12801.  Measured (Hermite-Simpson, 3 Ipopt iterations,\n"
-     "2 cores under a load of about 18): memory about 18 kB per\n"
-     "node (17 MB at N = 101, 75 MB at 3201, 246 MB at 12801);\n"
-     "time grows as N^1.7 (MUMPS's analysis and factorisation):\n"
-     "N = 101 0.4 s, 801 2.4 s, 3201 23 s, 12801 250 s,\n"
-     "i.e. 3, 7 and 20 ms per node"},
+     "release build, 2 cores under a load of 1.5-2.8): memory\n"
+     "about 17 kB per node (14 MB at N = 101, 68 MB at 3201,\n"
+     "231 MB at 12801); time about linear up to 3201 (N^0.94),\n"
+     "then MUMPS's factorisation grows (N^1.23 overall):\n"
+     "N = 101 0.13 s, 1601 1.9 s, 3201 3.4 s, 6401 15 s,\n"
+     "12801 51 s, i.e. 1.3, 1.0 and 4.0 ms per node"},
     {"scheme", "S", SO_OPT_BOTH, NULL, "problem",
      "trapezoidal (2nd order) or hermite-simpson (4th order;\n"
      "default)"},
