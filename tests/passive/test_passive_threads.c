@@ -13,6 +13,45 @@
 
 #include <string.h>
 
+/* The serial hook (so_passive_opts.serial): when it is called, as seen
+ * from the progress lines before it (the stage lines come from the
+ * calling thread: grid, each local search, polish) */
+typedef struct hook_log {
+    int lines, local_lines, polish_lines;   /* progress lines so far */
+    int calls, local_at_call, polish_at_call, lines_at_call;
+} hook_log;
+
+static void log_line(const char *line, void *user)
+{
+    hook_log *h = user;
+    h->lines++;
+    if (!strncmp(line, "local search", 12)) h->local_lines++;
+    if (!strncmp(line, "polish", 6)) h->polish_lines++;
+}
+
+static void log_serial(void *user)
+{
+    hook_log *h = user;
+    h->calls++;
+    h->local_at_call = h->local_lines;
+    h->polish_at_call = h->polish_lines;
+    h->lines_at_call = h->lines;
+}
+
+static int run_logged(const so_model *m, const so_traj *s, int threads, hook_log *h, so_passive_result *r,
+                      so_error *err)
+{
+    so_passive_opts o;
+    so_passive_defaults(m, &o, err);
+    o.threads = threads;
+    memset(h, 0, sizeof *h);
+    o.progress = log_line;
+    o.progress_user = h;
+    o.serial = log_serial;
+    o.serial_user = h;
+    return so_passive(m, s, &o, r, err);
+}
+
 static int run(const so_model *m, const so_traj *s, int threads, so_passive_result *r, so_error *err)
 {
     so_passive_opts o;
@@ -75,6 +114,26 @@ int main(void)
     for (int q = 0; q < r[2].local_minima; q++) positive &= r[2].minima[q].objective > 0;
     tap_ok(positive, "20 threads: every minimum has a positive objective (no job left unrun)");
     for (int k = 0; k < 3; k++) so_passive_result_free(&r[k]);
+
+    /* the serial hook: once, after every local search and before the
+     * polish, with the grid and local searches on two threads; never on
+     * one (the caller's side work may start at once then) */
+    for (int nt = 1; nt <= 2; nt++) {
+        hook_log h;
+        so_passive_result hr;
+        memset(&hr, 0, sizeof hr);
+        int hrc = run_logged(m, s, nt, &h, &hr, &err);
+        if (nt == 2)
+            tap_ok(hrc == SO_OK && h.calls == 1 && h.local_at_call == hr.local_searches && h.local_lines == hr.local_searches &&
+                       h.polish_at_call == 0 && h.polish_lines > 0 && h.lines > h.lines_at_call,
+                   "2 threads: the serial hook called %d time(s), after %d of %d local searches' lines and %d "
+                   "polish lines (of %d)", h.calls, h.local_at_call, hr.local_searches, h.polish_at_call,
+                   h.polish_lines);
+        else
+            tap_ok(hrc == SO_OK && h.calls == 0 && h.polish_lines > 0,
+                   "1 thread: the serial hook not called (%d calls)", h.calls);
+        so_passive_result_free(&hr);
+    }
 
     so_passive_opts o;
     so_passive_defaults(m, &o, &err);

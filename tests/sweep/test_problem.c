@@ -6,6 +6,8 @@
 #include "swingopt/problem.h"
 #include "swingopt/simulate.h"
 #include "swingopt/sweep.h"
+#include "swingopt/swing.h"
+#include "swingopt/task.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -405,6 +407,39 @@ static void test_heatmap(void)
            "colour scale ends at viridis' #440154 and #fde725");
 }
 
+/* so_task_busy_threads: the passive search's grid and local searches keep
+ * --threads threads busy (the command line then loads the plotter only
+ * when the search goes on in one); every other task, and a passive search
+ * on one thread or without its grid, one */
+static void test_busy_threads(void)
+{
+    so_error err = {0};
+    so_model *m = so_model_default(&err);
+    so_traj *s = NULL;
+    if (!m || so_swing_default(m, &s, &err)) {
+        tap_ok(0, "built-in model and swing: %s", err.msg);
+        so_model_free(m);
+        return;
+    }
+    so_task_spec *p = so_task_create(SO_TASK_PASSIVE, m, s, &err);
+    so_task_spec *f = so_task_create(SO_TASK_FORWARD, m, s, &err);
+    tap_ok(p && f, "passive and forward specs: %s", err.msg);
+    if (p && f) {
+        int b_def = so_task_busy_threads(p);
+        int b3 = !so_task_set(p, "threads", "3", NULL, 0, &err) ? so_task_busy_threads(p) : -1;
+        int bnone = !so_task_set(p, "global", "none", NULL, 0, &err) ? so_task_busy_threads(p) : -1;
+        int b1 = (!so_task_set(p, "global", "grid", NULL, 0, &err) && !so_task_set(p, "threads", "1", NULL, 0, &err))
+                     ? so_task_busy_threads(p) : -1;
+        tap_ok(b_def == 2 && b3 == 3 && bnone == 1 && b1 == 1 && so_task_busy_threads(f) == 1,
+               "busy threads: passive %d (default), %d (threads 3), %d (global none), %d (threads 1); forward %d",
+               b_def, b3, bnone, b1, so_task_busy_threads(f));
+    }
+    so_task_free(p);
+    so_task_free(f);
+    so_traj_delete(s);
+    so_model_free(m);
+}
+
 int main(void)
 {
     if (!scratch_dir(dir, sizeof dir, "problem")) {
@@ -417,6 +452,7 @@ int main(void)
     test_flags_exist();
     test_sweep_values();
     test_heatmap();
+    test_busy_threads();
     scratch_remove(dir);
     return tap_done();
 }
