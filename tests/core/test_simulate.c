@@ -150,6 +150,33 @@ static void test_sensitivity(int planar)
         if (!rc) so_sim_result_free(&r4);
         so_sim_result_free(&r3);
     }
+    /* sens_errcon_off (the passive search's local stage): at rtol 1e-6
+     * the steps follow the state alone, so there are fewer of them, and
+     * the uncontrolled sensitivities still agree with the rtol-1e-10
+     * reference above to the coarse tolerance's order (the bound is 20
+     * times rtol of the sensitivities' scale); with the error test on,
+     * the same set-up takes more steps */
+    {
+        so_sim_opts oc = o;
+        oc.rtol = 1e-6;
+        oc.atol = 1e-8;
+        so_sim_result ron, roff;
+        int rc_on = so_simulate(m, NULL, &oc, &ron, &err);
+        oc.sens_errcon_off = 1;
+        int rc_off = so_simulate(m, NULL, &oc, &roff, &err);
+        double eoff = 0, eon = 0, sc = 0;
+        for (size_t k = 0; !rc_on && !rc_off && k < (size_t)r.traj.n * 2 * 6; k++) {
+            eoff = fmax(eoff, fabs(roff.dq_dp[k] - r.dq_dp[k]));
+            eon = fmax(eon, fabs(ron.dq_dp[k] - r.dq_dp[k]));
+            sc = fmax(sc, fabs(r.dq_dp[k]));
+        }
+        tap_ok(!rc_on && !rc_off && roff.steps < ron.steps && eoff < 2e-5 * fmax(1, sc),
+               "sensitivities outside the error test, %s, rtol 1e-6: %ld steps (in it: %ld), dq/du0 within "
+               "%.3g of the rtol-1e-10 reference (in it: %.3g; scale %.3g)",
+               how, (long)roff.steps, (long)ron.steps, eoff, eon, sc);
+        if (!rc_on) so_sim_result_free(&ron);
+        if (!rc_off) so_sim_result_free(&roff);
+    }
     so_sim_result_free(&r);
     so_model_free(m);
 }
