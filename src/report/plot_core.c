@@ -293,6 +293,7 @@ int so_plot_begin(so_plot_ctx *c, const char *path, int width, int height,
         }
     }
 
+    so_plot_fonts();
     stream_open(c, dev, png, width, height, font_scale);
     so_profile_mark("plot: page and stream");
     return SO_OK;
@@ -389,8 +390,8 @@ void so_plot_polyline(const double *x, const double *y, int n)
 }
 
 /* Pay PLplot's one-time costs now: the driver list, loading the cairo
- * driver (and pango, fontconfig and their libraries), reading the font
- * configuration and laying out text once.  ~20 ms on this project's
+ * driver (and pango, fontconfig and their libraries), the font
+ * configuration (so_plot_fonts) and laying out text once.  ~20 ms on this project's
  * machine for the first PNG of a process, against ~12 ms for the next
  * ones.  Nothing is written. */
 void so_plot_preload(void)
@@ -406,6 +407,7 @@ void so_plot_preload(void)
         pthread_mutex_unlock(&plot_mutex);
         return;
     }
+    so_plot_fonts();
     stream_open(&c, "extcairo", 1, 64, 64, 1.0);
     plvpor(0.1, 0.9, 0.1, 0.9);
     plwind(0.0, 1.0, 0.0, 1.0);

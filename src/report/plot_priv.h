@@ -51,6 +51,15 @@ int so_plot_line_style(int k);
 /* Draw one polyline, broken at non-finite points. */
 void so_plot_polyline(const double *x, const double *y, int n);
 
+/* Before the first stream: a font configuration made in memory instead of
+ * parsing the system's, when the system's is Debian's untouched default
+ * (plot_fonts.c); once per process. */
+void so_plot_fonts(void);
+/* The same with the configuration directory etc (/etc/fonts) and the
+ * system font directory fonts (/usr/share/fonts), for tests: 1 if the
+ * configuration was made current, else 0 with the reason in why. */
+int so_plot_fonts_setup(const char *etc, const char *fonts, char *why, size_t n);
+
 /* Device name for path's extension (no lock). */
 const char *so_plot_device_unlocked(const char *path);
 
