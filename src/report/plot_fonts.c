@@ -216,7 +216,7 @@ int so_plot_fonts_setup(const char *etc, const char *fonts, char *why, size_t n)
     }
     if (user_config(why, n)) return 0;
     if (!exists(etc, "/fonts.conf") || exists(etc, "/local.conf")) {
-        snprintf(why, n, "%s/fonts.conf %s", etc, exists(etc, "/fonts.conf") ? "has a local.conf" : "is missing");
+        snprintf(why, n, "%s/%s", etc, exists(etc, "/fonts.conf") ? "local.conf exists" : "fonts.conf is missing");
         return 0;
     }
     if (!conf_d_is_debian(etc, why, n)) return 0;

@@ -19,3 +19,7 @@ test('report_png_write',
   executable('test_report_png_write', 'test_png_write.c', c_args : ['-DHAVE_LIBPNG'],
     include_directories : report_inc, dependencies : [swingopt_dep, report_png_dep, zlib_dep]),
   env : test_env, protocol : 'tap', timeout : 60, suite : 'report')
+test('report_plot_fonts',
+  executable('test_report_plot_fonts', 'test_plot_fonts.c',
+    include_directories : report_inc, dependencies : [swingopt_dep, dependency('fontconfig')]),
+  env : test_env, protocol : 'tap', timeout : 60, suite : 'report')
