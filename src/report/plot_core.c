@@ -8,6 +8,7 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdlib.h>
@@ -313,6 +314,18 @@ static int copy_into(const char *src, const char *dst, so_error *err)
     return e ? so_error_set(err, so_errno_status(e), "%s: cannot write: %s", dst, strerror(e)) : SO_OK;
 }
 
+/* The file's data on disk before it is renamed into place, as every other
+ * output (so_file_commit); whoever wrote it (our PNG writer or PLplot).
+ * About 1 ms for a 100 kB figure on this project's machine. */
+static int sync_file(const char *tmp, const char *path, so_error *err)
+{
+    int fd = open(tmp, O_RDONLY | O_CLOEXEC), e = fd < 0 ? errno : 0;
+    /* a file system without fsync (EINVAL) or read-only (EROFS): nothing to do */
+    if (fd >= 0 && fsync(fd) != 0 && errno != EINVAL && errno != EROFS) e = errno;
+    if (fd >= 0) close(fd);
+    return e ? so_error_set(err, so_errno_status(e), "%s: write failed: %s", path, strerror(e)) : SO_OK;
+}
+
 int so_plot_end(so_plot_ctx *c, int ok, so_error *err)
 {
     stream_close(c);
@@ -331,6 +344,8 @@ int so_plot_end(so_plot_ctx *c, int ok, so_error *err)
         if (stat(c->tmp, &st) != 0 || st.st_size == 0) {
             rc = so_error_set(err, SO_EINPUT, "%s: PLplot wrote no output%s%s", c->path,
                               captured[0] ? ": " : "", captured);
+        } else if ((rc = sync_file(c->tmp, c->path, err))) {
+            /* not renamed: removed below */
         } else if (so_path_is_special(c->path)) {
             rc = copy_into(c->tmp, c->path, err); /* a device or FIFO: in place */
         } else if (rename(c->tmp, c->path) != 0) {

@@ -10,11 +10,14 @@
  * overlay's 3.6 MB of rows, half the process.  A plot is flat colour,
  * lines and a little text; nearly every byte repeats the pixel before it
  * or the pixel above it.  So the rows are deflated here (RFC 1951) by a
- * coder that looks for exactly those two matches, at distances 3 (one RGB
- * pixel back) and one row back, compares 8 bytes at a time, and codes the
- * result in dynamic Huffman blocks of BLOCK_TOKENS symbols.  On the
- * passive overlay: 107 kB (zlib level 3: 116 kB) in about a fifth of
- * zlib's instructions.  zlib is still used for the checksums.
+ * coder that tries exactly those two matches first, at distances 3 (one
+ * RGB pixel back) and one row, comparing 8 bytes at a time; only where
+ * neither gives 4 bytes does it look up the last place the same 4 bytes
+ * were seen (one entry per hash, no chains, as the fastest LZ77 coders
+ * do).  The symbols are coded in dynamic Huffman blocks of BLOCK_TOKENS
+ * symbols.  On the 26 figures of the golden suite: 0.73-0.97 times the
+ * bytes of zlib level 3 (passive overlay: 95 kB against 116 kB) in about
+ * a quarter of its instructions.  zlib is still used for the checksums.
  *
  * The page is coded in two halves at once (as pigz does, M. Adler,
  * pigz.c): the top half ends with an empty stored block (a sync flush: it
@@ -49,6 +52,8 @@
 #define MAX_DIST 32768
 /* rows made and matched at a time */
 #define CHUNK_ROWS 16
+/* entries of the table of 4-byte strings (a power of 2) */
+#define HASH_BITS 14
 
 /* A pixel 0xXXRRGGBB as the bytes R G B 0 in memory. */
 static inline uint32_t rgb0(uint32_t px)
@@ -295,6 +300,8 @@ typedef struct block {
     uint32_t sym[BLOCK_TOKENS];
     int n;
     uint32_t lit_f[286], dist_f[30];
+    /* by the hash of 4 bytes, where they were last seen (base + p), or ~0 */
+    uint32_t last[1 << HASH_BITS];
 } block;
 
 static const unsigned char clen_order[19] = {16, 17, 18, 0, 8, 7, 9, 6, 10, 5, 11, 4, 12, 3, 13, 2, 14, 1, 15};
@@ -396,10 +403,15 @@ static int match_length(const unsigned char *a, const unsigned char *b, int max)
 
 /* The symbols of s[p0, p1) into bk (a full block is written to o first).
  * s[0, p0) is what the decoder has produced just before (at most a row is
- * looked at).  Greedy: at each byte the longer of the matches at distance
- * 3 and at one row, if at least 3 bytes, else a literal. */
-static void match_rows(const unsigned char *s, size_t p0, size_t p1, size_t row, block *bk, bitbuf *o)
+ * looked at, and the buffer: s[0] is byte base of the part).  Greedy: at
+ * each byte the longer of the matches at distance 3 (the pixel before) and
+ * one row (the pixel above); if neither gives 4 bytes, the last place the
+ * same 4 bytes were seen (one entry per hash, no chains: text and shapes
+ * repeated along a row); a match if at least 3 bytes, else a literal. */
+static void match_rows(const unsigned char *s, size_t p0, size_t p1, size_t row, block *bk, bitbuf *o,
+                       size_t base)
 {
+    uint32_t *tab = bk->last;
     const size_t up = row <= MAX_DIST ? row : 0;
     for (size_t p = p0; p < p1;) {
         if (bk->n == BLOCK_TOKENS) block_write(o, bk, 0);
@@ -408,6 +420,16 @@ static void match_rows(const unsigned char *s, size_t p0, size_t p1, size_t row,
         if (l < max && up && p >= up) {
             const int lu = match_length(s + p, s + p - up, max);
             if (lu > l) l = lu, d = (int)up;
+        }
+        if (l < 4 && max >= 4) {
+            const uint32_t v = s[p] | (uint32_t)s[p + 1] << 8 | (uint32_t)s[p + 2] << 16 | (uint32_t)s[p + 3] << 24;
+            const uint32_t h = (v * 2654435761u) >> (32 - HASH_BITS);
+            const size_t c = tab[h];
+            tab[h] = (uint32_t)(base + p);
+            if (c != 0xffffffffu && c >= base && base + p - c <= MAX_DIST) {
+                const int lh = match_length(s + p, s + (c - base), max);
+                if (lh > l) l = lh, d = (int)(base + p - c);
+            }
         }
         int nb, xv;
         if (l >= 3) {
@@ -454,6 +476,8 @@ static void *compress_part(void *arg)
         return NULL;
     }
     size_t have = 0; /* bytes of history before the chunk */
+    memset(bk->last, 0xff, sizeof bk->last);
+    size_t base = 0; /* where raw[0] is among the part's bytes */
     if (p->r0 > 0) {
         raw_row(p->page + (size_t)(p->r0 - 1) * (size_t)p->stride, p->w, raw);
         have = rowlen;
@@ -464,7 +488,8 @@ static void *compress_part(void *arg)
         for (int k = 0; k < n; k++)
             raw_row(p->page + (size_t)(r + k) * (size_t)p->stride, p->w, raw + have + rowlen * (size_t)k);
         const size_t end = have + rowlen * (size_t)n;
-        match_rows(raw, have, end, rowlen, bk, &o);
+        match_rows(raw, have, end, rowlen, bk, &o, base);
+        base += end - rowlen;
         adler = adler_update(adler, raw + have, end - have);
         memmove(raw, raw + end - rowlen, rowlen);
         have = rowlen;

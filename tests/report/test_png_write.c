@@ -65,7 +65,7 @@ static long idat_check(const char *path, const unsigned char *raw, size_t n, cha
 
 /* What a page holds: noise (nothing to match), a plot (flat colour,
  * lines across and down, runs longer than a match, small noisy patches
- * like text), or bytes of Fibonacci frequencies (19 values, shuffled,
+ * repeated along the rows like text), or bytes of Fibonacci frequencies (19 values, shuffled,
  * counts 1, 1, 2, 3, 5, ... 4181: a Huffman tree 18 deep, more than
  * deflate's 15 bits unless limited). */
 enum { NOISE, PLOT, SKEWED };
@@ -98,9 +98,9 @@ static void fill(unsigned char *page, int w, int h, int stride, int kind, unsign
             uint32_t word = 0xffffffu;
             if (r % 37 == 5) word = 0x0072b2u;                 /* a line across */
             if (c % 53 == 7 || c % 53 == 8) word = 0xc8c8c8u; /* two pixels down */
-            if (r % 101 > 90 && c % 211 > 200) {            /* a patch of noise */
-                x = x * 1664525u + 1013904223u;
-                word = x >> 8;
+            if (r % 101 > 90 && c % 211 > 200) { /* a patch of noise, repeated along the row like text */
+                const unsigned k = (unsigned)(r % 101) * 211u + (unsigned)(c % 211) + seed;
+                word = (k * 2654435761u) >> 8;
             }
             word |= (uint32_t)page[(size_t)r * stride + 4 * (size_t)c + 3] << 24; /* the ignored byte */
             memcpy(page + (size_t)r * stride + 4 * (size_t)c, &word, 4);
