@@ -107,24 +107,36 @@ static void fill(unsigned char *page, int w, int h, int stride, int kind, unsign
         }
 }
 
+/* A w x h page filled as kind (only its first row if one_row, copied to
+ * the others) and its filtered rows in *raw; NULL (a failed check) when
+ * memory runs out. */
+static unsigned char *page_and_rows(int w, int h, int stride, int kind, unsigned seed, int one_row,
+                                    unsigned char **raw)
+{
+    unsigned char *page = malloc((size_t)stride * (size_t)h);
+    *raw = NULL;
+    if (page) {
+        fill(page, w, one_row ? 1 : h, stride, kind, seed);
+        for (int r = 1; one_row && r < h; r++) memcpy(page + (size_t)r * stride, page, (size_t)stride);
+        *raw = rows_of(page, w, h, stride);
+    }
+    if (!page || !*raw) {
+        tap_ok(0, "malloc");
+        free(page);
+        free(*raw);
+        return NULL;
+    }
+    return page;
+}
+
 /* Round trip of a w x h page with stride - 4w bytes of padding per row:
  * decoded by libpng, and inflated by zlib to the filtered rows. */
 static void round_trip(const char *dir, int w, int h, int pad, int kind, unsigned seed)
 {
     static const char *const kinds[] = {"noise", "plot", "skewed bytes"};
     const int stride = 4 * w + pad;
-    unsigned char *page = malloc((size_t)stride * (size_t)h);
-    unsigned char *raw = NULL;
-    if (page) {
-        fill(page, w, h, stride, kind, seed);
-        raw = rows_of(page, w, h, stride);
-    }
-    if (!page || !raw) {
-        tap_ok(0, "malloc");
-        free(page);
-        free(raw);
-        return;
-    }
+    unsigned char *raw, *page = page_and_rows(w, h, stride, kind, seed, 0, &raw);
+    if (!page) return;
     char path[512];
     snprintf(path, sizeof path, "%s/rt_%dx%d.png", dir, w, h);
     so_error err = {0};
@@ -189,18 +201,8 @@ static void halves(const char *dir)
 {
     const int w = 4000, h = 24, stride = 4 * w; /* large enough to be split */
     const size_t rowlen = 3 * (size_t)w + 1;
-    unsigned char *page = malloc((size_t)stride * h), *raw = NULL;
-    if (page) {
-        fill(page, w, 1, stride, NOISE, 7u);
-        for (int r = 1; r < h; r++) memcpy(page + (size_t)r * stride, page, (size_t)stride);
-        raw = rows_of(page, w, h, stride);
-    }
-    if (!page || !raw) {
-        tap_ok(0, "malloc");
-        free(page);
-        free(raw);
-        return;
-    }
+    unsigned char *raw, *page = page_and_rows(w, h, stride, NOISE, 7u, 1, &raw);
+    if (!page) return;
     char path[512];
     snprintf(path, sizeof path, "%s/halves.png", dir);
     so_error err = {0};
