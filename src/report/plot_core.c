@@ -256,6 +256,7 @@ int so_plot_begin(so_plot_ctx *c, const char *path, int width, int height,
         return so_error_set(err, SO_EINPUT, "%s: font scale %g out of range", path, font_scale);
 
     pthread_mutex_lock(&plot_mutex);
+    so_plot_fonts(); /* before cairo and pango are loaded */
     const char *dev = so_plot_device_unlocked(path);
     if (!dev) {
         pthread_mutex_unlock(&plot_mutex);
@@ -294,7 +295,6 @@ int so_plot_begin(so_plot_ctx *c, const char *path, int width, int height,
         }
     }
 
-    so_plot_fonts();
     stream_open(c, dev, png, width, height, font_scale);
     so_profile_mark("plot: page and stream");
     return SO_OK;
@@ -412,6 +412,7 @@ void so_plot_polyline(const double *x, const double *y, int n)
 void so_plot_preload(void)
 {
     pthread_mutex_lock(&plot_mutex);
+    so_plot_fonts(); /* before cairo and pango are loaded */
     if (!device_available("extcairo")) {
         pthread_mutex_unlock(&plot_mutex);
         return;
@@ -422,7 +423,6 @@ void so_plot_preload(void)
         pthread_mutex_unlock(&plot_mutex);
         return;
     }
-    so_plot_fonts();
     stream_open(&c, "extcairo", 1, 64, 64, 1.0);
     plvpor(0.1, 0.9, 0.1, 0.9);
     plwind(0.0, 1.0, 0.0, 1.0);

@@ -33,6 +33,7 @@
  * SWINGOPT_PLOT_FONTS=system also keeps the system's configuration.
  * tests/report/test_plot_fonts.c checks that both configurations give the
  * same fonts and rendering settings, and the same PNG. */
+#define _GNU_SOURCE /* RTLD_DEFAULT */
 #include "plot_priv.h"
 
 #include <dirent.h>
@@ -127,7 +128,7 @@ static int conf_d_is_debian(const char *etc, char *why, size_t n)
         if (e->d_name[0] == '.' || len < 5 || strcmp(e->d_name + len - 5, ".conf")) continue;
         size_t k = 0;
         while (k < N_CONF_D && strcmp(debian_conf_d[k], e->d_name)) k++;
-        char link[4200], target[4200];
+        char link[4608], target[4608];
         snprintf(link, sizeof link, "%s/%s", dir, e->d_name);
         const ssize_t t = k < N_CONF_D ? readlink(link, target, sizeof target - 1) : -1;
         if (t > 0) target[t] = '\0';
@@ -182,8 +183,12 @@ typedef struct fc_api {
 
 static int fc_load(fc_api *f)
 {
-    void *h = dlopen("libfontconfig.so.1", RTLD_NOW | RTLD_GLOBAL);
-    if (!h) return 0;
+    /* Already loaded (by cairo, as its dependency): its symbols are in
+     * the global scope, and opening it again in a process with threads
+     * would make glibc drop the list of its dependencies it has (72 bytes
+     * valgrind calls lost). */
+    void *h = RTLD_DEFAULT; /* a null pointer in glibc */
+    if (!dlsym(h, "FcConfigCreate") && !(h = dlopen("libfontconfig.so.1", RTLD_NOW | RTLD_GLOBAL))) return 0;
     void **slot = (void **)f;
     static const char *const names[] = {
         "FcConfigCreate", "FcConfigParseAndLoadFromMemory", "FcConfigBuildFonts",
