@@ -52,7 +52,7 @@
 #define MAX_DIST 32768
 /* rows made and matched at a time */
 #define CHUNK_ROWS 16
-/* entries of the table of 4-byte strings (a power of 2) */
+/* the table of 4-byte strings has 2^HASH_BITS entries */
 #define HASH_BITS 14
 
 /* A pixel 0xXXRRGGBB as the bytes R G B 0 in memory. */
