@@ -1,4 +1,4 @@
-/* Writing a rendered page as a PNG file (deflated here, two halves at
+/* Writing a rendered page as a PNG file (zlib, two halves compressed at
  * once), tuned for plots. */
 #ifndef SWINGOPT_REPORT_PNG_WRITE_H
 #define SWINGOPT_REPORT_PNG_WRITE_H
@@ -15,10 +15,5 @@
  * fixed by the size).  Returns SO_OK, or the status with the reason in err. */
 int so_png_write_xrgb32(const char *file, const char *name, const unsigned char *page,
                         int w, int h, int stride, so_error *err);
-
-/* The code lengths len[0..n) (n <= 286) of a Huffman code for the
- * frequencies freq, none longer than limit (2^limit >= n); at least two symbols
- * get a code.  Returns the longest.  (The writer's; exposed for tests.) */
-int so_png_code_lengths(const uint32_t *freq, int n, int limit, unsigned char *len);
 
 #endif
