@@ -8,6 +8,7 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdlib.h>
@@ -255,6 +256,7 @@ int so_plot_begin(so_plot_ctx *c, const char *path, int width, int height,
         return so_error_set(err, SO_EINPUT, "%s: font scale %g out of range", path, font_scale);
 
     pthread_mutex_lock(&plot_mutex);
+    so_plot_fonts(); /* before cairo and pango are loaded */
     const char *dev = so_plot_device_unlocked(path);
     if (!dev) {
         pthread_mutex_unlock(&plot_mutex);
@@ -312,6 +314,18 @@ static int copy_into(const char *src, const char *dst, so_error *err)
     return e ? so_error_set(err, so_errno_status(e), "%s: cannot write: %s", dst, strerror(e)) : SO_OK;
 }
 
+/* The file's data on disk before it is renamed into place, as every other
+ * output (so_file_commit); whoever wrote it (our PNG writer or PLplot).
+ * About 1 ms for a 100 kB figure on this project's machine. */
+static int sync_file(const char *tmp, const char *path, so_error *err)
+{
+    int fd = open(tmp, O_RDONLY | O_CLOEXEC), e = fd < 0 ? errno : 0;
+    /* a file system without fsync (EINVAL) or read-only (EROFS): nothing to do */
+    if (fd >= 0 && fsync(fd) != 0 && errno != EINVAL && errno != EROFS) e = errno;
+    if (fd >= 0) close(fd);
+    return e ? so_error_set(err, so_errno_status(e), "%s: write failed: %s", path, strerror(e)) : SO_OK;
+}
+
 int so_plot_end(so_plot_ctx *c, int ok, so_error *err)
 {
     stream_close(c);
@@ -330,6 +344,8 @@ int so_plot_end(so_plot_ctx *c, int ok, so_error *err)
         if (stat(c->tmp, &st) != 0 || st.st_size == 0) {
             rc = so_error_set(err, SO_EINPUT, "%s: PLplot wrote no output%s%s", c->path,
                               captured[0] ? ": " : "", captured);
+        } else if ((rc = sync_file(c->tmp, c->path, err))) {
+            /* not renamed: removed below */
         } else if (so_path_is_special(c->path)) {
             rc = copy_into(c->tmp, c->path, err); /* a device or FIFO: in place */
         } else if (rename(c->tmp, c->path) != 0) {
@@ -389,13 +405,14 @@ void so_plot_polyline(const double *x, const double *y, int n)
 }
 
 /* Pay PLplot's one-time costs now: the driver list, loading the cairo
- * driver (and pango, fontconfig and their libraries), reading the font
- * configuration and laying out text once.  ~20 ms on this project's
+ * driver (and pango, fontconfig and their libraries), the font
+ * configuration (so_plot_fonts) and laying out text once.  ~20 ms on this project's
  * machine for the first PNG of a process, against ~12 ms for the next
  * ones.  Nothing is written. */
 void so_plot_preload(void)
 {
     pthread_mutex_lock(&plot_mutex);
+    so_plot_fonts(); /* before cairo and pango are loaded */
     if (!device_available("extcairo")) {
         pthread_mutex_unlock(&plot_mutex);
         return;
