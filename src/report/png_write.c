@@ -65,6 +65,13 @@ typedef struct part {
     int zerr;           /* 0, or the zlib code that failed */
 } part;
 
+/* Rows are made and fed to deflate this many at a time, into a buffer
+ * that stays in the cache (48 kB for a 1000-pixel page): a buffer of a
+ * whole half (1.8 MB) cost a page fault every 4 kB and its traffic.
+ * zlib copies its input into its own window, and with Z_NO_FLUSH the
+ * stream it writes does not depend on how the input was cut. */
+#define CHUNK_ROWS 16
+
 static void *compress_part(void *arg)
 {
     part *p = arg;
@@ -72,7 +79,8 @@ static void *compress_part(void *arg)
     /* the rows before r0 that fill the dictionary */
     const int rd = (int)((WINDOW + rowlen - 1) / rowlen);
     const int d0 = p->r0 > rd ? p->r0 - rd : 0;
-    unsigned char *raw = malloc(rowlen * (size_t)(p->r1 - d0));
+    const int nbuf = p->r0 - d0 > CHUNK_ROWS ? p->r0 - d0 : CHUNK_ROWS;
+    unsigned char *raw = malloc(rowlen * (size_t)nbuf);
     z_stream z;
     memset(&z, 0, sizeof z);
     p->zerr = raw ? deflateInit2(&z, PNG_LEVEL, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) : Z_MEM_ERROR;
@@ -80,27 +88,36 @@ static void *compress_part(void *arg)
         free(raw);
         return NULL;
     }
-    for (int r = d0; r < p->r1; r++) raw_row(p->page + (size_t)r * (size_t)p->stride, p->w, raw + rowlen * (size_t)(r - d0));
-    const unsigned char *body = raw + rowlen * (size_t)(p->r0 - d0);
     p->nraw = rowlen * (size_t)(p->r1 - p->r0);
     if (p->r0 > d0) {
-        const size_t nd = (size_t)(body - raw), take = nd < WINDOW ? nd : WINDOW;
-        p->zerr = deflateSetDictionary(&z, body - take, (uInt)take);
+        for (int r = d0; r < p->r0; r++)
+            raw_row(p->page + (size_t)r * (size_t)p->stride, p->w, raw + rowlen * (size_t)(r - d0));
+        const size_t nd = rowlen * (size_t)(p->r0 - d0), take = nd < WINDOW ? nd : WINDOW;
+        p->zerr = deflateSetDictionary(&z, raw + nd - take, (uInt)take);
     }
     /* deflateBound holds for Z_FINISH; a sync flush adds its 5 bytes */
     const size_t cap = p->zerr ? 0 : deflateBound(&z, (uLong)p->nraw) + 16;
     p->out = cap ? malloc(cap) : NULL;
     if (!p->zerr && !p->out) p->zerr = Z_MEM_ERROR;
     if (!p->zerr) {
-        z.next_in = (unsigned char *)body;
-        z.avail_in = (uInt)p->nraw;
         z.next_out = p->out;
         z.avail_out = (uInt)cap;
-        const int flush = p->last ? Z_FINISH : Z_SYNC_FLUSH;
-        const int zr = deflate(&z, flush);
-        if (!(p->last ? zr == Z_STREAM_END : zr == Z_OK && z.avail_in == 0)) p->zerr = zr ? zr : Z_BUF_ERROR;
+        uLong adler = adler32(0L, Z_NULL, 0);
+        for (int r = p->r0; r < p->r1 && !p->zerr; r += CHUNK_ROWS) {
+            const int n = p->r1 - r < CHUNK_ROWS ? p->r1 - r : CHUNK_ROWS;
+            for (int k = 0; k < n; k++)
+                raw_row(p->page + (size_t)(r + k) * (size_t)p->stride, p->w, raw + rowlen * (size_t)k);
+            const int end = r + n == p->r1;
+            const int flush = !end ? Z_NO_FLUSH : p->last ? Z_FINISH : Z_SYNC_FLUSH;
+            z.next_in = raw;
+            z.avail_in = (uInt)(rowlen * (size_t)n);
+            adler = adler32(adler, raw, z.avail_in);
+            const int zr = deflate(&z, flush);
+            const int ok = end && p->last ? zr == Z_STREAM_END : zr == Z_OK && z.avail_in == 0;
+            if (!ok) p->zerr = zr ? zr : Z_BUF_ERROR;
+        }
         p->nout = cap - z.avail_out;
-        p->adler = adler32(adler32(0L, Z_NULL, 0), body, (uInt)p->nraw);
+        p->adler = adler;
     }
     deflateEnd(&z);
     free(raw);
