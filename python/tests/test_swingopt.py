@@ -307,7 +307,9 @@ def test_ctrl_c_cancels(leg, swing):
     timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
     timer.start()
     with pytest.raises(KeyboardInterrupt) as e:
-        swingopt.passive(leg, swing, grid=41)
+        # 81 x 81 = 6561 grid simulations: seconds even in a fast build,
+        # so the signal at 0.3 s always comes during the search
+        swingopt.passive(leg, swing, grid=81)
     timer.join()
     assert e.value.result.state == "interrupted"
     assert e.value.result.summary["status"] == "interrupted"

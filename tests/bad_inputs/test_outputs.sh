@@ -84,7 +84,9 @@ if [ -c /dev/full ]; then
     rc=$?
     [ $rc -eq 4 ] && grep -q 'No space left on device' err.txt && [ -c /dev/full ]
     ok $? "--out /dev/full: exit $rc (want 4), $(head -1 err.txt)"
-    ls -a /dev | grep -q '^\.so-' ; [ $? -ne 0 ]; ok $? "no temporary file in /dev"
+    # a temporary of this output would be named .so-XXXXXX-full; other
+    # tests running at the same time may have their own beside /dev/null
+    ls -a /dev | grep -q '^\.so-.*-full$' ; [ $? -ne 0 ]; ok $? "no temporary file for /dev/full in /dev"
     "$exe" model --out /dev/full 2> err.txt
     rc=$?
     [ $rc -eq 4 ] && grep -q 'No space left on device' err.txt; ok $? "model --out /dev/full: exit $rc (want 4)"
