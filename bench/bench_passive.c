@@ -164,8 +164,10 @@ int main(int argc, char **argv)
                x[0], x[1], x[2], x[3], x[4], x[5], sims);
         so_summary_free(js);
     }
-    printf("  target: whole process under 100 ms: %s (median %.1f ms with the plot, %.1f ms without)\n",
-           median_full < 100 ? "met" : "NOT met", median_full, t_noplot[runs / 2]);
+    /* issue 17 item 4 (the target was 100 ms before it) */
+    printf("  target: whole process under 50 ms: with the plot %s (median %.1f ms), without %s (%.1f ms)\n",
+           median_full < 50 ? "met" : "NOT met", median_full, t_noplot[runs / 2] < 50 ? "met" : "NOT met",
+           t_noplot[runs / 2]);
     if (bad) printf("  %d runs failed\n", bad);
     char cmd[256];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmp);
