@@ -14,7 +14,10 @@
  * (default: w = 1 on every free coordinate, w_end = 0, i.e. the mean square
  * of the hip and knee angle errors over all samples).  Its gradient comes
  * from CVODES forward sensitivities dq/dp of the trajectory (simulate.h), so
- * it is exact to integration tolerance; the same sensitivities give the
+ * it is exact to integration tolerance (in the polish the sensitivities
+ * pass CVODES's error test at every step; in the local searches, which
+ * only lead the polish to a basin's minimum, the steps follow the state
+ * alone: so_sim_opts.sens_errcon_off); the same sensitivities give the
  * Gauss-Newton matrix H = (2 / sum w) sum_ik w_i (de_ik/dp)(de_ik/dp)^T.
  *
  * The search, in three stages:
