@@ -33,11 +33,9 @@
  * SWINGOPT_PLOT_FONTS=system also keeps the system's configuration.
  * tests/report/test_plot_fonts.c checks that both configurations give the
  * same fonts and rendering settings, and the same PNG. */
-#define _GNU_SOURCE /* RTLD_DEFAULT */
 #include "plot_priv.h"
 
 #include <dirent.h>
-#include <dlfcn.h>
 #include <fontconfig/fontconfig.h>
 #include <pthread.h>
 #include <stdio.h>
@@ -166,43 +164,6 @@ static int user_config(char *why, size_t n)
     return hit != NULL;
 }
 
-/* fontconfig's functions, from the library pango loads */
-typedef struct fc_api {
-    FcConfig *(*create)(void);
-    FcBool (*parse)(FcConfig *, const FcChar8 *, FcBool);
-    FcBool (*build)(FcConfig *);
-    FcBool (*set_current)(FcConfig *);
-    void (*destroy)(FcConfig *);
-    FcPattern *(*name_parse)(const FcChar8 *);
-    FcBool (*substitute)(FcConfig *, FcPattern *, FcMatchKind);
-    void (*default_substitute)(FcPattern *);
-    FcPattern *(*match)(FcConfig *, FcPattern *, FcResult *);
-    FcResult (*get_string)(const FcPattern *, const char *, int, FcChar8 **);
-    void (*pattern_destroy)(FcPattern *);
-} fc_api;
-
-static int fc_load(fc_api *f)
-{
-    /* Already loaded (by cairo, as its dependency): its symbols are in
-     * the global scope, and opening it again in a process with threads
-     * would make glibc drop the list of its dependencies it has (72 bytes
-     * valgrind calls lost). */
-    void *h = RTLD_DEFAULT; /* a null pointer in glibc */
-    if (!dlsym(h, "FcConfigCreate") && !(h = dlopen("libfontconfig.so.1", RTLD_NOW | RTLD_GLOBAL))) return 0;
-    void **slot = (void **)f;
-    static const char *const names[] = {
-        "FcConfigCreate", "FcConfigParseAndLoadFromMemory", "FcConfigBuildFonts",
-        "FcConfigSetCurrent", "FcConfigDestroy", "FcNameParse", "FcConfigSubstitute",
-        "FcDefaultSubstitute", "FcFontMatch", "FcPatternGetString", "FcPatternDestroy",
-    };
-    for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) {
-        void *s = dlsym(h, names[k]);
-        if (!s) return 0;
-        memcpy(&slot[k], &s, sizeof s);
-    }
-    return 1;
-}
-
 int so_plot_fonts_setup(const char *etc, const char *fonts, char *why, size_t n)
 {
     char scratch[8];
@@ -225,34 +186,40 @@ int so_plot_fonts_setup(const char *etc, const char *fonts, char *why, size_t n)
         return 0;
     }
     if (!conf_d_is_debian(etc, why, n)) return 0;
-    fc_api f;
-    if (!fc_load(&f)) {
+    /* fontconfig is loaded on first use (src/util/lazy_load.c), here
+     * before cairo and pango are: opened again after them, in a process
+     * with threads, glibc would drop the list of its dependencies it has
+     * (72 bytes valgrind calls lost).  FcConfigParseAndLoadFromMemory
+     * came with 2.12.91. */
+    if (FcGetVersion() < 21291) {
         snprintf(why, n, "fontconfig 2.13 or later not found");
         return 0;
     }
     char *xml = malloc(sizeof config_fmt + strlen(fonts));
-    FcConfig *c = xml ? f.create() : NULL;
+    FcConfig *c = xml ? FcConfigCreate() : NULL;
     if (xml) sprintf(xml, config_fmt, fonts);
-    int ok = c && f.parse(c, (const FcChar8 *)xml, FcTrue) && f.build(c);
+    int ok = c && FcConfigParseAndLoadFromMemory(c, (const FcChar8 *)xml, FcTrue) && FcConfigBuildFonts(c);
     free(xml);
     /* sans-serif must be DejaVu Sans, readable */
-    FcPattern *p = ok ? f.name_parse((const FcChar8 *)"sans-serif") : NULL;
+    FcPattern *p = ok ? FcNameParse((const FcChar8 *)"sans-serif") : NULL;
     FcPattern *m = NULL;
     if (p) {
-        f.substitute(c, p, FcMatchPattern);
-        f.default_substitute(p);
+        FcConfigSubstitute(c, p, FcMatchPattern);
+        FcDefaultSubstitute(p);
         FcResult r;
-        m = f.match(c, p, &r);
+        m = FcFontMatch(c, p, &r);
     }
     FcChar8 *family = NULL, *file = NULL;
-    ok = m && f.get_string(m, FC_FAMILY, 0, &family) == FcResultMatch &&
-         f.get_string(m, FC_FILE, 0, &file) == FcResultMatch && !strcmp((const char *)family, "DejaVu Sans") &&
+    const int made = ok;
+    ok = m && FcPatternGetString(m, FC_FAMILY, 0, &family) == FcResultMatch &&
+         FcPatternGetString(m, FC_FILE, 0, &file) == FcResultMatch && !strcmp((const char *)family, "DejaVu Sans") &&
          access((const char *)file, R_OK) == 0;
-    if (!ok) snprintf(why, n, "no DejaVu Sans under %s", fonts);
-    if (m) f.pattern_destroy(m);
-    if (p) f.pattern_destroy(p);
-    if (ok) ok = f.set_current(c); /* it keeps its own reference */
-    if (c) f.destroy(c);
+    if (!made) snprintf(why, n, "fontconfig refused the configuration made in memory");
+    else if (!ok) snprintf(why, n, "no DejaVu Sans under %s", fonts);
+    if (m) FcPatternDestroy(m);
+    if (p) FcPatternDestroy(p);
+    if (ok) ok = FcConfigSetCurrent(c); /* it keeps its own reference */
+    if (c) FcConfigDestroy(c);
     return ok;
 }
 
