@@ -159,6 +159,11 @@ enum {
     SO_PASSIVE_SET_STEP_TOL = 8
 };
 
+/* The threads the search keeps busy until its polish: o->threads when
+ * the grid stage runs (o->global grid) on more than one, else 1; when it
+ * is more than 1, o->serial is called before the polish. */
+int so_passive_busy_threads(const so_passive_opts *o);
+
 /* Defaults for model m (free hip_angle and knee_angle, LD_SLSQP): every
  * field holds its value (none means "default" by being 0).  Returns
  * SO_EINPUT if the model lacks hip and knee. */

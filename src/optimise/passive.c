@@ -934,6 +934,11 @@ static int nthreads(const so_passive_opts *o)
     return o->threads;
 }
 
+int so_passive_busy_threads(const so_passive_opts *o)
+{
+    return o->global == SO_PASSIVE_GLOBAL_GRID && nthreads(o) > 1 ? nthreads(o) : 1;
+}
+
 /* A queue of njob jobs of `size` bytes each: every thread takes the next
  * job index until none is left. */
 typedef struct job_queue {
@@ -1494,7 +1499,7 @@ static int passive_run(pctx *cp, const so_passive_opts *o, so_passive_result *re
 
     /* 4. polish the best at the fine tolerance, 5. the result; from here
      * on one thread computes */
-    if (o->serial && nt > 1 && o->global == SO_PASSIVE_GLOBAL_GRID) o->serial(o->serial_user);
+    if (o->serial && so_passive_busy_threads(o) > 1) o->serial(o->serial_user);
     double wall_polish = so_wall_seconds();
     worker pw;
     worker_init(&pw, &c, o->rtol, c.s->n <= PASSIVE_STORE_ROWS);

@@ -125,10 +125,7 @@ static void bound_list(const so_task_result *r, const int *mask, const double *u
 
 /* the grid and the local searches run on --threads threads; the polish
  * on one (so_passive_opts.serial) */
-static int busy_threads(const so_task_spec *t)
-{
-    return t->pas.global == SO_PASSIVE_GLOBAL_GRID && t->pas.threads > 1 ? t->pas.threads : 1;
-}
+static int busy_threads(const so_task_spec *t) { return so_passive_busy_threads(&t->pas); }
 
 static int run(const so_task_spec *t, so_task_result *r, so_error *err)
 {

@@ -1,4 +1,4 @@
-/* Ipopt, PLplot, cairo and libxml2 are loaded with dlopen on the first
+/* Ipopt, PLplot, cairo, libxml2 and fontconfig are loaded with dlopen on the first
  * call of one of their functions (issue 17 item 4).  Linked normally, the
  * dynamic linker maps them and the ~40 libraries they need (MUMPS, LAPACK,
  * gfortran, libstdc++, pango, fontconfig, X11, ICU, ...) at every start and
