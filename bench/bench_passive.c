@@ -5,7 +5,8 @@
  * Cases, interleaved run by run (one of each per repetition) so that a
  * change in machine load hits all of them alike:
  *   process        swingopt passive --quiet --out TMP --summary TMP
- *                  (the default PNG overlay plot is written too)
+ *                  (the default overlay figure, SVG, is written too)
+ *   process-png    the same with --plot TMP.png (the figure as a PNG)
  *   process-noplot the same with --plot none
  *   library        so_passive() alone in this process (no start-up, no
  *                  output), wall and CPU time
@@ -47,7 +48,7 @@ static int cmp(const void *a, const void *b)
 static void report(const char *name, double *v, int n, const char *unit)
 {
     qsort(v, (size_t)n, sizeof *v, cmp);
-    printf("  %-22s median %8.1f %s   min %8.1f   max %8.1f   (%d runs)\n", name, v[n / 2], unit, v[0], v[n - 1], n);
+    printf("  %-30s median %8.1f %s   min %8.1f   max %8.1f   (%d runs)\n", name, v[n / 2], unit, v[0], v[n - 1], n);
 }
 
 static int run_process(const char *exe, const char *args, double *wall)
@@ -100,8 +101,9 @@ int main(int argc, char **argv)
     }
     char targs[64] = "";
     if (threads > 0) snprintf(targs, sizeof targs, " --threads %d", threads);
-    char a_full[4096], a_noplot[4096];
+    char a_full[4096], a_png[4096], a_noplot[4096];
     snprintf(a_full, sizeof a_full, "--quiet --out %s/for_pass_swing.mot --summary %s/passive.json%s", tmp, tmp, targs);
+    snprintf(a_png, sizeof a_png, "--quiet --plot %s/p.png --out %s/p.mot --summary %s/p.json%s", tmp, tmp, tmp, targs);
     snprintf(a_noplot, sizeof a_noplot, "--quiet --plot none --out %s/np.mot --summary %s/np.json%s", tmp, tmp, targs);
 
     so_error err = {0};
@@ -115,17 +117,17 @@ int main(int argc, char **argv)
     so_passive_defaults(m, &o, &err);
     if (threads > 0) o.threads = threads; /* else the default (2) */
 
-    static double t_full[MAXRUNS], t_noplot[MAXRUNS], t_lib[MAXRUNS], c_lib[MAXRUNS];
+    static double t_full[MAXRUNS], t_png[MAXRUNS], t_noplot[MAXRUNS], t_lib[MAXRUNS], c_lib[MAXRUNS];
     int sims = 0, bad = 0;
     /* one warm-up of each (page cache, fontconfig cache) */
     double w;
-    if (run_process(exe, a_full, &w) || run_process(exe, a_noplot, &w)) {
+    if (run_process(exe, a_full, &w) || run_process(exe, a_png, &w) || run_process(exe, a_noplot, &w)) {
         fprintf(stderr, "bench_passive: %s passive failed\n", exe);
         return 1;
     }
     for (int r = 0; r < runs; r++) {
         int rc1 = run_process(exe, a_full, &t_full[r]);
-        int rc2 = run_process(exe, a_noplot, &t_noplot[r]);
+        int rc2 = run_process(exe, a_noplot, &t_noplot[r]) | run_process(exe, a_png, &t_png[r]);
         so_passive_result res;
         double w0 = now(CLOCK_MONOTONIC), c0 = now(CLOCK_PROCESS_CPUTIME_ID);
         int rc3 = so_passive(m, s, &o, &res, &err);
@@ -138,12 +140,14 @@ int main(int argc, char **argv)
     for (int r = 0; r < runs; r++) {
         t_full[r] *= 1e3;
         t_noplot[r] *= 1e3;
+        t_png[r] *= 1e3;
         t_lib[r] *= 1e3;
         c_lib[r] *= 1e3;
     }
     printf("swingopt passive on the default data (built-in leg and synthetic swing), %s\n", exe);
-    report("process (PNG plot)", t_full, runs, "ms");
+    report("process (default SVG figure)", t_full, runs, "ms");
     double median_full = t_full[runs / 2];
+    report("process, --plot x.png", t_png, runs, "ms");
     report("process, --plot none", t_noplot, runs, "ms");
     report("so_passive() wall", t_lib, runs, "ms");
     report("so_passive() CPU", c_lib, runs, "ms");
@@ -165,9 +169,10 @@ int main(int argc, char **argv)
         so_summary_free(js);
     }
     /* issue 17 item 4 (the target was 100 ms before it) */
-    printf("  target: whole process under 50 ms: with the plot %s (median %.1f ms), without %s (%.1f ms)\n",
+    printf("  target: whole process under 50 ms: with the default figure %s (median %.1f ms), without %s "
+           "(%.1f ms); a PNG figure adds %.1f ms\n",
            median_full < 50 ? "met" : "NOT met", median_full, t_noplot[runs / 2] < 50 ? "met" : "NOT met",
-           t_noplot[runs / 2]);
+           t_noplot[runs / 2], t_png[runs / 2] - t_noplot[runs / 2]);
     if (bad) printf("  %d runs failed\n", bad);
     char cmd[256];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmp);

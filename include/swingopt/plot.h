@@ -120,10 +120,12 @@ void so_plot_scaled_label(char *dst, size_t n, const char *label, int e);
  * "pelvis rotation moment (N m)". */
 void so_plot_force_label(char *dst, size_t n, const char *coord, int rotation);
 
-/* Pay the plotting libraries' one-time start-up (driver, fonts) now,
- * e.g. in a thread while a computation runs, so that the first PNG
- * afterwards is quicker.  Thread-safe; writes nothing. */
-void so_plot_preload(void);
+/* Pay the plotting libraries' one-time start-up (driver, fonts) for the
+ * figure path (its extension; NULL: a PNG) now, e.g. in a thread while a
+ * computation runs, so that the figure afterwards is quicker.  The cairo
+ * devices (PNG, PDF) have most to load; PLplot's SVG device next to
+ * nothing.  Thread-safe; writes nothing. */
+void so_plot_preload(const char *path);
 
 /* The PLplot device used for path's extension, or NULL (unsupported). */
 const char *so_plot_device_for(const char *path);

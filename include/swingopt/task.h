@@ -136,7 +136,7 @@ int so_task_check(so_task_spec *t, const char *file, so_error *err);
 so_task so_task_kind(const so_task_spec *t);
 const so_model *so_task_model(const so_task_spec *t);
 const so_traj *so_task_swing(const so_task_spec *t);
-/* Output paths: key "out", "plot" (the resolved default: out with .png),
+/* Output paths: key "out", "plot" (the resolved default: out with .svg),
  * "summary"; NULL when none. */
 const char *so_task_output(const so_task_spec *t, const char *key);
 /* Defaults of the outputs when none is set (swingopt TASK sets them; a

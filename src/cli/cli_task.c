@@ -17,8 +17,7 @@ enum { O_DATA = 1, O_MODEL, O_SIDE, O_MAP, O_QUIET, O_HELP, O_TABLE = 256 };
 
 static void *preload_plot(void *arg)
 {
-    (void)arg;
-    so_plot_preload();
+    so_plot_preload(arg);
     return NULL;
 }
 
@@ -27,12 +26,13 @@ static void *preload_plot(void *arg)
 typedef struct preloader {
     pthread_t th;
     int started;
+    const char *path; /* the figure */
 } preloader;
 
 static void preload_start(void *user)
 {
     preloader *p = user;
-    if (!p->started) p->started = pthread_create(&p->th, NULL, preload_plot, NULL) == 0;
+    if (!p->started) p->started = pthread_create(&p->th, NULL, preload_plot, (void *)p->path) == 0;
 }
 
 static void progress_line(const char *line, void *user)
@@ -169,8 +169,8 @@ int cli_task_execute(const char *cmd, so_task_spec *t)
      * start; else (the passive search's grid and local searches on two)
      * from when it goes on in one, so that it does not take a core from
      * the search (issue 17 item 4: the whole process). */
-    preloader preload = {0};
-    if (so_task_output(t, "plot")) {
+    preloader preload = {.path = so_task_output(t, "plot")};
+    if (preload.path) {
         if (so_task_busy_threads(t) > 1) so_task_set_serial(t, preload_start, &preload);
         else preload_start(&preload);
     }

@@ -60,9 +60,10 @@ const char *so_plot_device_unlocked(const char *path)
     if (!strcasecmp(ext, "png"))
         return device_available("pngcairo") ? "pngcairo" : NULL;
     if (!strcasecmp(ext, "svg")) {
-        /* svgcairo draws glyphs as paths: same look as the PNG anywhere. */
-        if (device_available("svgcairo")) return "svgcairo";
-        return device_available("svg") ? "svg" : NULL;
+        /* PLplot's own SVG device: text stays text, and it needs neither
+         * cairo nor pango (issue 17: a figure in ~5 ms, not ~45). */
+        if (device_available("svg")) return "svg";
+        return device_available("svgcairo") ? "svgcairo" : NULL;
     }
     if (!strcasecmp(ext, "pdf"))
         return device_available("pdfcairo") ? "pdfcairo" : NULL;
@@ -256,8 +257,8 @@ int so_plot_begin(so_plot_ctx *c, const char *path, int width, int height,
         return so_error_set(err, SO_EINPUT, "%s: font scale %g out of range", path, font_scale);
 
     pthread_mutex_lock(&plot_mutex);
-    so_plot_fonts(); /* before cairo and pango are loaded */
     const char *dev = so_plot_device_unlocked(path);
+    if (dev && strstr(dev, "cairo")) so_plot_fonts(); /* before cairo and pango are loaded */
     if (!dev) {
         pthread_mutex_unlock(&plot_mutex);
         return so_error_set(err, SO_EINPUT,
@@ -404,21 +405,34 @@ void so_plot_polyline(const double *x, const double *y, int n)
     }
 }
 
-/* Pay PLplot's one-time costs now: the driver list, loading the cairo
- * driver (and pango, fontconfig and their libraries), the font
- * configuration (so_plot_fonts) and laying out text once.  ~20 ms on this project's
- * machine for the first PNG of a process, against ~12 ms for the next
- * ones.  Nothing is written. */
-void so_plot_preload(void)
+/* Pay PLplot's one-time costs for the device of path (NULL: a PNG) now.
+ * The cairo devices (PNG, PDF): the driver list, loading the cairo driver
+ * (and pango, fontconfig and their libraries, ~47 shared objects), the
+ * font configuration (so_plot_fonts) and laying out text once: ~20 ms on
+ * this project's machine for the first PNG of a process, against ~12 ms
+ * for the next ones.  PLplot's own SVG device needs none of that: only the
+ * driver list.  Nothing is written. */
+void so_plot_preload(const char *path)
 {
     pthread_mutex_lock(&plot_mutex);
+    const char *dev = path ? so_plot_device_unlocked(path) : "pngcairo";
+    so_plot_ctx c;
+    memset(&c, 0, sizeof c);
+    if (dev && !strstr(dev, "cairo")) { /* its driver, on a stream that writes nothing */
+        snprintf(c.tmp, sizeof c.tmp, "/dev/null");
+        stream_open(&c, dev, 0, 100, 100, 1.0);
+        stream_close(&c);
+        release_stderr(&c, NULL, 0);
+    }
+    if (!dev || !strstr(dev, "cairo")) {
+        pthread_mutex_unlock(&plot_mutex);
+        return;
+    }
     so_plot_fonts(); /* before cairo and pango are loaded */
     if (!device_available("extcairo")) {
         pthread_mutex_unlock(&plot_mutex);
         return;
     }
-    so_plot_ctx c;
-    memset(&c, 0, sizeof c);
     if (page_open(&c, 64, 64)) {
         pthread_mutex_unlock(&plot_mutex);
         return;

@@ -295,7 +295,7 @@ void so_task_default_outputs(so_task_spec *t)
         snprintf(stem, sizeof stem, "%s", t->out);
         char *dot = strrchr(stem, '.'), *slash = strrchr(stem, '/');
         if (dot && (!slash || dot > slash)) *dot = '\0';
-        snprintf(t->plot, sizeof t->plot, "%.1000s.png", stem);
+        snprintf(t->plot, sizeof t->plot, "%.1000s.svg", stem);
     }
 }
 

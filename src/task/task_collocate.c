@@ -65,7 +65,7 @@ static const so_task_option opts[] = {
                          "motion file; default results/collocate_swing.mot)",
                          "torques against inverse dynamics and angles against the\n"
                          "data (PNG, SVG or PDF by the extension; default: --out\n"
-                         "with .png; none: no figure)",
+                         "with .svg; none: no figure)",
                          "JSON: status, iterations, objective, constraint_violation,\n"
                          "rms_error_deg, peak_torque_nm, torque_rms_nm, nodes,\n"
                          "scheme, wall_seconds, ..."),

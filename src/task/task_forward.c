@@ -37,7 +37,7 @@ static const so_task_option opts[] = {
                          "udot and <q>_torque",
                          "hip/knee/ankle angles, data against simulation\n"
                          "(PNG, SVG or PDF by the extension; default: --out with\n"
-                         ".png; none: no figure)",
+                         ".svg; none: no figure)",
                          "JSON: status, rms_error_deg, max_error_deg, rhs_evaluations,\n"
                          "steps, wall_seconds"),
 };

@@ -117,7 +117,7 @@ struct so_task_def {
     const char *description;   /* the paragraph(s) after it */
     const char *epilogue;      /* after the options (exit status, ...) */
     const char *default_out;   /* e.g. "results/for_pass_swing.mot" */
-    /* the figure when no plot is given: a path, "" for out with .png, NULL
+    /* the figure when no plot is given: a path, "" for out with .svg, NULL
      * for none */
     const char *default_plot;
     /* defaults of the spec (m, s set); SO_EINPUT if the model lacks what

@@ -12,7 +12,7 @@ static const so_task_option opts[] = {
     SO_TASK_OUTPUT_ROWS3("output SIMM motion file: q, u, udot and the <q>_torque\n"
                          "columns (default results/inv_swing.mot)",
                          "joint torques against time (PNG, SVG or PDF by the\n"
-                         "extension; default: --out with .png; none: no figure)",
+                         "extension; default: --out with .svg; none: no figure)",
                          "JSON summary (peak and RMS torques per joint)"),
 };
 

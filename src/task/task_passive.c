@@ -23,7 +23,7 @@ static const so_task_option opts[] = {
                         "(default results/for_pass_swing.mot)",
                         "overlay of passive and measured hip, knee and ankle angles\n"
                         "(PNG, SVG or PDF by the extension; default: --out with\n"
-                        ".png; none: no figure)"),
+                        ".svg; none: no figure)"),
     {"free", "LIST", SO_OPT_BOTH, NULL, "problem",
      "passive joints whose initial velocity is searched\n"
      "(hip,knee; --free hip,knee,ankle frees the ankle too)"},

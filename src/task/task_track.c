@@ -41,7 +41,7 @@ static const so_task_option opts[] = {
                          "<q>_feedback_torque columns (default results/track_swing.mot)",
                          "hip/knee/ankle angles, data against the tracked motion\n"
                          "(PNG, SVG or PDF by the extension; default: --out with\n"
-                         ".png; none: no figure)",
+                         ".svg; none: no figure)",
                          "JSON: status, rms_error_deg, max_error_deg,\n"
                          "feedback_torque_rms_nm, torque_rms_nm, feedback_share,\n"
                          "bandwidth_hz, damping, kp, kd, rhs_evaluations, steps,\n"

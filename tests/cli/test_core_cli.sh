@@ -82,7 +82,7 @@ cp "$src/data/gait_swing.mot" mine.mot
     grep -qx 'wrote s.json' out.txt; ok $? "--data mine.mot: results/mine/inv_swing.mot and the summary, each on a wrote line"
 cmp -s <(tail -n +2 results/inv_swing.mot) <(tail -n +2 results/mine/inv_swing.mot); ok $? "the built-in run's file was not replaced (same data: same rows)"
 "$exe" passive --data mine.mot --global none > out.txt; ok $? "passive --data mine.mot"
-[ -f results/mine/for_pass_swing.mot ] && [ -f results/mine/for_pass_swing.png ] &&
+[ -f results/mine/for_pass_swing.mot ] && [ -f results/mine/for_pass_swing.svg ] &&
     [ "$(grep -c '^wrote results/mine/' out.txt)" -eq 2 ]; ok $? "passive: motion file and figure under results/mine/"
 "$exe" plot results/mine/inv_swing.mot --out t.png > out.txt 2> err.txt; r=$?
 [ $r -eq 0 ] && grep -q '^wrote t.png ' out.txt && ! grep -q wrote err.txt; ok $? "plot: its wrote line on stdout"

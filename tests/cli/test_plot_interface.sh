@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Issue 15 item 6: one plotting interface.  Every command that draws a
 # figure takes --plot none and then writes no image; the commands that write
-# a result file draw its figure beside it by default (--out with .png); the
+# a result file draw its figure beside it by default (--out with .svg); the
 # help texts that name PNG name PDF too, and PDF output works; the top-level
 # help lists every exit status; a successful passive search says in words
 # what stopped it instead of printing NLopt's FORCED_STOP.
@@ -32,7 +32,7 @@ for c in inverse forward track passive collocate; do
     ok $? "$c --plot none: result written (exit $r), no image ($(images $d | tr '\n' ' '))"
     d=default_$c; mkdir -p $d
     "$exe" $c ${fast[$c]} --quiet --out $d/x.mot > /dev/null 2>&1
-    [ -s $d/x.png ] && [ "$(images $d)" = "$d/x.png" ]
+    [ -s $d/x.svg ] && [ "$(images $d)" = "$d/x.svg" ] && grep -q "<text" $d/x.svg
     ok $? "$c without --plot: its figure beside --out ($(images $d | tr '\n' ' '))"
 done
 # --out none: no result file at all (it wrote the default results/... file,
@@ -101,5 +101,23 @@ ok $? "forward and track --help say why their default torque sources differ"
 ! grep -q 'FORCED_STOP' pas.txt pas.err; ok $? "passive: no FORCED_STOP on stdout or stderr of a successful run"
 grep -q 'stopped' pas.txt && grep -q 'stopped: the Gauss-Newton step fell below --step-tol' pas.err
 ok $? "passive: the stop reason in words ($(grep -o 'stopped[^)]*' pas.txt | head -1))"
+
+# the SVG device with hostile text: a legend from a file name and a title
+# with XML's special characters and non-ASCII letters give a well-formed
+# document whose text reads back as given
+cp none_inverse/x.mot 'a<&>"b.mot'
+"$exe" plot --quiet 'a<&>"b.mot' none_inverse/x.mot --out hostile.svg --title 'T <&> "q" ünï ω' 2> hostile.err
+r=$?
+texts=$(python3 - hostile.svg <<'PY' 2>&1
+import sys, xml.dom.minidom as m
+d = m.parse(sys.argv[1])
+def text(n):
+    return ''.join(c.data if c.nodeType == c.TEXT_NODE else text(c) for c in n.childNodes)
+print('|'.join(text(n) for n in d.getElementsByTagName('text')))
+PY
+)
+[ $r -eq 0 ] && case "$texts" in *'|a<&>"b|'*) true ;; *) false ;; esac &&
+    case "$texts" in *'T <&> "q" ünï ω'*) true ;; *) false ;; esac
+ok $? "SVG with <, &, >, quotes and UTF-8 in its text: well-formed, the text read back (exit $r; ${texts:0:120})"
 
 done_testing

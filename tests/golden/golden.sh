@@ -35,7 +35,7 @@ while IFS='|' read -r name args; do
         if echo "$pre" | grep -qxF "$f" && [ "$f" != ./results/real/swing1.mot ]; then continue; fi
         mkdir -p "$out/$(dirname "$f")"
         case "$f" in
-        *.png|*.pdf) sha256sum < "$d/$f" | cut -d' ' -f1 > "$out/$f.sha256" ;;
+        *.png|*.pdf|*.svg) sha256sum < "$d/$f" | cut -d' ' -f1 > "$out/$f.sha256" ;;
         *) mask "$d/$f" > "$out/$f" ;;
         esac
     done

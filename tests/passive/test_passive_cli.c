@@ -85,15 +85,15 @@ static void errors_of(const so_motion *mo, const so_traj *s, const so_model *m, 
 
 static void test_default_run(void)
 {
-    char args[2048], mot[512], js[512], png[512];
+    char args[2048], mot[512], js[512], fig[512];
     snprintf(mot, sizeof mot, "%s/for_pass_swing.mot", tmp);
     snprintf(js, sizeof js, "%s/passive.json", tmp);
-    snprintf(png, sizeof png, "%s/for_pass_swing.png", tmp);
+    snprintf(fig, sizeof fig, "%s/for_pass_swing.svg", tmp);
     snprintf(args, sizeof args, "--out '%s' --summary '%s'", mot, js);
     int rc = run("passive", args);
     char so[512];
     snprintf(so, sizeof so, "%s/stdout", tmp);
-    tap_ok(rc == 0 && file_exists(mot) && file_exists(png) && file_exists(js),
+    tap_ok(rc == 0 && file_exists(mot) && file_exists(fig) && file_exists(js),
            "default run exits 0 (got %d), writes the motion, the plot beside it and the summary", rc);
     tap_ok(file_has(so, "converged: best initial velocities") && file_has(so, "distinct local minim"),
            "stdout reports the velocities and the number of local minima in words");

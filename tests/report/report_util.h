@@ -105,4 +105,54 @@ static inline colour_stats colour_scan(const rgb_image *img, int r, int g, int b
     return s;
 }
 
+
+/* The vertices of an SVG's polylines of stroke colour hex ("#0072B2"), as
+ * colour_scan does for pixels: in the page's coordinates with y down
+ * (PLplot's SVG device draws y up in a group flipped by
+ * matrix(1 0 0 -1 0 H), H the viewBox height).  count 0 when there is no
+ * such line; h gets the page height (points). */
+static inline colour_stats svg_scan(const char *svg, const char *hex, double *h)
+{
+    colour_stats s = {0, 0, 0, 0, 1 << 30, -1, 1 << 30, -1};
+    double vw = 0, vh = 0, flip = 0;
+    const char *vb = svg ? strstr(svg, "viewBox=\"") : NULL;
+    if (!vb || sscanf(vb, "viewBox=\"0 0 %lf %lf\"", &vw, &vh) != 2) return s;
+    const char *tr = strstr(svg, "transform=\"matrix(1 0 0 -1 0 ");
+    if (tr) flip = strtod(tr + strlen("transform=\"matrix(1 0 0 -1 0 "), NULL);
+    if (h) *h = vh;
+    double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+    char want[32];
+    snprintf(want, sizeof want, "stroke=\"%s\"", hex);
+    for (const char *p = strstr(svg, "<polyline"); p; p = strstr(p + 1, "<polyline")) {
+        const char *end = strstr(p, "/>");
+        const char *st = strstr(p, want), *pts = strstr(p, "points=\"");
+        if (!end || !st || st > end || !pts || pts > end) continue;
+        for (const char *q = pts + 8; *q && *q != '"';) {
+            char *e1, *e2;
+            double x = strtod(q, &e1);
+            if (e1 == q || *e1 != ',') break;
+            double y = strtod(e1 + 1, &e2);
+            if (e2 == e1 + 1) break;
+            if (flip > 0) y = flip - y;
+            s.count++;
+            sx += x; sy += y; sxx += x * x; syy += y * y; sxy += x * y;
+            if (x < s.xmin) s.xmin = (int)x;
+            if (x > s.xmax) s.xmax = (int)x;
+            if (y < s.ymin) s.ymin = (int)y;
+            if (y > s.ymax) s.ymax = (int)y;
+            q = e2;
+            while (*q == ' ') q++;
+        }
+    }
+    if (s.count > 1) {
+        double n = (double)s.count;
+        s.mx = sx / n;
+        s.my = sy / n;
+        double vx = sxx / n - s.mx * s.mx, vy = syy / n - s.my * s.my;
+        double cxy = sxy / n - s.mx * s.my;
+        s.corr = vx > 0 && vy > 0 ? cxy / sqrt(vx * vy) : 0;
+    }
+    return s;
+}
+
 #endif

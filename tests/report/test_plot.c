@@ -223,7 +223,45 @@ int main(void)
     tap_ok(rc == SO_OK && svg && !strncmp(svg, "<?xml", 5) && strstr(svg, "<svg") &&
                strstr(svg, "</svg>"),
            "angles.svg: XML prolog, <svg ...> and </svg> (rc %d, %ld bytes)", rc, len);
+    {
+        /* PLplot's own SVG device (the default figure's, issue 17): the
+         * page in points (0.75 per pixel of the 1000 x 1200 default), text
+         * as text, and the lines where the PNG has them: the second table
+         * blue across the width and in the top and bottom panels, the
+         * third left out (two labels: two tables) */
+        double ph = 0;
+        colour_stats blue = svg_scan(svg, "#0072B2", &ph);
+        colour_stats verm = svg_scan(svg, "#D55E00", NULL);
+        tap_ok(svg && strstr(svg, "viewBox=\"0 0 750 900\"") && strstr(svg, "<text") &&
+                   !strstr(svg, "<path"),
+               "angles.svg: PLplot's SVG device, 750 x 900 pt, text as <text>, no glyph paths");
+        tap_ok(blue.count > 100 && blue.xmax - blue.xmin > 750 / 2 && blue.ymin < ph / 3 &&
+                   blue.ymax > 2 * ph / 3 && verm.count == 0,
+               "angles.svg: table 2 in blue, %ld vertices, x %d..%d, y %d..%d of %.0f; table 3 "
+               "not drawn (%ld)", blue.count, blue.xmin, blue.xmax, blue.ymin, blue.ymax, ph,
+               verm.count);
+    }
     free(svg);
+    /* the geometry in SVG as in PNG: y = x rises to the right */
+    for (int k = 0; k < 2; k++) {
+        double xs[50], ys[50];
+        for (int i = 0; i < 50; i++) {
+            xs[i] = i / 49.0;
+            ys[i] = k ? -xs[i] : xs[i];
+        }
+        so_plot_line line = {xs, ys, 50, NULL, 1, 3.0};
+        snprintf(path, sizeof path, "%s/line%d.svg", dir, k);
+        so_plot_opts lo = {0};
+        lo.width = 600;
+        lo.height = 600;
+        rc = so_plot_series(path, &line, 1, "x (-)", "y (-)", "", &lo, &err);
+        char *ls = rc == SO_OK ? slurp(path, NULL) : NULL;
+        colour_stats st = svg_scan(ls, "#0072B2", NULL);
+        tap_ok(st.count >= 10 && fabs(st.corr - (k ? 1 : -1)) < 1e-3,
+               "series y=%sx in SVG: %ld blue vertices, corr(x,y) = %.5f (want %d +- 1e-3)",
+               k ? "-" : "", st.count, st.corr, k ? 1 : -1);
+        free(ls);
+    }
     snprintf(path, sizeof path, "%s/torques.pdf", dir);
     rc = so_plot_torques(path, inv, NULL, &err);
     char *pdf = slurp(path, &len);

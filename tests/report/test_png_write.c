@@ -82,7 +82,7 @@ static so_motion *table(double phase)
 static void *preload(void *arg)
 {
     (void)arg;
-    so_plot_preload();
+    so_plot_preload(NULL);
     return NULL;
 }
 
@@ -191,7 +191,7 @@ int main(void)
     snprintf(p2, sizeof p2, "%s/after_preload.png", dir);
     snprintf(p3, sizeof p3, "%s/during_preload.png", dir);
     int r1 = so_plot_angles(p1, tabs, NULL, 2, NULL, &err);
-    so_plot_preload();
+    so_plot_preload(NULL);
     int r2 = so_plot_angles(p2, tabs, NULL, 2, NULL, &err);
     pthread_t th;
     int started = pthread_create(&th, NULL, preload, NULL) == 0;
