@@ -3,8 +3,8 @@
 
 usage: process_profile.py EXE [RUNS] [-- ARGS...]
 
-Runs `EXE ARGS` (default: `passive --quiet` with the PNG, then the same with
-`--plot none`) RUNS times (21) after one warm-up with SWINGOPT_PROFILE=1 and
+Runs `EXE ARGS` (default: `passive --quiet` with its default figure, an
+SVG, then with `--plot FILE.png`, then with `--plot none`) RUNS times (21) after one warm-up with SWINGOPT_PROFILE=1 and
 prints, per stage, the median wall and CPU time since the previous stage
 (so_profile_mark, include/swingopt/common.h).  Two rows come from outside:
 "exec .. main" is the CPU time the process had used when main started (the
@@ -93,6 +93,7 @@ def main():
     tmp = tempfile.mkdtemp()
     cases = [extra] if extra else [
         ['passive', '--quiet', '--out', tmp + '/a.mot', '--summary', tmp + '/a.json'],
+        ['passive', '--quiet', '--plot', tmp + '/c.png', '--out', tmp + '/c.mot', '--summary', tmp + '/c.json'],
         ['passive', '--quiet', '--plot', 'none', '--out', tmp + '/b.mot', '--summary', tmp + '/b.json']]
     for args in cases:
         profile(exe, args, runs)

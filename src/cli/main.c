@@ -55,8 +55,9 @@ static void usage(FILE *fp)
     fprintf(fp, "\nexit status: 0 success, 1 numerical failure, 2 bad input or usage,\n"
                 "  3 interrupted (SIGINT/SIGTERM; the best result so far is written),\n"
                 "  4 environment (disk full, read-only file system, permission denied, out of memory)\n"
-                "Commands that write a result file draw its figure beside it by default\n"
-                "(--plot none: no figure; --out none: no result file).\n");
+                "Commands that write a result file draw its figure beside it by default,\n"
+                "an SVG (--plot FILE.png or .pdf: those formats; --plot none: no figure;\n"
+                "--out none: no result file).\n");
     fprintf(fp, "\ninput checks (see README, \"Bad input\"):\n"
                 "  file size limits: .sd/.osim models 64 MiB, motion, GRF and CSV files 512 MiB,\n"
                 "    problem files 4 MiB; --max-input-mib N (or SWINGOPT_MAX_INPUT_MIB=N)\n"

@@ -418,7 +418,11 @@ void so_plot_preload(const char *path)
     const char *dev = path ? so_plot_device_unlocked(path) : "pngcairo";
     so_plot_ctx c;
     memset(&c, 0, sizeof c);
-    if (dev && !strstr(dev, "cairo")) { /* its driver, on a stream that writes nothing */
+    /* PLplot's own devices: the driver, on a stream into /dev/null (which
+     * must open: PLplot ends the process when its file does not) */
+    int null_fd = dev && !strstr(dev, "cairo") ? open("/dev/null", O_WRONLY | O_CLOEXEC) : -1;
+    if (null_fd >= 0) {
+        close(null_fd);
         snprintf(c.tmp, sizeof c.tmp, "/dev/null");
         stream_open(&c, dev, 0, 100, 100, 1.0);
         stream_close(&c);
