@@ -79,6 +79,19 @@ typedef struct colour_stats {
     int xmin, xmax, ymin, ymax;
 } colour_stats;
 
+/* s's centroid and correlation from the sums of x, y, x^2, y^2, xy over
+ * its s->count points. */
+static inline void stats_end(colour_stats *s, double sx, double sy, double sxx, double syy, double sxy)
+{
+    if (s->count < 2) return;
+    double n = (double)s->count;
+    s->mx = sx / n;
+    s->my = sy / n;
+    double vx = sxx / n - s->mx * s->mx, vy = syy / n - s->my * s->my;
+    double cxy = sxy / n - s->mx * s->my;
+    s->corr = vx > 0 && vy > 0 ? cxy / sqrt(vx * vy) : 0;
+}
+
 static inline colour_stats colour_scan(const rgb_image *img, int r, int g, int b, int tol)
 {
     colour_stats s = {0, 0, 0, 0, img->w, -1, img->h, -1};
@@ -94,14 +107,7 @@ static inline colour_stats colour_scan(const rgb_image *img, int r, int g, int b
             if (y < s.ymin) s.ymin = y;
             if (y > s.ymax) s.ymax = y;
         }
-    if (s.count > 1) {
-        double n = (double)s.count;
-        s.mx = sx / n;
-        s.my = sy / n;
-        double vx = sxx / n - s.mx * s.mx, vy = syy / n - s.my * s.my;
-        double cxy = sxy / n - s.mx * s.my;
-        s.corr = vx > 0 && vy > 0 ? cxy / sqrt(vx * vy) : 0;
-    }
+    stats_end(&s, sx, sy, sxx, syy, sxy);
     return s;
 }
 
@@ -144,14 +150,7 @@ static inline colour_stats svg_scan(const char *svg, const char *hex, double *h)
             while (*q == ' ') q++;
         }
     }
-    if (s.count > 1) {
-        double n = (double)s.count;
-        s.mx = sx / n;
-        s.my = sy / n;
-        double vx = sxx / n - s.mx * s.mx, vy = syy / n - s.my * s.my;
-        double cxy = sxy / n - s.mx * s.my;
-        s.corr = vx > 0 && vy > 0 ? cxy / sqrt(vx * vy) : 0;
-    }
+    stats_end(&s, sx, sy, sxx, syy, sxy);
     return s;
 }
 
