@@ -22,13 +22,17 @@
 #include "swingopt/passive.h"
 #include "swingopt/summary.h"
 
+#include <errno.h>
 #include <math.h>
+#include <spawn.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
+
+extern char **environ;
 
 #define MAXRUNS 201
 
@@ -51,12 +55,24 @@ static void report(const char *name, double *v, int n, const char *unit)
     printf("  %-30s median %8.1f %s   min %8.1f   max %8.1f   (%d runs)\n", name, v[n / 2], unit, v[0], v[n - 1], n);
 }
 
+/* exe passive ARGS (split at spaces: the benchmark's own arguments, its
+ * temporary folder from mkdtemp has none), started with posix_spawn, not
+ * through a shell, so the figure is the process's own wall time. */
 static int run_process(const char *exe, const char *args, double *wall)
 {
-    char cmd[8192];
-    snprintf(cmd, sizeof cmd, "'%s' passive %s", exe, args);
+    char buf[8192], *argv[64];
+    int n = 0;
+    snprintf(buf, sizeof buf, "%s", args);
+    argv[n++] = (char *)exe;
+    argv[n++] = "passive";
+    for (char *tok = strtok(buf, " "); tok && n < 63; tok = strtok(NULL, " ")) argv[n++] = tok;
+    argv[n] = NULL;
     double t0 = now(CLOCK_MONOTONIC);
-    int st = system(cmd);
+    pid_t pid;
+    if (posix_spawn(&pid, exe, NULL, NULL, argv, environ) != 0) return -1;
+    int st = 0;
+    while (waitpid(pid, &st, 0) < 0)
+        if (errno != EINTR) return -1;
     *wall = now(CLOCK_MONOTONIC) - t0;
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
