@@ -22,7 +22,7 @@ LIBS = [
     ('libplplot.so.17', 'plplot.h', '''c_pladv c_plbox c_plcol0 c_plcol1 c_plcont c_plend1 c_plfill
         c_plgchr c_plgspa c_plgstrm c_plgvpd c_plinit c_plline c_pllsty c_plmkstrm c_plmtex c_plpoin
         c_plptex c_plschr c_plscmap0n c_plscmap1l c_plscmap1n c_plscol0 c_plscolbg c_plsdev c_plsfnam
-        c_plspage c_plspause c_plsstrm c_plssym c_plvpas c_plvpor c_plwidth c_plwind pl_cmd plgDevs
+        c_plspage c_plspause c_plsstrm c_plssym c_plvpas c_plvpor c_plwidth c_plwind pl_cmd plgDevs plgfile
         pltr1'''),
     ('libcairo.so.2', 'cairo.h', '''cairo_create cairo_destroy cairo_format_stride_for_width
         cairo_image_surface_create_for_data cairo_status cairo_surface_destroy cairo_surface_flush

@@ -296,6 +296,7 @@ int so_plot_begin(so_plot_ctx *c, const char *path, int width, int height,
         }
     }
 
+    c->dev = png ? "extcairo" : dev;
     stream_open(c, dev, png, width, height, font_scale);
     so_profile_mark("plot: page and stream");
     return SO_OK;
@@ -327,8 +328,47 @@ static int sync_file(const char *tmp, const char *path, so_error *err)
     return e ? so_error_set(err, so_errno_status(e), "%s: write failed: %s", path, strerror(e)) : SO_OK;
 }
 
+/* Whether the file a PLplot device wrote (tmp) ends as its format ends:
+ * PLplot does not check its writes, so a full disk or a file size limit
+ * leaves a file cut short that would otherwise be renamed into place.
+ * SVG: "</svg>"; PDF: "%%EOF" in its last kilobyte; PNG: the IEND chunk. */
+static int file_complete(const char *tmp, const char *dev)
+{
+    FILE *f = fopen(tmp, "rb");
+    if (!f) return 0;
+    char tail[1024];
+    long n = 0;
+    if (fseek(f, 0, SEEK_END) == 0) {
+        long size = ftell(f);
+        long from = size > (long)sizeof tail ? size - (long)sizeof tail : 0;
+        if (size > 0 && fseek(f, from, SEEK_SET) == 0) n = (long)fread(tail, 1, (size_t)(size - from), f);
+    }
+    fclose(f);
+    while (n > 0 && (tail[n - 1] == '\n' || tail[n - 1] == '\r' || tail[n - 1] == ' ')) n--;
+    if (strstr(dev, "svg")) return n >= 6 && !memcmp(tail + n - 6, "</svg>", 6);
+    if (strstr(dev, "pdf")) {
+        for (long i = n - 5; i >= 0; i--)
+            if (!memcmp(tail + i, "%%EOF", 5)) return 1;
+        return 0;
+    }
+    if (strstr(dev, "png")) {
+        static const unsigned char iend[8] = {'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+        return n >= 8 && !memcmp(tail + n - 8, iend, 8);
+    }
+    return 1;
+}
+
 int so_plot_end(so_plot_ctx *c, int ok, so_error *err)
 {
+    /* a write PLplot's device made and did not check (the file's end,
+     * written by plend1, is checked by file_complete below) */
+    int werr = 0;
+    if (c->begun && !c->page) {
+        FILE *f = NULL;
+        plgfile(&f);
+        errno = 0;
+        if (f && (fflush(f) != 0 || ferror(f))) werr = errno ? errno : EIO;
+    }
     stream_close(c);
     char captured[512];
     release_stderr(c, captured, sizeof captured);
@@ -345,6 +385,11 @@ int so_plot_end(so_plot_ctx *c, int ok, so_error *err)
         if (stat(c->tmp, &st) != 0 || st.st_size == 0) {
             rc = so_error_set(err, SO_EINPUT, "%s: PLplot wrote no output%s%s", c->path,
                               captured[0] ? ": " : "", captured);
+        } else if (werr || (!c->page && !file_complete(c->tmp, c->dev))) {
+            rc = so_error_set(err, werr ? so_errno_status(werr) : SO_EENV,
+                              "%s: cannot write: %s (PLplot's %s device stopped after %lld bytes)",
+                              c->path, werr ? strerror(werr) : "the file was cut short",
+                              c->dev, (long long)st.st_size);
         } else if ((rc = sync_file(c->tmp, c->path, err))) {
             /* not renamed: removed below */
         } else if (so_path_is_special(c->path)) {

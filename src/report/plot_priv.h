@@ -17,6 +17,7 @@ typedef struct so_plot_ctx {
     int saved_fd;        /* original fd 2, or -1 */
     int stream, old_stream;
     int begun;           /* plinit done */
+    const char *dev;     /* the PLplot device writing the file ("extcairo": our PNG writer) */
     /* PNG: the page PLplot's extcairo device draws in (see plot_core.c) */
     unsigned char *page; /* mapped memory, page_bytes long */
     size_t page_bytes;

@@ -277,6 +277,12 @@ void plgDevs(PLCHAR_VECTOR **a0, PLCHAR_VECTOR **a1, int *a2)
     ((__typeof__(&plgDevs))so_lazy_sym(&lib1, &fp, "plgDevs"))(a0, a1, a2);
 }
 
+void plgfile(FILE **a0)
+{
+    static void *fp;
+    ((__typeof__(&plgfile))so_lazy_sym(&lib1, &fp, "plgfile"))(a0);
+}
+
 void pltr1(PLFLT a0, PLFLT a1, PLFLT_NC_SCALAR a2, PLFLT_NC_SCALAR a3, PLPointer a4)
 {
     static void *fp;

@@ -105,6 +105,24 @@ else
     skip "/dev/full is not a character device here"
 fi
 
+# ---- a file size limit (ulimit -f): the figure cut short --------------------------
+# PLplot's devices do not check their writes; a figure that cannot be
+# written whole is an error (exit 4), and nothing is renamed into place.
+# 48 KB holds passive's motion file (31 KB) but not its SVG (~118 KB); 8 KB
+# not the PDF of a torque plot (~12 KB, cairo's PDF device)
+mkdir -p fsz && printf 'old\n' | tee fsz/a.mot fsz/a.svg fsz/b.pdf > /dev/null
+"$exe" inverse --quiet --out fsz/inv.mot --plot none
+(trap '' XFSZ; ulimit -f 48; exec "$exe" passive --quiet --out fsz/a.mot --plot fsz/a.svg) 2> err.txt
+rc=$?
+[ $rc -eq 4 ] && grep -q "fsz/a.svg: cannot write: " err.txt && [ "$(cat fsz/a.mot)" = old ] &&
+    [ "$(cat fsz/a.svg)" = old ] && [ -z "$(ls -A fsz | grep '^\.so-')" ]
+ok $? "file size limit, passive's SVG: exit $rc (want 4), the old files kept, no temporary: $(head -1 err.txt)"
+(trap '' XFSZ; ulimit -f 8; exec "$exe" plot --quiet fsz/inv.mot --out fsz/b.pdf) 2> err.txt
+rc=$?
+[ $rc -eq 4 ] && grep -q "fsz/b.pdf: cannot write: the file was cut short" err.txt &&
+    [ "$(cat fsz/b.pdf)" = old ] && [ -z "$(ls -A fsz | grep '^\.so-')" ]
+ok $? "file size limit, a PDF: exit $rc (want 4), the old file kept, no temporary: $(head -1 err.txt)"
+
 # ---- a small file system, full and read-only ----------------------------------
 inner=$tmp/inner.sh
 cat > "$inner" <<'IN'
@@ -125,6 +143,15 @@ res $(( rc != 4 )) "full tmpfs: exit $rc (want 4): $(head -1 ../err.txt)"
 grep -q 'No space left on device' ../err.txt; res $? "full tmpfs: the message says no space left"
 [ "$(sums)" = "$before" ]; res $? "full tmpfs: every pre-existing output unchanged (all or nothing)"
 [ -z "$(find . -name '.so-*')" ]; res $? "full tmpfs: no temporary file left"
+# the default figure, an SVG written by PLplot's own device, which does not
+# check its writes: the file cut short is found (session 8)
+printf 'old svg\n' > o.svg
+before=$(sums)
+"$exe" passive --quiet --out o.mot --summary o.json 2> ../err.txt
+rc=$?
+res $(( rc != 4 )) "full tmpfs, default SVG figure: exit $rc (want 4): $(head -1 ../err.txt)"
+[ "$(sums)" = "$before" ] && [ -z "$(find . -name '.so-*')" ]
+res $? "full tmpfs, default SVG figure: every pre-existing output unchanged, no temporary file"
 rm -f filler
 mount -o remount,ro "$dir"
 "$exe" inverse --quiet --out o.mot 2> ../err.txt
@@ -142,11 +169,11 @@ else
     how=()
 fi
 if [ ${#how[@]} -eq 0 ]; then
-    for i in 1 2 3 4 5 6; do skip "no private mount namespace (unshare -m / -rm not allowed): tmpfs test not run"; done
+    for i in 1 2 3 4 5 6 7 8; do skip "no private mount namespace (unshare -m / -rm not allowed): tmpfs test not run"; done
 else
     out=$("${how[@]}" bash "$inner" "$exe" "$tmp/mnt" 2>&1)
     if grep -q NOMOUNT <<< "$out"; then
-        for i in 1 2 3 4 5 6; do skip "mounting a tmpfs is not allowed here: tmpfs test not run"; done
+        for i in 1 2 3 4 5 6 7 8; do skip "mounting a tmpfs is not allowed here: tmpfs test not run"; done
     else
         while IFS= read -r line; do
             case "$line" in
