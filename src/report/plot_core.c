@@ -456,7 +456,8 @@ void so_plot_polyline(const double *x, const double *y, int n)
  * font configuration (so_plot_fonts) and laying out text once: ~20 ms on
  * this project's machine for the first PNG of a process, against ~12 ms
  * for the next ones.  PLplot's own SVG device needs none of that: only the
- * driver list.  Nothing is written. */
+ * driver list and its driver, loaded on a stream into /dev/null.  Nothing
+ * is written. */
 void so_plot_preload(const char *path)
 {
     pthread_mutex_lock(&plot_mutex);
