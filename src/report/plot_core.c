@@ -70,6 +70,13 @@ const char *so_plot_device_unlocked(const char *path)
     return NULL;
 }
 
+/* PLplot's cairo devices (pngcairo, svgcairo, pdfcairo, extcairo) load
+ * cairo, pango and fontconfig; its own devices (svg) none of them. */
+static int is_cairo(const char *dev)
+{
+    return strstr(dev, "cairo") != NULL;
+}
+
 const char *so_plot_device_for(const char *path)
 {
     pthread_mutex_lock(&plot_mutex);
@@ -258,7 +265,7 @@ int so_plot_begin(so_plot_ctx *c, const char *path, int width, int height,
 
     pthread_mutex_lock(&plot_mutex);
     const char *dev = so_plot_device_unlocked(path);
-    if (dev && strstr(dev, "cairo")) so_plot_fonts(); /* before cairo and pango are loaded */
+    if (dev && is_cairo(dev)) so_plot_fonts(); /* before cairo and pango are loaded */
     if (!dev) {
         pthread_mutex_unlock(&plot_mutex);
         return so_error_set(err, SO_EINPUT,
@@ -464,17 +471,20 @@ void so_plot_preload(const char *path)
     const char *dev = path ? so_plot_device_unlocked(path) : "pngcairo";
     so_plot_ctx c;
     memset(&c, 0, sizeof c);
-    /* PLplot's own devices: the driver, on a stream into /dev/null (which
-     * must open: PLplot ends the process when its file does not) */
-    int null_fd = dev && !strstr(dev, "cairo") ? open("/dev/null", O_WRONLY | O_CLOEXEC) : -1;
-    if (null_fd >= 0) {
-        close(null_fd);
-        snprintf(c.tmp, sizeof c.tmp, "/dev/null");
-        stream_open(&c, dev, 0, 100, 100, 1.0);
-        stream_close(&c);
-        release_stderr(&c, NULL, 0);
+    const int cairo = dev && is_cairo(dev);
+    if (dev && !cairo) {
+        /* PLplot's own devices: the driver, on a stream into /dev/null
+         * (which must open: PLplot ends the process when its file does not) */
+        int null_fd = open("/dev/null", O_WRONLY | O_CLOEXEC);
+        if (null_fd >= 0) {
+            close(null_fd);
+            snprintf(c.tmp, sizeof c.tmp, "/dev/null");
+            stream_open(&c, dev, 0, 100, 100, 1.0);
+            stream_close(&c);
+            release_stderr(&c, NULL, 0);
+        }
     }
-    if (!dev || !strstr(dev, "cairo")) {
+    if (!cairo) {
         pthread_mutex_unlock(&plot_mutex);
         return;
     }
